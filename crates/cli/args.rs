@@ -133,6 +133,57 @@ pub enum Command {
         screwkit report graphs/lazy-tongs.toml --param n=6 --out /tmp/tongs"
     )]
     Report(ReportArgs),
+    /// A parameter sweep: mobility or a position solve over a grid of param values, in parallel.
+    #[command(
+        long_about = "A parameter sweep: the mobility (as `screwkit mobility` computes it) or a \
+        position solve (as `screwkit solve`) of FILE for every combination of param values, the \
+        configurations computed in parallel, one row per configuration.\n\n\
+        Each --vary NAME=RANGE varies one [params] entry:\n  \
+        NAME=FROM..TO          every whole number from FROM to TO (for a whole-number param,\n                         \
+        such as a module count: `units=6..48`)\n  \
+        NAME=FROM..TO:COUNT    COUNT evenly spaced values, both ends included (`a=1.0..2.0:11`)\n  \
+        NAME=FROM..TO/STEP     FROM, FROM + STEP, … as far as TO (STEP > 0; a TO below FROM\n                         \
+        counts down: `units=48..6/6`)\n  \
+        NAME=V1,V2,…           the listed values (`units=12,18,24`)\n\
+        Values are numbers or expressions of numbers (`25deg`, `pi/4`); in a range, put an \
+        expression that holds a `/` in parentheses (`phi=0..(pi/3):5`). Several --vary give the \
+        cartesian product, the first --vary changing slowest; at most 100000 configurations. \
+        --param fixes other params for every configuration.\n\n\
+        --task mobility (default), per configuration: bodies, joints, freedoms, loops, rank, \
+        mobility, redundant constraints, the Grübler–Kutzbach count, the smallest kept and the \
+        largest dropped singular value relative to the largest (the rank gap), a warning when \
+        the rank decision is ill-conditioned, and the time. --finite adds the finite mobility \
+        and whether the configuration is singular (the confirmation steps of `screwkit \
+        mobility`, much slower on large mechanisms).\n\
+        --task solve --set J=V…: drives the inputs from the reference configuration to the \
+        --set values (inputs as in `screwkit solve`: --input, else the file's [input], else the \
+        joints named by --set); per configuration: converged or why not, the closure residual, \
+        the Newton iterations of the last corrector, the continuation steps, the time of the \
+        solve and of the whole configuration.\n\n\
+        Parallelism is across configurations: --jobs workers (default: all cores) each take the \
+        next configuration in sweep order, and the solvers inside one configuration stay \
+        single-threaded (each worker is a one-thread rayon pool), so a configuration's numbers \
+        are the same whatever --jobs is. \
+        The rows come in the sweep order whatever order the workers finish in, so the output is \
+        deterministic but for the times. A configuration that fails (a param value the file \
+        refuses, a singular or unassemblable configuration, a mechanism too large for the dense \
+        solver) is a row with its error message and the sweep goes on. While it runs, a progress \
+        bar (configurations done/total, ETA) is drawn on stderr when stderr is a terminal; a \
+        one-line summary follows on stderr.\n\n\
+        Formats: table (aligned columns, for reading; default); csv (a header row: param:NAME \
+        per --vary, status (ok, invalid, failed), the numbers, time_s, error; fields holding a \
+        comma, quote or line break are quoted, quotes doubled); json (one object: mechanism, \
+        task, vary, counts, and rows with params, status, the numbers or error). --out F writes \
+        it into F instead of stdout.\n\n\
+        Exit status: 0 every configuration succeeded; 1 at least one failed (the whole table is \
+        still written, the failed rows say why); 2 bad usage or input (a malformed --vary, a param \
+        the file does not have, an unreadable file) — nothing is computed then.\n\n\
+        Examples:\n  \
+        screwkit sweep graphs/tsdam-ring.toml --vary units=6..48 --jobs 2\n  \
+        screwkit sweep graphs/lazy-tongs.toml --vary n=1..40 --vary phi=10deg..80deg:8 --format csv\n  \
+        screwkit sweep graphs/four-bar.toml --vary b=0.10..0.14:5 --task solve --set O2=90deg"
+    )]
+    Sweep(SweepArgs),
 }
 
 /// Arguments every command that reads a graph file takes.
@@ -227,6 +278,57 @@ pub struct SimulateArgs {
     pub out: Option<PathBuf>,
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SweepTask {
+    /// Rank, mobility, redundant constraints at the reference configuration.
+    Mobility,
+    /// The position solve to the --set input values.
+    Solve,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SweepFormat {
+    Table,
+    Csv,
+    Json,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub graph: GraphArgs,
+    /// A param to vary: NAME=FROM..TO, NAME=FROM..TO:COUNT, NAME=FROM..TO/STEP or NAME=V1,V2,….
+    /// Repeat for a cartesian product (the first changes slowest).
+    #[arg(long = "vary", value_name = "NAME=RANGE", required = true)]
+    pub vary: Vec<String>,
+    /// What to compute per configuration.
+    #[arg(long, value_enum, default_value = "mobility")]
+    pub task: SweepTask,
+    /// --task solve: an input joint's value, J=V (radians or metres; `90deg` allowed).
+    #[arg(long = "set", value_name = "J=V")]
+    pub set: Vec<String>,
+    /// --task solve: the input joints, comma-separated (default: the file's [input]).
+    #[arg(long = "input", value_name = "J,K", value_delimiter = ',')]
+    pub input: Vec<String>,
+    /// --task mobility: relative singular-value threshold for the rank decision (σ/σ_max);
+    /// default 1e-9.
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub tolerance: Option<f64>,
+    /// --task mobility: also the finite mobility and whether the configuration is singular
+    /// (slower).
+    #[arg(long)]
+    pub finite: bool,
+    /// Workers computing configurations in parallel, one thread each (default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub jobs: Option<u32>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: SweepFormat,
+    /// Write the output into this file instead of stdout.
+    #[arg(long, value_name = "F")]
+    pub out: Option<PathBuf>,
+}
+
 #[derive(Debug, Args)]
 pub struct ReportArgs {
     /// The mechanism graph file (TOML). Without it: the TSDAM paper reproduction.
@@ -241,10 +343,36 @@ pub struct ReportArgs {
 }
 
 #[derive(Debug, Args)]
+#[command(
+    group(clap::ArgGroup::new("format").args(["json", "mjcf"]).required(true).multiple(false)),
+    after_long_help = "Formats (give exactly one):\n  \
+        --json  the numeric model, for peer implementations: each freedom's label, joint, kind \
+        and unit screw [wx, wy, wz, vx, vy, vz]; each loop as its signed factors in product order; \
+        the spanning tree (each body's parent and the factors that carry the parent to it); the \
+        points at the reference; the inputs; the conditioning centre and length scale.\n  \
+        --mjcf  a MuJoCo model (MJCF XML) whose qpos = 0 is the file's reference configuration \
+        and whose joint qpos are screwkit's joint variables: the spanning tree as nested <body> \
+        elements (frames parallel to the world at the reference); one joint per freedom, named by \
+        its label (revolute and the rotations of universal, cylindrical, spherical and helical \
+        joints are hinges, translations slides; a helical joint's slide LABEL~slide follows its \
+        hinge through an <equality><joint> with the pitch); every joint outside the tree (a \
+        chord) on a small body ID~closure of its first body, held to its second body by a <weld> \
+        named ID at their reference relative pose; a <site> per point; a <position> actuator per \
+        input (ctrl = the target value). No gravity, no contacts, thin display capsules, 1 ms step, \
+        uniform small masses: a kinematic model to start from, not a dynamic one.\n\n\
+        Examples:\n  \
+        screwkit export graphs/tsdam-ring.toml --param units=24 --json > ring24.json\n  \
+        screwkit export graphs/four-bar.toml --mjcf > four-bar.xml   # python -m mujoco.viewer \
+        --mjcf four-bar.xml"
+)]
 pub struct ExportArgs {
     #[command(flatten)]
     pub graph: GraphArgs,
-    /// Write the model as JSON (the only format so far; MJCF arrives with the performance work).
-    #[arg(long, required = true)]
+    /// Write the numeric model as JSON (screws, loops, tree, points, inputs) on stdout.
+    #[arg(long)]
     pub json: bool,
+    /// Write a MuJoCo MJCF model (XML) on stdout: the tree as bodies, a joint per freedom, a
+    /// weld per chord, a site per point, a position actuator per input.
+    #[arg(long)]
+    pub mjcf: bool,
 }

@@ -13,35 +13,50 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Export(a)) => crate::export::export(a),
         Some(Command::Simulate(a)) => crate::simulate::simulate(a),
         Some(Command::Report(a)) => crate::report::report(a),
+        Some(Command::Sweep(a)) => crate::sweep::sweep(a),
         None => crate::report::tsdam(None),
     }
 }
 
 /// Read and resolve a graph file; every failure becomes an input error with its span.
 pub fn load(args: &GraphArgs) -> Result<(Source, Mechanism), CliError> {
-    let text = std::fs::read_to_string(&args.file).map_err(|e| {
+    let source = read_source(&args.file)?;
+    let overrides = param_overrides(&args.params)?;
+    let mechanism = resolve(&source, &overrides)?;
+    Ok((source, mechanism))
+}
+
+/// Read a graph file's text.
+pub fn read_source(file: &std::path::Path) -> Result<Source, CliError> {
+    let text = std::fs::read_to_string(file).map_err(|e| {
         CliError::input(
-            format!("cannot read `{}`: {e}", args.file.display()),
+            format!("cannot read `{}`: {e}", file.display()),
             "give the path of a graph file (TOML), e.g. graphs/four-bar.toml",
         )
     })?;
-    let source = Source::new(args.file.display().to_string(), text);
-    let overrides = args
-        .params
+    Ok(Source::new(file.display().to_string(), text))
+}
+
+/// The `--param NAME=VALUE` overrides.
+pub fn param_overrides(params: &[String]) -> Result<Vec<ParamOverride>, CliError> {
+    params
         .iter()
         .map(|p| ParamOverride::parse(p))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| CliError::graph(e, None))?;
-    let mechanism = screwkit_graph::load(&source, &overrides).map_err(|e| {
+        .map_err(|e| CliError::graph(e, None))
+}
+
+/// Resolve a graph file's text with param overrides.
+pub fn resolve(source: &Source, overrides: &[ParamOverride]) -> Result<Mechanism, CliError> {
+    screwkit_graph::load(source, overrides).map_err(|e| {
         if e.span.is_some() {
-            CliError::graph(e, Some(&source))
+            CliError::graph(e, Some(source))
         } else if e.kind == screwkit_graph::ErrorKind::BadOverride {
             CliError::graph(e, None)
         } else {
-            CliError::graph(e, Some(&source))
+            CliError::graph(e, Some(source))
         }
-    })?;
-    Ok((source, mechanism))
+    })
 }
 
 pub fn kinematics_error(e: KinematicsError, source: &Source) -> CliError {
@@ -64,13 +79,20 @@ fn input_help(e: &KinematicsError) -> String {
     }
 }
 
-fn mobility(a: MobilityArgs) -> Result<(), CliError> {
-    if !(a.tolerance > 0.0 && a.tolerance < 1.0) {
-        return Err(CliError::input(
-            format!("--tolerance {} is not between 0 and 1", a.tolerance),
+/// The relative rank tolerance of `--tolerance`: strictly between 0 and 1.
+pub fn check_tolerance(tolerance: f64) -> Result<(), CliError> {
+    if tolerance > 0.0 && tolerance < 1.0 {
+        Ok(())
+    } else {
+        Err(CliError::input(
+            format!("--tolerance {tolerance} is not between 0 and 1"),
             "the tolerance is relative to the largest singular value, e.g. 1e-9",
-        ));
+        ))
     }
+}
+
+fn mobility(a: MobilityArgs) -> Result<(), CliError> {
+    check_tolerance(a.tolerance)?;
     let (source, m) = load(&a.graph)?;
     let topology = Topology::new(&m);
     let mob = Mobility::at_reference(&m, &topology, a.tolerance)

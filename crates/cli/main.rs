@@ -10,6 +10,7 @@ mod export;
 mod report;
 mod simulate;
 mod solve;
+mod sweep;
 
 use clap::Parser;
 

@@ -29,7 +29,7 @@ pub fn report(a: ReportArgs) -> Result<(), CliError> {
     })?;
     files.write(&out).map_err(|e| {
         CliError::input(
-            e.to_string(),
+            format!("--out `{}`: {e}", out.display()),
             "give a directory you can write to with --out DIR",
         )
     })?;

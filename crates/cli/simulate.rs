@@ -71,7 +71,7 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
         steps: a.steps,
         profile,
     };
-    let traj = Trajectory::new(&k, spec).map_err(|e| invalid(e, &source))?;
+    let traj = Trajectory::new(&k, spec).map_err(|e| invalid(e, &source, &a.input))?;
 
     let model = &traj.kinematics().model;
     let mut csv = header(
@@ -147,7 +147,7 @@ fn invalid_settings(steps: usize, duration: f64) -> Result<(), CliError> {
     Ok(())
 }
 
-fn invalid(e: InvalidTrajectory, source: &Source) -> CliError {
+fn invalid(e: InvalidTrajectory, source: &Source, input: &str) -> CliError {
     let help = match &e {
         InvalidTrajectory::Input(_) => {
             "name one joint freedom of the file with --input, e.g. --input O2 (`screwkit loops FILE` lists the joints)"
@@ -160,7 +160,12 @@ fn invalid(e: InvalidTrajectory, source: &Source) -> CliError {
             "give a displacement from the reference in SI units or with a deg suffix"
         }
     };
-    CliError::input(format!("{}: {e}", source.name), help)
+    match e {
+        InvalidTrajectory::Input(_) => {
+            CliError::input(format!("{}: `--input {input}`: {e}", source.name), help)
+        }
+        _ => CliError::input(format!("{}: {e}", source.name), help),
+    }
 }
 
 /// A run that stopped. What the user asked for and could not be done at all (inputs that do
@@ -222,7 +227,7 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
 }
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break (quotes doubled).
-fn field(text: &str) -> String {
+pub(crate) fn field(text: &str) -> String {
     if text.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", text.replace('"', "\"\""))
     } else {
@@ -253,7 +258,7 @@ fn header<'a>(
 
 /// A number as the shortest text that reads back to it; exponent form only for very small or
 /// very large magnitudes.
-fn number(x: f64) -> String {
+pub(crate) fn number(x: f64) -> String {
     let a = x.abs();
     if x == 0.0 {
         "0".to_string()

@@ -49,40 +49,10 @@ pub fn solve(a: SolveArgs) -> Result<(), CliError> {
         .iter()
         .map(|s| assignment(s, "--accel"))
         .collect::<Result<Vec<_>, _>>()?;
-    if !a.input.is_empty() {
-        k.set_inputs(&a.input)
-            .map_err(|e| kinematics_error(e, &source))?;
-    } else if k.inputs.is_empty() {
-        let labels: Vec<String> = sets.iter().map(|(n, _)| n.clone()).collect();
-        k.set_inputs(&labels)
-            .map_err(|e| kinematics_error(e, &source))?;
-    }
-    let per_input = |given: &[(String, f64)], flag: &str| -> Result<Vec<f64>, CliError> {
-        let mut out = vec![0.0; k.inputs.len()];
-        for (name, v) in given {
-            let f = k.freedom(name).map_err(|e| kinematics_error(e, &source))?;
-            let Some(i) = k.inputs.iter().position(|&x| x == f) else {
-                let inputs: Vec<&str> = k
-                    .inputs
-                    .iter()
-                    .map(|&f| k.model.freedoms[f].label.as_str())
-                    .collect();
-                return Err(CliError::input(
-                    format!(
-                        "{}: `{flag} {name}=…`: `{name}` is not an input (inputs: {})",
-                        source.name,
-                        inputs.join(", ")
-                    ),
-                    "drive it by naming the inputs with --input, e.g. --input O2,O4",
-                ));
-            };
-            out[i] = *v;
-        }
-        Ok(out)
-    };
-    let targets = per_input(&sets, "--set")?;
-    let input_rates = per_input(&rates, "--rate")?;
-    let input_accels = per_input(&accels, "--accel")?;
+    choose_inputs(&mut k, &a.input, &sets, &source)?;
+    let targets = per_input(&k, &sets, "--set", &source)?;
+    let input_rates = per_input(&k, &rates, "--rate", &source)?;
+    let input_accels = per_input(&k, &accels, "--accel", &source)?;
 
     let config = k
         .position(&k.reference(), &targets)
@@ -115,6 +85,68 @@ pub fn solve(a: SolveArgs) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// The inputs: the joints named by `--input` if any, else the file's `[input]`, else the joints
+/// named by `--set`.
+pub fn choose_inputs(
+    k: &mut Kinematics,
+    input: &[String],
+    sets: &[(String, f64)],
+    source: &screwkit_graph::Source,
+) -> Result<(), CliError> {
+    if !input.is_empty() {
+        k.set_inputs(input)
+            .map_err(|e| flag_error(e, &format!("--input {}", input.join(",")), source))?;
+    } else if k.inputs.is_empty() {
+        let labels: Vec<String> = sets.iter().map(|(n, _)| n.clone()).collect();
+        k.set_inputs(&labels)
+            .map_err(|e| flag_error(e, "--set", source))?;
+    }
+    Ok(())
+}
+
+/// An error about a joint named on the command line, with the flag that named it.
+fn flag_error(e: KinematicsError, flag: &str, source: &screwkit_graph::Source) -> CliError {
+    match e {
+        KinematicsError::BadInput(why) => CliError::input(
+            format!("{}: `{flag}`: {why}", source.name),
+            "name joint freedoms of the file (`screwkit loops FILE` lists them); see --help",
+        ),
+        other => kinematics_error(other, source),
+    }
+}
+
+/// One value per input from `J=V` assignments of `flag` (0 for the inputs not named).
+pub fn per_input(
+    k: &Kinematics,
+    given: &[(String, f64)],
+    flag: &str,
+    source: &screwkit_graph::Source,
+) -> Result<Vec<f64>, CliError> {
+    let mut out = vec![0.0; k.inputs.len()];
+    for (name, v) in given {
+        let f = k
+            .freedom(name)
+            .map_err(|e| flag_error(e, &format!("{flag} {name}=…"), source))?;
+        let Some(i) = k.inputs.iter().position(|&x| x == f) else {
+            let inputs: Vec<&str> = k
+                .inputs
+                .iter()
+                .map(|&f| k.model.freedoms[f].label.as_str())
+                .collect();
+            return Err(CliError::input(
+                format!(
+                    "{}: `{flag} {name}=…`: `{name}` is not an input (inputs: {})",
+                    source.name,
+                    inputs.join(", ")
+                ),
+                "drive it by naming the inputs with --input, e.g. --input O2,O4",
+            ));
+        };
+        out[i] = *v;
+    }
+    Ok(out)
 }
 
 /// The `--sensitivity` params, checked against the file before anything is solved (repeats

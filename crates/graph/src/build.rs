@@ -423,7 +423,22 @@ impl<'a> Builder<'a> {
         }
         for i in order {
             let (name, e, span, overridden) = parsed[i].clone();
-            let value = self.eval(&e, None)?;
+            let value = self.eval(&e, None).map_err(|err| {
+                // An override's spans are offsets into the command-line value, not the file:
+                // say so instead of underlining whatever the file has there.
+                match overrides
+                    .iter()
+                    .rev()
+                    .find(|o| overridden && o.name == name)
+                {
+                    Some(o) => GraphError::new(
+                        ErrorKind::BadOverride,
+                        format!("`--param {}={}`: {}", o.name, o.value, err.message),
+                    )
+                    .help(err.help),
+                    None => err,
+                }
+            })?;
             self.param_index.insert(name.clone(), self.params.len());
             self.params.push(Param {
                 name,
@@ -451,11 +466,12 @@ impl<'a> Builder<'a> {
             .at(span, "not finite")
             .help("write a finite number")),
             RawNumber::Expr(text) => {
-                // The span covers the quotes; the expression starts where its text does.
+                // The span covers the quotes (and any escapes); map each offset of the text to
+                // where that character is written.
                 let token = self.src.text.get(span.clone()).unwrap_or("");
-                let base = span.start + token.find(text.as_str()).unwrap_or(1);
+                let offsets = StringOffsets::new(token, text, span.start);
                 let mut e = expr::parse(text).map_err(|err| {
-                    let at = (base + err.span.start)..(base + err.span.end.max(err.span.start));
+                    let at = offsets.span(err.span.start..err.span.end.max(err.span.start));
                     GraphError::new(
                         ErrorKind::ExpressionSyntax,
                         format!("expression `{text}`: {}", err.message),
@@ -463,7 +479,7 @@ impl<'a> Builder<'a> {
                     .at(at, err.message.clone())
                     .help(err.help.clone())
                 })?;
-                shift_spans(&mut e, base);
+                map_spans(&mut e, &offsets);
                 Ok(e)
             }
         }
@@ -1101,18 +1117,121 @@ fn with_span(mut e: Expr, span: Span) -> Expr {
     e
 }
 
-fn shift_spans(e: &mut Expr, base: usize) {
+fn map_spans(e: &mut Expr, offsets: &StringOffsets) {
     use crate::expr::ExprKind;
-    e.span = (e.span.start + base)..(e.span.end + base);
+    e.span = offsets.span(e.span.clone());
     match &mut e.kind {
         ExprKind::Number(_) | ExprKind::Pi | ExprKind::Var(_) => {}
-        ExprKind::Deg(a) | ExprKind::Neg(a) => shift_spans(a, base),
+        ExprKind::Deg(a) | ExprKind::Neg(a) => map_spans(a, offsets),
         ExprKind::Binary { lhs, rhs, .. } => {
-            shift_spans(lhs, base);
-            shift_spans(rhs, base);
+            map_spans(lhs, offsets);
+            map_spans(rhs, offsets);
         }
-        ExprKind::Call { args, .. } => args.iter_mut().for_each(|a| shift_spans(a, base)),
+        ExprKind::Call { args, .. } => args.iter_mut().for_each(|a| map_spans(a, offsets)),
     }
+}
+
+/// Where in the file each byte of a TOML string's value is written. An expression's spans are
+/// offsets into the value; the file has quotes around it and may spell characters as escapes
+/// (`"\t"`, `"\u00e9"`) or continue lines with a backslash, so a constant shift would
+/// underline the wrong text, or cut a character in two.
+struct StringOffsets {
+    /// For each byte offset of the value (and its end), the file offset of the character.
+    file: Vec<usize>,
+    /// The whole string token, for values this does not decode exactly.
+    token: Span,
+}
+
+impl StringOffsets {
+    /// `token` is the string as written at file offset `start`, `value` what it means.
+    fn new(token: &str, value: &str, start: usize) -> Self {
+        let file = decode_offsets(token, value)
+            .map(|rel| rel.into_iter().map(|o| start + o).collect())
+            .unwrap_or_default();
+        StringOffsets {
+            file,
+            token: start..start + token.len(),
+        }
+    }
+
+    /// The file span of a span of the value. A value this cannot map character by character
+    /// (a spelling of TOML it does not know) gets the whole string underlined: coarse, but
+    /// inside the file and on character boundaries.
+    fn span(&self, s: Span) -> Span {
+        match (self.file.get(s.start), self.file.get(s.end)) {
+            (Some(&a), Some(&b)) => a..b.max(a),
+            _ => self.token.clone(),
+        }
+    }
+}
+
+/// Decodes a TOML string token (basic, literal, and their multi-line forms) recording, for each
+/// byte of the result, the offset in `token` of the character it comes from; `None` unless the
+/// result is exactly `value` (what the TOML parser read), so a mistake here cannot misplace a
+/// span, only coarsen it.
+fn decode_offsets(token: &str, value: &str) -> Option<Vec<usize>> {
+    let (delim, basic) = if token.starts_with("\"\"\"") {
+        (3, true)
+    } else if token.starts_with("'''") {
+        (3, false)
+    } else if token.starts_with('"') {
+        (1, true)
+    } else if token.starts_with('\'') {
+        (1, false)
+    } else {
+        return None;
+    };
+    let end = token.len().checked_sub(delim)?;
+    let mut i = delim;
+    // A newline right after the opening delimiter of a multi-line string is not part of it.
+    if delim == 3 {
+        if token[i..].starts_with("\r\n") {
+            i += 2;
+        } else if token[i..].starts_with('\n') {
+            i += 1;
+        }
+    }
+    let mut decoded = String::with_capacity(value.len());
+    let mut offsets = Vec::with_capacity(value.len() + 1);
+    while i < end {
+        let c = token.get(i..)?.chars().next()?;
+        if !(basic && c == '\\') {
+            offsets.extend(i..i + c.len_utf8());
+            decoded.push(c);
+            i += c.len_utf8();
+            continue;
+        }
+        let rest = token.get(i + 1..end)?;
+        let hex = |n: usize| -> Option<char> {
+            let digits = rest.get(1..1 + n)?;
+            char::from_u32(u32::from_str_radix(digits, 16).ok()?)
+        };
+        let (c, len) = match rest.chars().next()? {
+            'b' => ('\u{8}', 2),
+            't' => ('\t', 2),
+            'n' => ('\n', 2),
+            'f' => ('\u{c}', 2),
+            'r' => ('\r', 2),
+            'e' => ('\u{1b}', 2),
+            '"' => ('"', 2),
+            '\\' => ('\\', 2),
+            'x' => (hex(2)?, 4),
+            'u' => (hex(4)?, 6),
+            'U' => (hex(8)?, 10),
+            // A line-ending backslash: it and all whitespace and newlines after it vanish.
+            ' ' | '\t' | '\r' | '\n' if delim == 3 => {
+                let kept = rest.trim_start_matches([' ', '\t', '\r', '\n']).len();
+                i += 1 + rest.len() - kept;
+                continue;
+            }
+            _ => return None,
+        };
+        offsets.extend(std::iter::repeat_n(i, c.len_utf8()));
+        decoded.push(c);
+        i += len;
+    }
+    offsets.push(i);
+    (decoded == value).then_some(offsets)
 }
 
 fn required<'r>(

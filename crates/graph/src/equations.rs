@@ -432,18 +432,23 @@ impl<'m> LoopClosure<'m> {
     }
 }
 
-/// Escape user text for LaTeX (ids may hold `_`, `#`, `&`, …).
+/// Escape user text for LaTeX, in text or in math mode (ids and names may hold `_`, `#`, `&`,
+/// `\`, …). The ten special characters become commands valid in both modes (`\text{…}`
+/// needs amsmath, which `align*` needs anyway); line breaks and other control characters
+/// become spaces, so that user text can neither end a `%` comment nor a paragraph inside
+/// math.
 pub fn latex_escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {
-            '\\' => out.push_str("\\textbackslash{}"),
+            '\\' => out.push_str("\\text{\\textbackslash}"),
             '{' | '}' | '#' | '$' | '%' | '&' | '_' => {
                 out.push('\\');
                 out.push(c);
             }
-            '^' => out.push_str("\\^{}"),
-            '~' => out.push_str("\\~{}"),
+            '^' => out.push_str("\\text{\\textasciicircum}"),
+            '~' => out.push_str("\\text{\\textasciitilde}"),
+            c if c.is_control() => out.push(' '),
             _ => out.push(c),
         }
     }
@@ -453,10 +458,13 @@ pub fn latex_escape(s: &str) -> String {
 // ---------------------------------------------------------------------------------------------
 // MathML (presentation MathML Core: no `mfenced`, no scripts), for HTML reports.
 
-/// Escape user text (ids, names) for MathML/HTML element content or attribute values.
+/// Escape user text (ids, names) for MathML/HTML/SVG element content or attribute values:
+/// `& < > " '` become references, and control characters other than tab, line feed and
+/// carriage return — which XML 1.0 forbids even as references, so that one of them makes a
+/// standalone SVG file unreadable — become U+FFFD (see [`replace_controls`]).
 pub fn mathml_escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
+    for c in replace_controls(s).chars() {
         match c {
             '&' => out.push_str("&amp;"),
             '<' => out.push_str("&lt;"),
@@ -467,6 +475,22 @@ pub fn mathml_escape(s: &str) -> String {
         }
     }
     out
+}
+
+/// `s` with every control character but tab, line feed and carriage return replaced by the
+/// replacement character U+FFFD: what XML (SVG, MathML) and HTML text may hold. For text that
+/// another writer escapes (plotters' SVG backend, tera's templates).
+pub fn replace_controls(s: &str) -> std::borrow::Cow<'_, str> {
+    let bad = |c: char| c.is_control() && !matches!(c, '\t' | '\n' | '\r');
+    if s.chars().any(bad) {
+        std::borrow::Cow::Owned(
+            s.chars()
+                .map(|c| if bad(c) { '\u{FFFD}' } else { c })
+                .collect(),
+        )
+    } else {
+        std::borrow::Cow::Borrowed(s)
+    }
 }
 
 /// A freedom label as a MathML subscript: `<mtext>O2</mtext>`.
@@ -553,12 +577,8 @@ impl LoopClosure<'_> {
                 for (name, _) in &named.unit_axes {
                     let sub = name.strip_prefix("u_").unwrap_or(name);
                     for c in ["x", "y", "z"] {
-                        let raw = format!(
-                            "<mi>{}.{c}</mi>",
-                            name.replace('&', "&amp;")
-                                .replace('<', "&lt;")
-                                .replace('>', "&gt;")
-                        );
+                        // As the expression printer writes the symbol.
+                        let raw = format!("<mi>{}.{c}</mi>", mathml_escape(name));
                         let nice = format!(
                             "<msub><mi>u</mi><mrow>{}<mo>,</mo><mi>{c}</mi></mrow></msub>",
                             mathml_label(sub)
@@ -643,5 +663,70 @@ impl LoopClosure<'_> {
             }
         }
         format!("<math display=\"block\"><mtable columnalign=\"right left\">{rows}</mtable></math>")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Characters LaTeX treats specially, outside a control sequence: none may come through
+    /// user text unescaped.
+    fn unescaped_specials(latex: &str) -> Vec<char> {
+        let mut out = Vec::new();
+        let mut chars = latex.chars();
+        while let Some(c) = chars.next() {
+            match c {
+                // A control symbol (`\#`) or the first letter of a control word (`\text`).
+                '\\' => {
+                    chars.next();
+                }
+                '#' | '$' | '%' | '&' | '_' | '^' | '~' => out.push(c),
+                _ => {}
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn latex_escape_leaves_no_special_character_and_no_line_break() {
+        let hostile =
+            "<script>alert(1)</script> & \"q\" 'a' \\ { } $ % # _ ^ ~ ,\n\r\u{1}\u{1b}[31m";
+        let e = latex_escape(hostile);
+        assert_eq!(unescaped_specials(&e), Vec::<char>::new(), "{e}");
+        assert!(!e.contains(['\n', '\r', '\u{1}', '\u{1b}']), "{e}");
+        // Braces balance, so the text cannot close the group it is put in.
+        let (mut depth, mut chars) = (0i32, e.chars());
+        while let Some(c) = chars.next() {
+            match c {
+                '\\' => {
+                    chars.next();
+                }
+                '{' => depth += 1,
+                '}' => {
+                    depth -= 1;
+                    assert!(depth >= 0, "{e}");
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(depth, 0, "{e}");
+        // Math-mode safe: no text accent (`\^{}`) nor a text-only symbol outside `\text`.
+        assert!(!e.contains("\\^") && !e.contains("\\~"), "{e}");
+        assert!(e.contains("\\text{\\textbackslash}"), "{e}");
+        assert_eq!(latex_escape("C#1_a"), "C\\#1\\_a");
+    }
+
+    #[test]
+    fn mathml_escape_is_well_formed_xml_text() {
+        let e = mathml_escape("<b>&\"'\u{0}\u{1}\u{1b}\u{7f}\u{9b}\t\n");
+        assert_eq!(
+            e,
+            "&lt;b&gt;&amp;&quot;&#39;\u{FFFD}\u{FFFD}\u{FFFD}\u{FFFD}\u{FFFD}\t\n"
+        );
+        assert!(matches!(
+            replace_controls("plain O2#1"),
+            std::borrow::Cow::Borrowed(_)
+        ));
     }
 }

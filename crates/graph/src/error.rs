@@ -46,7 +46,7 @@ pub enum ErrorKind {
     Disconnected,
     /// A repeated-module definition that cannot be expanded.
     BadModule,
-    /// A `--param` override that the file does not declare or cannot parse.
+    /// A `--param` override that the file does not declare, cannot parse or cannot evaluate.
     BadOverride,
     /// A graph beyond a stated size limit (see `docs/graph-format.md`, "Limits").
     TooLarge,

@@ -428,3 +428,54 @@ fn overrides_must_name_a_param_and_parse() {
     let src = Source::new("t.toml", text.clone());
     assert!(load(&src, &[ParamOverride::parse("a=2").unwrap()]).is_ok());
 }
+
+/// Fuzzing (fuzz/regressions/graph/escaped-string-expression-span): an expression written with
+/// TOML escapes was underlined at a constant shift from its opening quote, so past an escape
+/// the underline missed the offending text, or cut a character in two.
+#[test]
+fn expression_spans_point_into_escaped_strings() {
+    for (written, at) in [
+        (r#"p = "\té(""#, "é"),
+        (r#"p = "\u0031 + é""#, "é"),
+        // An offending character written as an escape: the escape is underlined.
+        (r#"p = "1 + \u00e9""#, r"\u00e9"),
+        (r#"p = "\"1""#, r#"\""#),
+        // A line-ending backslash in a multi-line string.
+        ("p = \"\"\"\n1 + \\\n   é\"\"\"", "é"),
+        ("p = '1 + é'", "é"),
+        ("p = '''\n1 + é'''", "é"),
+    ] {
+        let text = BASE.replacen("a = 1.0", &format!("a = 1.0\n{written}"), 1);
+        let (e, src) = error_of(&text);
+        assert_eq!(e.kind, ErrorKind::ExpressionSyntax, "{written}: {e:?}");
+        let span = e.span.clone().expect("a span");
+        assert_eq!(src.text.get(span), Some(at), "{written}: {e:?}");
+    }
+    // Spans kept in the tree for evaluation errors are mapped the same way.
+    let text = BASE.replacen("a = 1.0", "a = 1.0\np = \"\\t1/(a-1)\"", 1);
+    let (e, src) = error_of(&text);
+    assert_eq!(e.kind, ErrorKind::DivisionByZero, "{e:?}");
+    assert_eq!(src.text.get(e.span.clone().expect("a span")), Some("a-1"));
+}
+
+/// Found writing the fuzz harness (fuzz/regressions/graph/override-evaluation-span): an
+/// override whose value parses but cannot be evaluated was reported with spans into the
+/// `--param` value as if they were the file's, underlining unrelated file text (or cutting a
+/// character of it in two). It is the command line's error.
+#[test]
+fn override_that_does_not_evaluate_is_the_command_lines_error() {
+    for (o, fragment) in [
+        ("a=1/0", "division by zero"),
+        ("a=sqrt(-1)", "`sqrt` is undefined"),
+        ("a=1e300*1e300", "not a finite number"),
+    ] {
+        let (e, _) = error_with(BASE, &[ParamOverride::parse(o).unwrap()]);
+        assert_eq!(e.kind, ErrorKind::BadOverride, "{o}: {e:?}");
+        assert_eq!(e.span, None, "{o}: {e:?}");
+        assert!(
+            e.message.contains(&format!("`--param {o}`")) && e.message.contains(fragment),
+            "{o}: {e:?}"
+        );
+        assert!(!e.help.is_empty(), "{o}: {e:?}");
+    }
+}

@@ -17,6 +17,15 @@ pub const WIDTH: u32 = 760;
 pub const HEIGHT: u32 = 400;
 const LEGEND: u32 = 190;
 
+/// plotters escapes `& < > " '` in text, but passes control characters through, which XML
+/// forbids: the only ones in a chart come from user text (ids in a legend), and become U+FFFD.
+fn xml_chars(svg: String) -> String {
+    match screwkit_graph::equations::replace_controls(&svg) {
+        std::borrow::Cow::Borrowed(_) => svg,
+        std::borrow::Cow::Owned(clean) => clean,
+    }
+}
+
 /// The colour of series `i` as plotters wants it.
 pub fn rgb(i: usize) -> RGBColor {
     hex(PALETTE[i % PALETTE.len()])
@@ -206,7 +215,7 @@ impl LineChart {
             draw_legend(&legend, &entries).map_err(|e| fail(&e))?;
             root.present().map_err(|e| fail(&e))?;
         }
-        Ok(out)
+        Ok(xml_chars(out))
     }
 }
 
@@ -385,7 +394,7 @@ impl SpectrumChart {
             draw_legend(&legend, &entries).map_err(|e| fail(&e))?;
             root.present().map_err(|e| fail(&e))?;
         }
-        Ok(out)
+        Ok(xml_chars(out))
     }
 }
 
@@ -536,6 +545,10 @@ mod tests {
         ));
         c.series
             .push(Series::new("z of <P&\"Q\">", vec![(0.0, 0.0), (19.0, 0.0)]));
+        c.series.push(Series::new(
+            "y of R\u{1}\u{1b}",
+            vec![(0.0, 1.0), (19.0, 1.0)],
+        ));
         c.x_marker = Some((0.0, "reference".to_string()));
         c
     }
@@ -555,6 +568,11 @@ mod tests {
         }
         assert!(svg.contains("z of &lt;P&amp;"), "legend text escaped");
         assert!(!svg.contains("<P&"));
+        assert!(
+            svg.contains("y of R\u{FFFD}\u{FFFD}"),
+            "control characters replaced"
+        );
+        assert!(!svg.contains(['\u{1}', '\u{1b}']));
         assert_eq!(svg.matches("http").count(), 1, "only the SVG namespace");
         assert_eq!(svg, chart().to_svg().unwrap(), "deterministic");
     }

@@ -23,12 +23,20 @@ const TEMPLATES: [(&str, &str); 4] = [
 /// The template engine with every report template (and any `extra` templates) loaded.
 pub fn engine(extra: &[(&str, &str)]) -> Result<Tera, ReportError> {
     let mut tera = Tera::new();
+    tera.set_escape_fn(escape_html);
     tera.add_raw_templates(TEMPLATES.iter().chain(extra).copied())
         .map_err(|e| ReportError::Template {
             template: "(loading)".to_string(),
             message: error_chain(&e),
         })?;
     Ok(tera)
+}
+
+/// Tera's autoescape: its own five references (`& < > " '`, the same bytes), and control
+/// characters — which an HTML page may not hold and a name in a graph file may (TOML's
+/// `\u0001`) — replaced by U+FFFD, as in the SVG figures and the MathML.
+fn escape_html(input: &str, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+    out.write_all(screwkit_graph::equations::mathml_escape(input).as_bytes())
 }
 
 /// Render `template` with the fields of `page` as its variables.
@@ -137,5 +145,14 @@ mod tests {
         }
         assert!(html.contains("class=\"agrees\""), "{html}");
         assert!(html.contains("+0.01 m (+0.5 %)"), "{html}");
+        let page = Page {
+            name: "bell\u{7}esc\u{1b}[31m 'a'".to_string(),
+            table: ComparisonTable::new("t", "r").view(),
+        };
+        let controls = render(&tera, "test.html", &page).unwrap();
+        assert!(
+            controls.contains("<h1>bell\u{FFFD}esc\u{FFFD}[31m &#39;a&#39;</h1>"),
+            "{controls}"
+        );
     }
 }

@@ -24,9 +24,11 @@
 //!
 //! # Depth
 //!
-//! Every tree walk here recurses. [`parse`] refuses sources whose parentheses, or whose
-//! resulting tree, nest deeper than [`MAX_DEPTH`], so a parsed tree can always be walked, cloned
-//! and dropped without overflowing the stack. Trees built with the constructors
+//! Every tree walk here recurses. [`parse`] refuses sources whose resulting tree nests deeper
+//! than [`MAX_DEPTH`], or whose parentheses, signs, powers and calls nest deeper than
+//! [`MAX_NESTING`] (twice as deep, so that printed text, with its readability parentheses,
+//! always parses again), so a parsed tree can always be walked, cloned and dropped without
+//! overflowing the stack. Trees built with the constructors
 //! ([`Expr::add`] and friends) are not checked: keep them to a few thousand levels.
 
 mod eval;
@@ -40,7 +42,7 @@ mod proptests;
 use screwkit_screw::Scalar;
 
 pub use eval::EvalError;
-pub use parse::{MAX_DEPTH, ParseError, parse};
+pub use parse::{MAX_DEPTH, MAX_NESTING, ParseError, parse};
 
 /// Byte offsets into the expression source string.
 pub type Span = std::ops::Range<usize>;

@@ -2,9 +2,15 @@
 
 use super::{BinOp, Expr, ExprKind, Func, Span};
 
-/// The deepest nesting [`parse`] accepts, both of parentheses/operators while parsing and of the
-/// resulting tree. Deeper input is an error, never a stack overflow.
+/// The deepest tree [`parse`] builds. Deeper input is an error, never a stack overflow.
 pub const MAX_DEPTH: usize = 200;
+
+/// The deepest textual nesting [`parse`] reads: parentheses, prefix signs, `^` and calls, each
+/// one level of the parser's recursion. Twice [`MAX_DEPTH`] because the printers add
+/// parentheses for readability (`-(-x)`, `2^(-x)`, `a * (-b)`), up to two levels per tree node
+/// on any path, and [`Expr::to_text`](super::Expr::to_text) of every tree [`parse`] builds must
+/// parse again. Still far below what overflows a 2 MB thread stack.
+pub const MAX_NESTING: usize = 2 * MAX_DEPTH;
 
 /// Why a source string is not an expression.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -212,7 +218,7 @@ impl Lexer<'_> {
 struct Parser<'a> {
     lex: Lexer<'a>,
     peeked: Option<Token>,
-    /// Current recursion depth of `expr`/`unary`.
+    /// Current recursion depth of `expr`/`unary`, at most [`MAX_NESTING`].
     depth: usize,
 }
 
@@ -231,9 +237,9 @@ impl Parsed {
     }
 }
 
-fn too_deep<T>(span: Span) -> Result<T, ParseError> {
+fn too_deep<T>(span: Span, limit: usize) -> Result<T, ParseError> {
     err(
-        format!("expression nested more than {MAX_DEPTH} levels deep"),
+        format!("expression nested more than {limit} levels deep"),
         span,
         "split it into intermediate parameters",
     )
@@ -243,7 +249,7 @@ fn too_deep<T>(span: Span) -> Result<T, ParseError> {
 fn node(kind: ExprKind, span: Span, child_depth: usize, at: Span) -> Result<Parsed, ParseError> {
     let depth = child_depth + 1;
     if depth > MAX_DEPTH {
-        return too_deep(at);
+        return too_deep(at, MAX_DEPTH);
     }
     Ok(Parsed {
         e: Expr::new(kind, span.clone()),
@@ -281,8 +287,8 @@ impl<'a> Parser<'a> {
         at: Span,
         inner: impl FnOnce(&mut Self) -> Result<T, ParseError>,
     ) -> Result<T, ParseError> {
-        if self.depth >= MAX_DEPTH {
-            return too_deep(at);
+        if self.depth >= MAX_NESTING {
+            return too_deep(at, MAX_NESTING);
         }
         self.depth += 1;
         let out = inner(self);
@@ -726,5 +732,40 @@ mod tests {
         let ok = "(".repeat(MAX_DEPTH - 1) + "1" + &")".repeat(MAX_DEPTH - 1);
         assert!(parse(&ok).is_ok());
         assert!(parse(&vec!["1"; MAX_DEPTH].join("+")).is_ok());
+    }
+
+    /// Fuzzing (fuzz/regressions/expr/printed-negations-nest-deeper-than-parsed) found parsed
+    /// expressions whose printed text did not parse: `a - ---…-b` with 102 signs prints as
+    /// `a - (-(-(…)))`, two levels of nesting per sign, and the nesting limit was the tree's.
+    #[test]
+    fn printed_text_of_the_deepest_trees_parses_again() {
+        for src in [
+            "-".repeat(MAX_DEPTH - 1) + "x",
+            "a - ".to_owned() + &"-".repeat(MAX_DEPTH - 2) + "b",
+            "2^-".repeat(MAX_DEPTH / 2 - 1) + "x",
+            "a * -".repeat(MAX_DEPTH / 2 - 1) + "b",
+            "(-".repeat(MAX_DEPTH / 2 - 1) + "x deg" + &")".repeat(MAX_DEPTH / 2 - 1),
+        ] {
+            let e = parse(&src).unwrap_or_else(|err| panic!("{src}: {err}"));
+            let text = e.to_text();
+            let back = parse(&text).unwrap_or_else(|err| panic!("{src} → {text}: {err}"));
+            assert_eq!(shape(&back), shape(&e), "{src} → {text}");
+        }
+        // The textual limit is twice the tree's, and beyond it is an error at the bracket.
+        let ok = "(".repeat(MAX_NESTING - 1) + "1" + &")".repeat(MAX_NESTING - 1);
+        assert!(parse(&ok).is_ok());
+        let deep = "(".repeat(MAX_NESTING + 1) + "1" + &")".repeat(MAX_NESTING + 1);
+        let e = perr(&deep);
+        assert_eq!(
+            e.message,
+            format!("expression nested more than {MAX_NESTING} levels deep")
+        );
+        assert_eq!(e.span, MAX_NESTING..MAX_NESTING + 1);
+        // The tree's limit still reads as the tree's.
+        let e = perr(&("-".repeat(MAX_DEPTH) + "x"));
+        assert_eq!(
+            e.message,
+            format!("expression nested more than {MAX_DEPTH} levels deep")
+        );
     }
 }

@@ -224,7 +224,9 @@ fn latex_name(s: &str) -> String {
     } else if greek(s).is_some() {
         format!("\\{s}")
     } else {
-        format!("\\mathit{{{}}}", s.replace('_', "\\_"))
+        // Parsed names are letters, digits and `_`; internal symbols (the unit axis `u_ID.x` of
+        // a joint) carry a joint id, which may hold anything.
+        format!("\\mathit{{{}}}", crate::equations::latex_escape(s))
     }
 }
 
@@ -236,9 +238,7 @@ fn latex_ident(name: &str) -> String {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+    crate::equations::mathml_escape(s)
 }
 
 fn mathml_name(s: &str) -> String {
@@ -638,6 +638,20 @@ mod tests {
         );
         assert_eq!(escape("a<b&c>"), "a&lt;b&amp;c&gt;");
         assert_eq!(Expr::var("a<b").to_mathml(), "<mi>a&lt;b</mi>");
+        assert_eq!(
+            Expr::var("u_A\"'\u{1}.x").to_mathml(),
+            "<mi>u_A&quot;&#39;\u{FFFD}.x</mi>"
+        );
+    }
+
+    #[test]
+    fn internal_symbols_with_joint_ids_are_escaped_in_latex() {
+        // The unit axis of a joint whose id holds LaTeX's special characters.
+        let s = Expr::var("u_A\\}{$%#_^~&.x").to_latex();
+        assert_eq!(
+            s,
+            "\\mathit{u\\_A\\text{\\textbackslash}\\}\\{\\$\\%\\#\\_\\text{\\textasciicircum}\\text{\\textasciitilde}\\&.x}"
+        );
     }
 
     #[test]
