@@ -357,10 +357,9 @@ impl<'a> Builder<'a> {
             return Err(GraphError::new(
                 ErrorKind::TooLarge,
                 format!(
-                    "the graph is too large: its {} fundamental loops would hold more than {} joint terms in all (the limit), since they close through long chains back to the ground `{}`",
+                    "the graph is too large: its {} independent loops would hold more than {} joint terms in all (the limit)",
                     mechanism.loop_count(),
                     topology::MAX_LOOP_TERMS,
-                    mechanism.bodies[mechanism.ground]
                 ),
             )
             .help(

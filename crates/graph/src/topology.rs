@@ -1,11 +1,12 @@
-//! The mechanism as a multigraph and its fundamental cycle basis.
+//! The mechanism as a multigraph, its spanning tree and a short cycle basis.
 //!
 //! Bodies are vertices and joints edges of a petgraph multigraph (parallel joints between the
-//! same two bodies are legal). A breadth-first spanning tree from the ground makes the
-//! fundamental loops short — one loop per chord (a joint outside the tree) — and each loop is
-//! oriented: it runs from the lowest common ancestor down the tree to the chord's first body,
-//! across the chord, and back up to the ancestor. Petgraph has no cycle basis for multigraphs,
-//! so it is built here.
+//! same two bodies are legal). A breadth-first spanning tree from the ground places the bodies;
+//! one loop per chord (a joint outside the tree) closes the shortest path between the chord's
+//! bodies through the tree and the earlier chords (see [`Topology::new`]), so loops stay local
+//! in chains and rings of modules instead of running back to the ground. Each loop is
+//! oriented: it runs from its body nearest the ground to the chord's first body, across the
+//! chord, and back. Petgraph has no cycle basis for multigraphs, so it is built here.
 
 use crate::model::Mechanism;
 use petgraph::graph::{NodeIndex, UnGraph};
@@ -25,7 +26,8 @@ pub struct LoopTerm {
 pub struct Loop {
     /// The joint outside the spanning tree that closes this loop.
     pub chord: usize,
-    /// The body where the loop's two branches meet (their lowest common ancestor in the tree).
+    /// The body where the loop's two branches meet: the loop's body nearest the ground (for a
+    /// loop through the tree alone, the lowest common ancestor of the chord's bodies).
     pub base: usize,
     /// The joints in loop order; the product of their exponentials in this order is the
     /// identity in every assembled configuration.
@@ -83,6 +85,8 @@ struct SpanningTree {
     depth: Vec<usize>,
     seen: Vec<bool>,
     tree: Vec<usize>,
+    /// Bodies in the order the search reached them (ground first).
+    order: Vec<usize>,
 }
 
 /// Breadth-first search from the ground; edges are taken in joint order so that the tree (and
@@ -99,7 +103,9 @@ fn bfs(m: &Mechanism, g: &UnGraph<usize, usize>) -> SpanningTree {
         queue.push_back(m.ground);
     }
     let mut edges: Vec<(usize, usize)> = Vec::new();
+    let mut order = Vec::with_capacity(n);
     while let Some(b) = queue.pop_front() {
+        order.push(b);
         edges.clear();
         edges.extend(g.edges(NodeIndex::new(b)).map(|e| {
             let other = if e.source().index() == b {
@@ -125,6 +131,7 @@ fn bfs(m: &Mechanism, g: &UnGraph<usize, usize>) -> SpanningTree {
         depth,
         seen,
         tree,
+        order,
     }
 }
 
@@ -140,122 +147,193 @@ pub fn unreachable_bodies(m: &Mechanism) -> Vec<usize> {
     (0..m.bodies.len()).filter(|&b| !seen[b]).collect()
 }
 
-/// The most joint occurrences that the fundamental loops of a file may hold in all (the sum of
-/// the loop lengths; 16 bytes each, and as much again in every structure built from them).
-/// Loops that close through a long chain back to the ground grow with its length, so this sum
-/// can grow with the square of the file (a lazy-tongs chain of n cells has about n² of them);
-/// [`crate::load`] refuses files beyond it.
+/// The most joint occurrences that the loops of a file may hold in all (the sum of the loop
+/// lengths; 16 bytes each, and as much again in every structure built from them). The short
+/// cycle basis below keeps this sum proportional to the file for chains, ladders and rings of
+/// modules; [`crate::load`] refuses files beyond it.
 pub const MAX_LOOP_TERMS: usize = 5_000_000;
 
-/// The number of joint occurrences in the fundamental loops of a connected mechanism, counted
-/// without building the loops and only up to a little past `cap` (so the time is bounded by
-/// the graph's size plus `cap`).
+/// The number of joint occurrences in the loops of a connected mechanism, counted only up to a
+/// little past `cap` (so the time is bounded by the graph's size plus `cap`).
 pub fn loop_terms_up_to(m: &Mechanism, cap: usize) -> usize {
     let g = multigraph(m);
-    let SpanningTree {
-        parent,
-        depth,
-        tree,
-        seen,
-    } = bfs(m, &g);
-    let mut in_tree = vec![false; m.joints.len()];
-    for &j in &tree {
-        in_tree[j] = true;
+    let tree = bfs(m, &g);
+    match short_loops(m, &tree, cap) {
+        Ok(loops) => loops.iter().map(|l| l.terms.len()).sum(),
+        Err(total) => total,
     }
+}
+
+/// A cycle basis of short loops, one per chord.
+///
+/// Chords are taken in the order the breadth-first search reached their later body; each
+/// closes the shortest path between its bodies through the tree and the chords taken before
+/// it. Every loop holds its own chord and only earlier ones, so the loops are independent and
+/// span the cycle space exactly as the fundamental loops do; but where a fundamental loop
+/// would run back to the ground (the rungs of a ladder, the cells of a lazy-tongs chain, the
+/// units of a ring) this one stays local, so the loop-closure matrix is sparse with a number
+/// of entries proportional to the mechanism. The search is cut off after a budget of edges
+/// proportional to the tree path, which is then used: the cost is never far above the
+/// fundamental basis'. `Err(total)` when the loops would hold more than `cap` terms.
+fn short_loops(m: &Mechanism, tree: &SpanningTree, cap: usize) -> Result<Vec<Loop>, usize> {
+    let n = m.bodies.len();
+    let mut adjacency: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
+    for (j, joint) in m.joints.iter().enumerate() {
+        let [a, b] = joint.bodies;
+        adjacency[a].push((j, b));
+        if a != b {
+            adjacency[b].push((j, a));
+        }
+    }
+    let mut available = vec![false; m.joints.len()];
+    for &j in &tree.tree {
+        available[j] = true;
+    }
+    let mut order_of = vec![usize::MAX; n];
+    for (i, &b) in tree.order.iter().enumerate() {
+        order_of[b] = i;
+    }
+    let mut chords: Vec<usize> = (0..m.joints.len())
+        .filter(|&j| {
+            let [a, b] = m.joints[j].bodies;
+            !available[j] && tree.seen[a] && tree.seen[b]
+        })
+        .collect();
+    chords.sort_by_key(|&j| {
+        let [a, b] = m.joints[j].bodies;
+        (order_of[a].max(order_of[b]), j)
+    });
+    let mut stamp = vec![0u32; n];
+    let mut came_from = vec![(usize::MAX, usize::MAX); n];
+    let mut generation = 0u32;
+    let mut queue = VecDeque::new();
+    let mut loops = Vec::with_capacity(chords.len());
     let mut total = 0usize;
-    for (c, joint) in m.joints.iter().enumerate() {
-        if in_tree[c] {
-            continue;
-        }
-        let [mut x, mut y] = joint.bodies;
-        if !seen[x] || !seen[y] {
-            continue;
-        }
-        total += 1;
-        while x != y {
-            if depth[x] >= depth[y] {
-                x = parent[x].map_or(x, |(_, p)| p);
+    for c in chords {
+        let [a, b] = m.joints[c].bodies;
+        // The cycle as (joint, body it is left from), starting with the chord a → b.
+        let mut cycle = vec![(c, a)];
+        if a != b {
+            let tree_path = tree_path_len(tree, a, b);
+            let budget = 64 + 32 * tree_path;
+            generation += 1;
+            queue.clear();
+            stamp[b] = generation;
+            queue.push_back(b);
+            let mut examined = 0usize;
+            let mut found = false;
+            'search: while let Some(x) = queue.pop_front() {
+                for &(j, y) in &adjacency[x] {
+                    examined += 1;
+                    if examined > budget {
+                        break 'search;
+                    }
+                    if !available[j] || stamp[y] == generation {
+                        continue;
+                    }
+                    stamp[y] = generation;
+                    came_from[y] = (j, x);
+                    if y == a {
+                        found = true;
+                        break 'search;
+                    }
+                    queue.push_back(y);
+                }
+            }
+            if found {
+                // Walk back from a to b, then reverse into b → … → a.
+                let mut path = Vec::new();
+                let mut at = a;
+                while at != b {
+                    let (j, from) = came_from[at];
+                    path.push((j, from));
+                    at = from;
+                }
+                path.reverse();
+                cycle.extend(path);
             } else {
-                y = parent[y].map_or(y, |(_, p)| p);
+                cycle.extend(tree_path_from(tree, b, a));
             }
-            total += 1;
-            if total > cap {
-                return total;
-            }
+        }
+        // Start at the body nearest the ground, so the two branches read from there.
+        let start = (0..cycle.len())
+            .min_by_key(|&i| {
+                let body = cycle[i].1;
+                (tree.depth[body], order_of[body])
+            })
+            .unwrap_or(0);
+        cycle.rotate_left(start);
+        let base = cycle[0].1;
+        let split = (cycle.len() - start) % cycle.len() + 1;
+        let terms: Vec<LoopTerm> = cycle
+            .iter()
+            .map(|&(j, from)| LoopTerm {
+                joint: j,
+                sign: sign_along(m, j, from),
+            })
+            .collect();
+        total += terms.len();
+        if total > cap {
+            return Err(total);
+        }
+        available[c] = true;
+        loops.push(Loop {
+            chord: c,
+            base,
+            terms,
+            split,
+        });
+    }
+    Ok(loops)
+}
+
+/// Length of the tree path between two bodies (through their lowest common ancestor).
+fn tree_path_len(tree: &SpanningTree, mut x: usize, mut y: usize) -> usize {
+    let mut len = 0;
+    while x != y {
+        if tree.depth[x] >= tree.depth[y] {
+            x = tree.parent[x].map_or(x, |(_, p)| p);
+        } else {
+            y = tree.parent[y].map_or(y, |(_, p)| p);
+        }
+        len += 1;
+    }
+    len
+}
+
+/// The tree path from `from` to `to` as (joint, body it is left from).
+fn tree_path_from(tree: &SpanningTree, from: usize, to: usize) -> Vec<(usize, usize)> {
+    let (mut x, mut y) = (from, to);
+    let mut up_from_x = Vec::new();
+    let mut up_from_y = Vec::new();
+    while x != y {
+        if tree.depth[x] >= tree.depth[y] {
+            let (j, p) = tree.parent[x].expect("a non-ground body has a tree parent");
+            up_from_x.push((j, x));
+            x = p;
+        } else {
+            let (j, p) = tree.parent[y].expect("a non-ground body has a tree parent");
+            up_from_y.push((j, p));
+            y = p;
         }
     }
-    total
+    up_from_y.reverse();
+    up_from_x.extend(up_from_y);
+    up_from_x
 }
 
 impl Topology {
-    /// The graph, spanning tree and fundamental loops of a (connected) mechanism.
+    /// The graph, spanning tree and short cycle basis of a (connected) mechanism.
     pub fn new(m: &Mechanism) -> Self {
         let graph = multigraph(m);
+        let tree = bfs(m, &graph);
+        let loops = short_loops(m, &tree, usize::MAX).unwrap_or_default();
         let SpanningTree {
             parent,
             depth,
             tree,
             ..
-        } = bfs(m, &graph);
-        let mut in_tree = vec![false; m.joints.len()];
-        for &j in &tree {
-            in_tree[j] = true;
-        }
-        let mut loops = Vec::with_capacity(m.loop_count());
-        for (c, joint) in m.joints.iter().enumerate() {
-            if in_tree[c] {
-                continue;
-            }
-            let [a, b] = joint.bodies;
-            // Climb from both ends to the lowest common ancestor.
-            let (mut x, mut y) = (a, b);
-            let mut down_to_a = Vec::new(); // collected upward from a, reversed below
-            let mut up_from_b = Vec::new();
-            let step = |body: usize| -> (usize, usize) {
-                parent[body].expect("a non-ground body has a parent in a connected graph")
-            };
-            while depth[x] > depth[y] {
-                let (j, p) = step(x);
-                down_to_a.push(LoopTerm {
-                    joint: j,
-                    sign: sign_along(m, j, p),
-                });
-                x = p;
-            }
-            while depth[y] > depth[x] {
-                let (j, p) = step(y);
-                up_from_b.push(LoopTerm {
-                    joint: j,
-                    sign: sign_along(m, j, y),
-                });
-                y = p;
-            }
-            while x != y {
-                let (jx, px) = step(x);
-                down_to_a.push(LoopTerm {
-                    joint: jx,
-                    sign: sign_along(m, jx, px),
-                });
-                x = px;
-                let (jy, py) = step(y);
-                up_from_b.push(LoopTerm {
-                    joint: jy,
-                    sign: sign_along(m, jy, y),
-                });
-                y = py;
-            }
-            down_to_a.reverse();
-            let mut terms = down_to_a;
-            terms.push(LoopTerm { joint: c, sign: 1 });
-            let split = terms.len();
-            terms.extend(up_from_b);
-            loops.push(Loop {
-                chord: c,
-                base: x,
-                terms,
-                split,
-            });
-        }
+        } = tree;
         Self {
             graph,
             parent,

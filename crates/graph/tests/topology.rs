@@ -19,16 +19,26 @@ fn mechanism(edges: &[(usize, usize)]) -> Mechanism {
 fn assert_closed_walk(m: &Mechanism, t: &Topology) {
     assert_eq!(t.loops.len(), m.joints.len() + 1 - m.bodies.len());
     let mut chords = std::collections::HashSet::new();
+    let all_chords: std::collections::HashSet<usize> = t.loops.iter().map(|l| l.chord).collect();
     for l in &t.loops {
+        // Independence: a loop holds its own chord and otherwise only chords of earlier loops,
+        // so the loop-by-chord incidence is triangular with a unit diagonal.
+        for term in &l.terms {
+            if term.joint != l.chord && all_chords.contains(&term.joint) {
+                assert!(
+                    chords.contains(&term.joint),
+                    "loop of chord {} uses the later chord {}",
+                    l.chord,
+                    term.joint
+                );
+            }
+        }
         assert!(chords.insert(l.chord), "each chord closes one loop");
         assert!(!t.tree.contains(&l.chord));
         let mut at = l.base;
         let mut used = std::collections::HashSet::new();
         for term in &l.terms {
-            assert!(
-                used.insert(term.joint),
-                "a joint appears once per fundamental loop"
-            );
+            assert!(used.insert(term.joint), "a joint appears once per loop");
             let [a, b] = m.joints[term.joint].bodies;
             at = match term.sign {
                 1 => {
@@ -115,4 +125,48 @@ proptest! {
         let t = Topology::new(&m);
         assert_closed_walk(&m, &t);
     }
+}
+
+#[test]
+fn ladder_loops_are_its_squares() {
+    // A ladder of n rungs: rails a_0…a_(n-1) (bodies 0, 2, 4, …) and b_0…b_(n-1) (1, 3, 5, …),
+    // ground a_0. Its cycle space has n − 1 dimensions and a basis of the n − 1 squares, each of
+    // 4 joints — the shortest possible. A breadth-first tree from a_0 runs down both rails (b
+    // via rung 0), so the fundamental loop of rung k runs back to the ground: 2k + 2 joints.
+    let n = 60;
+    let mut edges = Vec::new();
+    for k in 0..n {
+        edges.push((2 * k, 2 * k + 1)); // rung k
+        if k + 1 < n {
+            edges.push((2 * k, 2 * k + 2)); // rail a
+            edges.push((2 * k + 1, 2 * k + 3)); // rail b
+        }
+    }
+    let m = mechanism(&edges);
+    let t = Topology::new(&m);
+    assert_closed_walk(&m, &t);
+    assert_eq!(t.loops.len(), n - 1);
+    for l in &t.loops {
+        assert_eq!(l.terms.len(), 4, "loop of chord J{}", l.chord);
+    }
+}
+
+#[test]
+fn wheel_loops_are_its_triangles() {
+    // The wheel graph: a rim of n bodies, each joined to the next, and a spoke from each to the
+    // ground hub. Every rim joint closes a triangle (spoke, rim, spoke): n loops of 3 joints,
+    // none round the rim.
+    let n = 40;
+    let mut edges = Vec::new();
+    for k in 1..=n {
+        edges.push((0, k)); // spoke
+    }
+    for k in 1..=n {
+        edges.push((k, k % n + 1)); // rim
+    }
+    let m = mechanism(&edges);
+    let t = Topology::new(&m);
+    assert_closed_walk(&m, &t);
+    assert_eq!(t.loops.len(), n);
+    assert!(t.loops.iter().all(|l| l.terms.len() == 3));
 }

@@ -22,6 +22,9 @@ pub enum Failure {
     /// reference: the edge of the workspace or a dead centre, beyond which the inputs have no
     /// assembly on this branch.
     Boundary { sigma: f64, sigma_reference: f64 },
+    /// The sparse solver found the passive joints' columns dependent (or the rate equations
+    /// without a solution) and the mechanism is beyond the dense solver that would say which.
+    Degenerate { detail: String },
 }
 
 impl std::fmt::Display for Failure {
@@ -57,6 +60,10 @@ impl std::fmt::Display for Failure {
                 f,
                 "workspace boundary: the passive joints' Jacobian is nearly singular here (smallest kept σ/σ_max = {sigma:.2e}, {sigma_reference:.2e} at the reference); the inputs ask for a configuration beyond a dead centre or the edge of the workspace"
             ),
+            Failure::Degenerate { detail } => write!(
+                f,
+                "degenerate configuration: {detail}; a singular configuration, or inputs that do not fix the motion here (the dense SVD that would tell which is beyond the size limit: analyse a smaller copy of the mechanism)"
+            ),
         }
     }
 }
@@ -76,7 +83,7 @@ pub enum KinematicsError {
     NonFinite { joint: String },
     /// The dense matrices of this mechanism would be too big to factor.
     #[error(
-        "the mechanism is too large for the dense solver: its loop-closure matrix would be {rows}×{cols} ({} entries, {} MB), above the limit of {} entries ({} MB); mobility and motion of mechanisms this size need a sparse solver, which screwkit does not have yet — analyse fewer copies (e.g. a smaller `--param`) or split the mechanism; `screwkit loops` still works",
+        "the mechanism is too large for the dense solver: its loop-closure matrix would be {rows}×{cols} ({} entries, {} MB), above the limit of {} entries ({} MB); position, velocity, acceleration and mobility use the sparse solver at this size, but this analysis (the full singular-value spectrum, finite mobility, sensitivities, idle freedoms) needs the dense one — analyse fewer copies (e.g. a smaller `--param`) or split the mechanism",
         rows.saturating_mul(*cols),
         rows.saturating_mul(*cols).saturating_mul(8) / 1_000_000,
         crate::constraint::MAX_DENSE_ENTRIES,

@@ -14,6 +14,7 @@
 
 pub mod closure;
 pub mod constraint;
+pub mod engine;
 pub mod error;
 pub mod frames;
 pub mod lsq;
@@ -24,6 +25,7 @@ pub mod position;
 pub mod sensitivity;
 pub mod singular;
 pub mod solve;
+pub mod sparse;
 pub mod trajectory;
 
 pub use constraint::ConstraintMatrix;
@@ -33,7 +35,7 @@ pub use motion::{BodyMotion, MotionState, PointMotion};
 pub use position::{Configuration, SolverOptions};
 pub use sensitivity::{PointSensitivity, Sensitivity};
 pub use singular::{Branch, FiniteMobility, SingularOptions};
-pub use solve::Kinematics;
+pub use solve::{Engine, Kinematics, SPARSE_FROM_FREEDOMS};
 pub use trajectory::{
     InvalidTrajectory, Profile, ProfileValue, Sample, SimulationError, Trajectory, TrajectorySpec,
 };

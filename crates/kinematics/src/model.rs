@@ -66,8 +66,6 @@ pub struct Geometry<T: Scalar> {
 
 impl KinematicModel {
     pub fn new(m: &Mechanism, topology: &Topology) -> Result<Self, KinematicsError> {
-        // Every solver built on the model factors dense 6·loops × freedoms matrices.
-        crate::constraint::check_dense_size(6 * topology.loops.len(), m.freedoms())?;
         let mut freedoms = Vec::with_capacity(m.freedoms());
         let offsets = m.freedom_offsets();
         for j in 0..m.joints.len() {

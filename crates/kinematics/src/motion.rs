@@ -55,6 +55,7 @@ impl VelocityProblem {
         q: &[f64],
         inputs: &[usize],
     ) -> Result<Self, KinematicsError> {
+        crate::constraint::check_dense_size(6 * model.loops.len(), model.freedom_count())?;
         let poses = body_poses(model, geo, q);
         let screws = world_screws(model, geo, &poses, q);
         let passive: Vec<usize> = (0..model.freedom_count())
@@ -306,7 +307,31 @@ pub fn motion_of(
     qdd: &[f64],
     info: VelocityInfo,
 ) -> MotionState {
-    let screws = &problem.screws;
+    motion_from(
+        model,
+        geo,
+        &problem.poses,
+        &problem.screws,
+        q,
+        qd,
+        qdd,
+        info,
+    )
+}
+
+/// Body and point motion from the bodies' poses, the freedoms' world screws and the joint
+/// motion (twist method).
+#[allow(clippy::too_many_arguments)]
+pub fn motion_from(
+    model: &KinematicModel,
+    geo: &Geometry<f64>,
+    poses: &[Transform<f64>],
+    screws: &[Twist<f64>],
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    info: VelocityInfo,
+) -> MotionState {
     let n = model.body_names.len();
     let mut twist = vec![Twist::zero(); n];
     let mut accel = vec![Twist::zero(); n];
@@ -326,7 +351,7 @@ pub fn motion_of(
     }
     let bodies: Vec<BodyMotion> = (0..n)
         .map(|b| BodyMotion {
-            pose: problem.poses[b],
+            pose: poses[b],
             twist: twist[b],
             acceleration: accel[b],
         })
@@ -336,7 +361,7 @@ pub fn motion_of(
         .iter()
         .zip(&geo.points)
         .map(|(&b, p_ref)| {
-            let p = problem.poses[b].transform_point(p_ref);
+            let p = poses[b].transform_point(p_ref);
             let (w, v) = (twist[b].w, twist[b].v);
             let (alpha, a) = (accel[b].w, accel[b].v);
             let pd = v + w.cross(&p);
@@ -398,6 +423,7 @@ pub fn local_problem(
     q: &[f64],
     inputs: &[usize],
 ) -> Result<(LeastSquares, Mat<f64>, Vec<usize>), KinematicsError> {
+    crate::constraint::check_dense_size(6 * model.loops.len(), model.freedom_count())?;
     let passive: Vec<usize> = (0..model.freedom_count())
         .filter(|f| !inputs.contains(f))
         .collect();

@@ -48,6 +48,8 @@ pub struct Configuration {
     pub iterations: usize,
     /// Continuation steps taken.
     pub steps: usize,
+    /// Whether the sparse solver found it (else the dense one).
+    pub sparse: bool,
 }
 
 /// Newton corrector with the inputs held. Returns the configuration and iterations, or why not.
@@ -103,39 +105,56 @@ pub fn newton(
     unreachable!("the loop returns at max_iterations")
 }
 
-/// Drive the inputs from their values in `start` to `targets`, following the assembly branch.
-pub fn continue_to(
-    model: &KinematicModel,
-    geo: &Geometry<f64>,
+/// What path following needs from a solver: a corrector that closes the loops with the inputs
+/// held, and the tangent (joint rates for the input increments) at a corrected configuration.
+pub(crate) trait Corrector {
+    /// Why the corrector stopped.
+    type Fail;
+    /// Why a tangent could not be had.
+    type TangentError;
+    /// The corrected configuration and Newton iterations, or where and why it stopped.
+    #[allow(clippy::type_complexity)]
+    fn correct(&mut self, q: Vec<f64>) -> Result<(Vec<f64>, usize), (Vec<f64>, Self::Fail)>;
+    fn tangent(&mut self, q: &[f64]) -> Result<Vec<f64>, Self::TangentError>;
+}
+
+/// How path following stopped.
+pub(crate) enum Stopped<F, T> {
+    /// The start did not close (at the configuration reached).
+    Start(Vec<f64>, F),
+    /// No tangent at the start.
+    Tangent(T),
+    /// No step could be made small enough to pass, from the last good configuration; the
+    /// corrector's failure at the smallest step, or `None` when it converged onto another
+    /// branch.
+    Step(Vec<f64>, Option<F>),
+}
+
+/// A converged end of a path: configuration, Newton iterations of the last corrector, steps.
+pub(crate) type PathEnd = (Vec<f64>, usize, usize);
+
+/// Predictor–corrector path following from `start` to the input `targets` (see the module
+/// documentation), with any corrector.
+pub(crate) fn follow<C: Corrector>(
+    c: &mut C,
     start: &[f64],
     inputs: &[usize],
     targets: &[f64],
     opts: &SolverOptions,
-) -> Result<Configuration, KinematicsError> {
-    let passive: Vec<usize> = (0..model.freedom_count())
-        .filter(|f| !inputs.contains(f))
-        .collect();
+) -> Result<PathEnd, Stopped<C::Fail, C::TangentError>> {
     let from: Vec<f64> = inputs.iter().map(|&f| start[f]).collect();
     let delta: Vec<f64> = targets.iter().zip(&from).map(|(t, s)| t - s).collect();
     let span = delta.iter().fold(0.0f64, |a, d| a.max(d.abs()));
 
     // Close the start exactly first (the reference closes by construction; a resumed start may
     // carry roundoff).
-    let (mut q, mut iterations) = newton(model, geo, start.to_vec(), &passive, opts)
-        .map_err(|(q, failure)| describe(model, geo, &q, inputs, failure))?;
+    let (mut q, mut iterations) = c
+        .correct(start.to_vec())
+        .map_err(|(q, f)| Stopped::Start(q, f))?;
     if span == 0.0 {
-        let residual = residual_norm(model, geo, &q);
-        return Ok(Configuration {
-            q,
-            residual,
-            iterations,
-            steps: 0,
-        });
+        return Ok((q, iterations, 0));
     }
-    let tangent_at = |q: &[f64]| -> Result<Vec<f64>, KinematicsError> {
-        VelocityProblem::new(model, geo, q, inputs)?.velocity(&delta)
-    };
-    let mut tangent = tangent_at(&q)?;
+    let mut tangent = c.tangent(&q).map_err(Stopped::Tangent)?;
     let mut s = 0.0f64;
     let mut h = (opts.max_step / span).min(1.0);
     let h_min = opts.min_step / span;
@@ -155,15 +174,19 @@ pub fn continue_to(
                 from[k] + s_new * delta[k]
             };
         }
-        let accepted = match newton(model, geo, pred.clone(), &passive, opts) {
+        let accepted = match c.correct(pred.clone()) {
             Ok((q_new, its)) => {
                 let moved: f64 = dist(&pred, &q);
                 let correction = dist(&q_new, &pred);
                 // A corrector much larger than the predictor's own step has left the branch.
                 let near = correction <= 0.5 * moved + 1e-9;
-                match (near, tangent_at(&q_new)) {
-                    (true, Ok(t_new)) if dot(&t_new, &tangent) > 0.0 => Some((q_new, its, t_new)),
-                    _ => None,
+                if near {
+                    match c.tangent(&q_new) {
+                        Ok(t_new) if dot(&t_new, &tangent) > 0.0 => Some((q_new, its, t_new)),
+                        _ => None,
+                    }
+                } else {
+                    None
                 }
             }
             Err(_) => None,
@@ -183,27 +206,89 @@ pub fn continue_to(
                 h *= 0.5;
                 if h < h_min {
                     // Find out why from one more corrector at the failing prediction.
-                    let failure = match newton(model, geo, pred, &passive, opts) {
-                        Err((_, f)) => f,
-                        Ok(_) => Failure::BranchJump,
-                    };
-                    return Err(describe(model, geo, &q, inputs, failure));
+                    let failure = c.correct(pred).err().map(|(_, f)| f);
+                    return Err(Stopped::Step(q, failure));
                 }
             }
         }
     }
-    let residual = residual_norm(model, geo, &q);
-    Ok(Configuration {
-        q,
-        residual,
-        iterations,
-        steps,
-    })
+    Ok((q, iterations, steps))
+}
+
+/// The dense corrector: truncated-SVD Newton and the velocity problem.
+struct Dense<'a> {
+    model: &'a KinematicModel,
+    geo: &'a Geometry<f64>,
+    inputs: &'a [usize],
+    passive: Vec<usize>,
+    delta: Vec<f64>,
+    opts: &'a SolverOptions,
+}
+
+impl Corrector for Dense<'_> {
+    type Fail = Failure;
+    type TangentError = KinematicsError;
+    fn correct(&mut self, q: Vec<f64>) -> Result<(Vec<f64>, usize), (Vec<f64>, Failure)> {
+        newton(self.model, self.geo, q, &self.passive, self.opts)
+    }
+    fn tangent(&mut self, q: &[f64]) -> Result<Vec<f64>, KinematicsError> {
+        VelocityProblem::new(self.model, self.geo, q, self.inputs)?.velocity(&self.delta)
+    }
+}
+
+/// Drive the inputs from their values in `start` to `targets`, following the assembly branch
+/// (dense solver).
+pub fn continue_to(
+    model: &KinematicModel,
+    geo: &Geometry<f64>,
+    start: &[f64],
+    inputs: &[usize],
+    targets: &[f64],
+    opts: &SolverOptions,
+) -> Result<Configuration, KinematicsError> {
+    crate::constraint::check_dense_size(6 * model.loops.len(), model.freedom_count())?;
+    let passive: Vec<usize> = (0..model.freedom_count())
+        .filter(|f| !inputs.contains(f))
+        .collect();
+    let delta: Vec<f64> = targets
+        .iter()
+        .zip(inputs)
+        .map(|(t, &f)| t - start[f])
+        .collect();
+    let mut dense = Dense {
+        model,
+        geo,
+        inputs,
+        passive,
+        delta,
+        opts,
+    };
+    match follow(&mut dense, start, inputs, targets, opts) {
+        Ok((q, iterations, steps)) => {
+            let residual = residual_norm(model, geo, &q);
+            Ok(Configuration {
+                q,
+                residual,
+                iterations,
+                steps,
+                sparse: false,
+            })
+        }
+        Err(Stopped::Start(q, failure)) => Err(describe(model, geo, &q, inputs, failure)),
+        Err(Stopped::Tangent(e)) => Err(e),
+        Err(Stopped::Step(q, failure)) => Err(describe(
+            model,
+            geo,
+            &q,
+            inputs,
+            failure.unwrap_or(Failure::BranchJump),
+        )),
+    }
 }
 
 /// Name the cause of a failure at the last good configuration `q`: a rank drop of the passive
 /// Jacobian is a singular configuration, whatever the corrector said.
-fn describe(
+pub(crate) fn describe(
     model: &KinematicModel,
     geo: &Geometry<f64>,
     q: &[f64],

@@ -1,10 +1,32 @@
 //! The solver facade: a mechanism with its inputs, driven to input values and rates.
 
-use crate::error::KinematicsError;
-use crate::model::{Geometry, KinematicModel};
-use crate::motion::{MotionState, VelocityProblem, lie_bias, motion_of};
-use crate::position::{Configuration, SolverOptions, continue_to};
+use crate::closure::residual_norm;
+use crate::engine::{self, Converged, SparseStop};
+use crate::error::{Failure, KinematicsError};
+use crate::model::{Geometry, KinematicModel, body_poses, world_screws};
+use crate::motion::{MotionState, VelocityInfo, VelocityProblem, lie_bias, motion_from, motion_of};
+use crate::position::{Configuration, Corrector, SolverOptions, Stopped, continue_to, follow};
+use crate::sparse::{SparseFailure, SparseStructure};
 use screwkit_graph::{Mechanism, Topology};
+use std::sync::{Arc, Mutex};
+
+/// Which linear algebra the facade solves with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Engine {
+    /// Sparse above [`SPARSE_FROM_FREEDOMS`] freedoms, dense below; the dense solver takes over
+    /// wherever the sparse one cannot answer (dependent columns, idle freedoms) and fits.
+    Auto,
+    /// Truncated-SVD least squares on dense matrices: the reference, with full diagnostics.
+    Dense,
+    /// The sparse normal-equations solver ([`crate::sparse`]), falling back as `Auto` does.
+    Sparse,
+}
+
+/// Above this many freedoms `Engine::Auto` solves sparse: below it a dense SVD takes
+/// microseconds and gives the complete singular-value picture.
+pub const SPARSE_FROM_FREEDOMS: usize = 64;
+
+type StructureCache = Arc<Mutex<Option<(Vec<usize>, Arc<Result<SparseStructure, SparseFailure>>)>>>;
 
 /// A mechanism ready to be solved: model, geometry at the file's params, and the input freedoms.
 #[derive(Debug, Clone)]
@@ -14,6 +36,10 @@ pub struct Kinematics {
     /// Input freedoms, in order.
     pub inputs: Vec<usize>,
     pub options: SolverOptions,
+    pub engine: Engine,
+    /// The sparse structure for the inputs it was built for (symbolic analysis is reused
+    /// across every solve with the same inputs).
+    structure: StructureCache,
 }
 
 impl Kinematics {
@@ -31,6 +57,8 @@ impl Kinematics {
             geometry,
             inputs,
             options: SolverOptions::default(),
+            engine: Engine::Auto,
+            structure: StructureCache::default(),
         })
     }
 
@@ -68,12 +96,118 @@ impl Kinematics {
         vec![0.0; self.model.freedom_count()]
     }
 
+    /// Whether the dense solver's matrices fit the size limit.
+    pub fn dense_fits(&self) -> bool {
+        crate::constraint::check_dense_size(6 * self.model.loops.len(), self.model.freedom_count())
+            .is_ok()
+    }
+
+    fn wants_sparse(&self) -> bool {
+        match self.engine {
+            Engine::Dense => false,
+            Engine::Sparse => true,
+            Engine::Auto => self.model.freedom_count() > SPARSE_FROM_FREEDOMS || !self.dense_fits(),
+        }
+    }
+
+    /// The sparse structure for the current inputs (built once, then shared).
+    pub fn sparse_structure(&self) -> Arc<Result<SparseStructure, SparseFailure>> {
+        let mut cache = self.structure.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((inputs, s)) = cache.as_ref()
+            && *inputs == self.inputs
+        {
+            return s.clone();
+        }
+        let passive: Vec<usize> = (0..self.model.freedom_count())
+            .filter(|f| !self.inputs.contains(f))
+            .collect();
+        let s = Arc::new(SparseStructure::new(&self.model, &passive));
+        *cache = Some((self.inputs.clone(), s.clone()));
+        s
+    }
+
+    /// Where the inputs stand in `q`, for messages.
+    fn at(&self, q: &[f64]) -> String {
+        self.inputs
+            .iter()
+            .map(|&f| format!("{} = {:.6}", self.model.freedoms[f].label, q[f]))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The error for a sparse stop when the dense solver cannot be asked.
+    fn sparse_error(&self, q: &[f64], stop: SparseStop) -> KinematicsError {
+        let failure = match stop {
+            SparseStop::Position(f) => f,
+            SparseStop::Sparse(e) => Failure::Degenerate {
+                detail: e.to_string(),
+            },
+        };
+        KinematicsError::Solve {
+            at: self.at(q),
+            failure,
+        }
+    }
+
     /// Drive the inputs from configuration `from` to `targets` along the branch.
     pub fn position(
         &self,
         from: &[f64],
         targets: &[f64],
     ) -> Result<Configuration, KinematicsError> {
+        self.position_with(from, targets, |_| Ok(()))
+    }
+
+    /// Position, then velocity and acceleration at the reached configuration: on the sparse
+    /// path the last Newton factorisation serves both rate solves.
+    pub fn position_and_motion(
+        &self,
+        from: &[f64],
+        targets: &[f64],
+        rates: &[f64],
+        accels: &[f64],
+    ) -> Result<(Configuration, MotionState), KinematicsError> {
+        let mut state = None;
+        let config = self.position_with(from, targets, |c| {
+            state = Some(self.sparse_motion(c, rates, accels));
+            Ok(())
+        })?;
+        match state {
+            Some(Ok(s)) => Ok((config, s)),
+            // The dense solver names what the sparse one could not solve, where it fits.
+            Some(Err(e)) if !self.dense_fits() => Err(e),
+            _ => {
+                let s = self.motion_dense(&config.q, rates, accels)?;
+                Ok((config, s))
+            }
+        }
+    }
+
+    /// The path on the sparse solver when it applies, else (or when it cannot answer and the
+    /// dense one fits) on the dense one; `at_end` sees the sparse end state.
+    fn position_with(
+        &self,
+        from: &[f64],
+        targets: &[f64],
+        mut at_end: impl FnMut(&Converged<'_>) -> Result<(), KinematicsError>,
+    ) -> Result<Configuration, KinematicsError> {
+        if self.wants_sparse() {
+            let structure = self.sparse_structure();
+            match structure.as_ref() {
+                Ok(st) => match self.follow_sparse(st, from, targets) {
+                    Ok((config, end)) => {
+                        at_end(&end)?;
+                        return Ok(config);
+                    }
+                    Err((q, stop)) if !self.dense_fits() => return Err(self.sparse_error(&q, stop)),
+                    Err(_) => {}
+                },
+                Err(e) if !self.dense_fits() => {
+                    return Err(self.sparse_error(from, SparseStop::Sparse(e.clone())));
+                }
+                Err(_) => {}
+            }
+        }
         continue_to(
             &self.model,
             &self.geometry,
@@ -84,6 +218,112 @@ impl Kinematics {
         )
     }
 
+    fn follow_sparse<'s>(
+        &self,
+        structure: &'s SparseStructure,
+        from: &[f64],
+        targets: &[f64],
+    ) -> Result<(Configuration, Converged<'s>), (Vec<f64>, SparseStop)> {
+        let mut delta = vec![0.0; self.model.freedom_count()];
+        for (k, &f) in self.inputs.iter().enumerate() {
+            delta[f] = targets[k] - from[f];
+        }
+        let mut c = SparseCorrector {
+            structure,
+            kin: self,
+            delta,
+            last: None,
+        };
+        match follow(&mut c, from, &self.inputs, targets, &self.options) {
+            Ok((q, iterations, steps)) => {
+                let end = match c.last.take() {
+                    Some(end) if end.q == q => end,
+                    _ => engine::newton(
+                        structure,
+                        &self.model,
+                        &self.geometry,
+                        q.clone(),
+                        &self.options,
+                    )?,
+                };
+                let residual = residual_norm(&self.model, &self.geometry, &q);
+                Ok((
+                    Configuration {
+                        q,
+                        residual,
+                        iterations,
+                        steps,
+                        sparse: true,
+                    },
+                    end,
+                ))
+            }
+            Err(Stopped::Start(q, stop)) => Err((q, stop)),
+            Err(Stopped::Tangent(e)) => Err((from.to_vec(), SparseStop::Sparse(e))),
+            Err(Stopped::Step(q, stop)) => {
+                Err((q, stop.unwrap_or(SparseStop::Position(Failure::BranchJump))))
+            }
+        }
+    }
+
+    /// Rates and accelerations on the sparse solver at a converged end state.
+    fn sparse_motion(
+        &self,
+        end: &Converged<'_>,
+        rates: &[f64],
+        accels: &[f64],
+    ) -> Result<MotionState, KinematicsError> {
+        let structure = self.sparse_structure();
+        let Ok(st) = structure.as_ref() else {
+            unreachable!("a converged sparse state has a structure")
+        };
+        let known = |values: &[f64]| {
+            let mut v = vec![0.0; self.model.freedom_count()];
+            for (k, &f) in self.inputs.iter().enumerate() {
+                v[f] = values[k];
+            }
+            v
+        };
+        let degenerate = |e: SparseFailure, what: &str| match e {
+            SparseFailure::Inconsistent { residual } => KinematicsError::InconsistentInputs {
+                what: what.to_string(),
+                residual,
+            },
+            other => KinematicsError::Solve {
+                at: self.at(&end.q),
+                failure: Failure::Degenerate {
+                    detail: other.to_string(),
+                },
+            },
+        };
+        let qd = engine::velocity(st, &end.factor, &known(rates))
+            .map_err(|e| degenerate(e, "the input rates"))?;
+        let qdd = engine::acceleration(
+            st,
+            &end.factor,
+            &self.model,
+            &end.state,
+            &qd,
+            &known(accels),
+        )
+        .map_err(|e| degenerate(e, "the input accelerations"))?;
+        let poses = body_poses(&self.model, &self.geometry, &end.q);
+        let screws = world_screws(&self.model, &self.geometry, &poses, &end.q);
+        Ok(motion_from(
+            &self.model,
+            &self.geometry,
+            &poses,
+            &screws,
+            &end.q,
+            &qd,
+            &qdd,
+            VelocityInfo {
+                free_passive: 0,
+                idle: 0,
+            },
+        ))
+    }
+
     /// Velocities and accelerations at an assembled configuration `q` (Lie-bracket method).
     pub fn motion(
         &self,
@@ -91,6 +331,46 @@ impl Kinematics {
         rates: &[f64],
         accels: &[f64],
     ) -> Result<MotionState, KinematicsError> {
+        if self.wants_sparse()
+            && let Ok(st) = self.sparse_structure().as_ref()
+        {
+            let state = engine::evaluate(&self.model, &self.geometry, q);
+            let result = st
+                .factor(&state.columns)
+                .map_err(SparseStop::Sparse)
+                .and_then(|factor| {
+                    let end = Converged {
+                        q: q.to_vec(),
+                        iterations: 0,
+                        state,
+                        factor,
+                    };
+                    self.sparse_motion(&end, rates, accels).map_err(|e| {
+                        SparseStop::Position(Failure::Degenerate {
+                            detail: e.to_string(),
+                        })
+                    })
+                });
+            match result {
+                Ok(s) => return Ok(s),
+                Err(stop) if !self.dense_fits() => return Err(self.sparse_error(q, stop)),
+                Err(_) => {}
+            }
+        }
+        self.motion_dense(q, rates, accels)
+    }
+
+    /// Velocities and accelerations on the dense solver.
+    pub fn motion_dense(
+        &self,
+        q: &[f64],
+        rates: &[f64],
+        accels: &[f64],
+    ) -> Result<MotionState, KinematicsError> {
+        crate::constraint::check_dense_size(
+            6 * self.model.loops.len(),
+            self.model.freedom_count(),
+        )?;
         let problem = VelocityProblem::new(&self.model, &self.geometry, q, &self.inputs)?;
         let info = problem.info(&self.model);
         if info.free_passive > info.idle {
@@ -112,5 +392,37 @@ impl Kinematics {
             &qdd,
             info,
         ))
+    }
+}
+
+/// The sparse corrector: Newton on the sparse system, tangents from its last factorisation.
+struct SparseCorrector<'s, 'k> {
+    structure: &'s SparseStructure,
+    kin: &'k Kinematics,
+    /// Input increments at the input freedoms, zero elsewhere.
+    delta: Vec<f64>,
+    last: Option<Converged<'s>>,
+}
+
+impl<'s> Corrector for SparseCorrector<'s, '_> {
+    type Fail = SparseStop;
+    type TangentError = SparseFailure;
+    fn correct(&mut self, q: Vec<f64>) -> Result<(Vec<f64>, usize), (Vec<f64>, SparseStop)> {
+        let k = self.kin;
+        let c = engine::newton(self.structure, &k.model, &k.geometry, q, &k.options)?;
+        let out = (c.q.clone(), c.iterations);
+        self.last = Some(c);
+        Ok(out)
+    }
+    fn tangent(&mut self, q: &[f64]) -> Result<Vec<f64>, SparseFailure> {
+        match &self.last {
+            Some(c) if c.q == q => engine::velocity(self.structure, &c.factor, &self.delta),
+            _ => {
+                let k = self.kin;
+                let state = engine::evaluate(&k.model, &k.geometry, q);
+                let factor = self.structure.factor(&state.columns)?;
+                engine::velocity(self.structure, &factor, &self.delta)
+            }
+        }
     }
 }

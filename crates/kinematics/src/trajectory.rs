@@ -520,11 +520,8 @@ impl<'k> Trajectory<'k> {
         let k = self.kinematics();
         let (profile, input) = self.input_at(index);
         let fail = |cause: StepFailure| self.fail(index, input[0], false, cause);
-        let config = k
-            .position(from_q, &[input[0]])
-            .map_err(|e| fail(e.into()))?;
-        let state = k
-            .motion(&config.q, &[input[1]], &[input[2]])
+        let (config, state) = k
+            .position_and_motion(from_q, &[input[0]], &[input[1]], &[input[2]])
             .map_err(|e| fail(e.into()))?;
         check_state(k, &state).map_err(fail)?;
         if !config.residual.is_finite() {

@@ -1,0 +1,469 @@
+//! Sparse, structure-aware least squares on the loop-closure equations.
+//!
+//! The loop-closure Jacobian is block-sparse: a loop's six rows touch only its own joints, and
+//! the short cycle basis of the graph crate keeps loops local. The solves here work on the
+//! normal equations JᵀJ x = Jᵀb with a sparse Cholesky factorisation (faer), because J is tall
+//! and rank-deficient by rows (overconstrained mechanisms) but of full column rank whenever the
+//! inputs determine the motion, which is exactly when the solution is unique.
+//!
+//! Two things keep the cost linear in the size of the mechanism:
+//! - A loop longer than [`DIRECT_TERMS`] (the one that goes round a ring of n units is ~4n
+//!   joints long) would couple all its joints in JᵀJ, a dense block whose factorisation grows
+//!   with n³. Such a loop is cut into segments of [`SEGMENT_TERMS`] terms chained by auxiliary
+//!   unknowns, the running sum R_j of the loop's twists after segment j:
+//!   Σ_{i∈seg j} c_i x_i + R_{j−1} − R_j = b_j, R_0 = R_m = 0. Summed over the segments this is
+//!   the loop's equation, and R is determined by x, so the solution set is unchanged while
+//!   every row touches a bounded number of unknowns.
+//! - The pattern of JᵀJ is fixed by the topology: the symbolic analysis (fill-reducing
+//!   ordering, elimination tree) is done once per structure and reused for every Newton
+//!   iteration and every time step, and one numeric factorisation serves the Newton step, the
+//!   velocity and the acceleration solve at a configuration.
+//!
+//! Normal equations square the condition number; one step of refinement on the original rows
+//! (corrected semi-normal equations, Björck) restores the accuracy of a QR solve for the
+//! well-conditioned systems met away from singularities, and the residual of every solve is
+//! measured on the original rows, so an inaccurate or inconsistent solve is reported, not
+//! returned. A non-positive pivot means the passive columns are dependent (a singular
+//! configuration, inputs that do not determine the motion, or an idle freedom): that is an
+//! `Err`, never a panic, and the caller falls back to the dense SVD, which names the cause.
+
+use crate::model::KinematicModel;
+use faer::Side;
+use faer::linalg::solvers::SolveCore;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut};
+use std::ops::Range;
+
+/// Loops with at most this many terms are one block of six rows.
+pub const DIRECT_TERMS: usize = 24;
+/// Longer loops are cut into segments of this many terms.
+pub const SEGMENT_TERMS: usize = 8;
+
+const NONE: u32 = u32::MAX;
+
+/// One column of a block: a loop term (its freedom's unknown) or one component of an auxiliary
+/// running sum entering (+1) or leaving (−1) the block.
+#[derive(Debug, Clone, Copy)]
+enum Column {
+    Term {
+        term: u32,
+        unknown: u32,
+    },
+    Aux {
+        unknown: u32,
+        component: u8,
+        sign: f64,
+    },
+}
+
+impl Column {
+    fn unknown(self) -> u32 {
+        match self {
+            Column::Term { unknown, .. } | Column::Aux { unknown, .. } => unknown,
+        }
+    }
+}
+
+/// Six rows: a loop, or a segment of a long loop.
+#[derive(Debug, Clone)]
+struct Block {
+    loop_index: usize,
+    /// Flat term indices of the block.
+    terms: Range<usize>,
+    /// The block's columns in [`SparseStructure::columns`].
+    columns: Range<usize>,
+    /// The last block of its loop takes the loop-level right-hand side (residual, bias).
+    last: bool,
+}
+
+/// Why a sparse solve did not give an answer.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SparseFailure {
+    /// A passive freedom appears in no loop: nothing determines it.
+    Unconstrained { freedom: usize },
+    /// The normal matrix is not positive definite: the passive columns are dependent.
+    NotPositiveDefinite,
+    /// The solve left a relative residual above the consistency tolerance on the original rows.
+    Inconsistent { residual: f64 },
+    /// faer reported something other than a numerical failure (out of memory, index overflow).
+    Factorization(String),
+}
+
+impl std::fmt::Display for SparseFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SparseFailure::Unconstrained { freedom } => {
+                write!(f, "freedom {freedom} is in no loop")
+            }
+            SparseFailure::NotPositiveDefinite => {
+                write!(f, "the passive columns are dependent (non-positive pivot)")
+            }
+            SparseFailure::Inconsistent { residual } => {
+                write!(
+                    f,
+                    "the equations have no exact solution (residual {residual:.1e})"
+                )
+            }
+            SparseFailure::Factorization(e) => write!(f, "sparse factorisation failed: {e}"),
+        }
+    }
+}
+
+/// The fixed structure of the sparse system of a model with a set of unknown freedoms: blocks,
+/// the pattern of the normal matrix and its symbolic Cholesky analysis.
+#[derive(Debug, Clone)]
+pub struct SparseStructure {
+    /// Freedoms that are unknowns, in unknown order (auxiliary unknowns follow them).
+    pub unknown_freedoms: Vec<usize>,
+    /// Number of unknowns, auxiliary ones included.
+    pub unknowns: usize,
+    /// Unknown of each freedom, or `NONE` for the known ones (inputs).
+    unknown_of: Vec<u32>,
+    /// First flat term index of each loop; `term_offset[loops]` is the total.
+    pub term_offset: Vec<usize>,
+    /// The freedom of each flat term.
+    term_freedoms: Vec<u32>,
+    blocks: Vec<Block>,
+    columns: Vec<Column>,
+    /// (slot in the normal matrix's values, first column, second column) per pair of a block.
+    pairs: Vec<(u32, u32, u32)>,
+    col_ptr: Vec<u32>,
+    row_idx: Vec<u32>,
+    symbolic: SymbolicLlt<u32>,
+}
+
+impl SparseStructure {
+    /// The structure for `model` with the freedoms in `unknown_freedoms` as unknowns.
+    pub fn new(model: &KinematicModel, unknown_freedoms: &[usize]) -> Result<Self, SparseFailure> {
+        let mut unknown_of = vec![NONE; model.freedom_count()];
+        for (u, &f) in unknown_freedoms.iter().enumerate() {
+            unknown_of[f] = u as u32;
+        }
+        let mut term_offset = Vec::with_capacity(model.loops.len() + 1);
+        let mut total = 0usize;
+        for factors in &model.loops {
+            term_offset.push(total);
+            total += factors.len();
+        }
+        term_offset.push(total);
+        let term_freedoms: Vec<u32> = model
+            .loops
+            .iter()
+            .flatten()
+            .map(|f| f.freedom as u32)
+            .collect();
+        if total >= NONE as usize {
+            return Err(SparseFailure::Factorization(
+                "more loop terms than 32-bit indices hold".into(),
+            ));
+        }
+        let mut unknowns = unknown_freedoms.len();
+        let mut blocks = Vec::new();
+        let mut columns = Vec::new();
+        let mut pairs = Vec::new();
+        let mut entries: Vec<(u32, u32)> = Vec::new();
+        let mut used = vec![false; unknown_freedoms.len()];
+        for (l, factors) in model.loops.iter().enumerate() {
+            let len = factors.len();
+            let segments: Vec<Range<usize>> = if len <= DIRECT_TERMS {
+                std::iter::once(0..len).collect()
+            } else {
+                (0..len.div_ceil(SEGMENT_TERMS))
+                    .map(|s| s * SEGMENT_TERMS..((s + 1) * SEGMENT_TERMS).min(len))
+                    .collect()
+            };
+            let count = segments.len();
+            let mut aux_in: Option<u32> = None;
+            for (s, seg) in segments.into_iter().enumerate() {
+                let col_start = columns.len();
+                for i in seg.clone() {
+                    let unknown = unknown_of[factors[i].freedom];
+                    if unknown != NONE {
+                        used[unknown as usize] = true;
+                        columns.push(Column::Term {
+                            term: (term_offset[l] + i) as u32,
+                            unknown,
+                        });
+                    }
+                }
+                if let Some(a) = aux_in {
+                    for c in 0..6u8 {
+                        columns.push(Column::Aux {
+                            unknown: a + u32::from(c),
+                            component: c,
+                            sign: 1.0,
+                        });
+                    }
+                }
+                let aux_out = (s + 1 < count).then(|| {
+                    let a = unknowns as u32;
+                    unknowns += 6;
+                    a
+                });
+                if let Some(a) = aux_out {
+                    for c in 0..6u8 {
+                        columns.push(Column::Aux {
+                            unknown: a + u32::from(c),
+                            component: c,
+                            sign: -1.0,
+                        });
+                    }
+                }
+                for p in col_start..columns.len() {
+                    for q in p..columns.len() {
+                        let (cp, cq) = (columns[p], columns[q]);
+                        // Different components of running sums never meet in a row.
+                        if let (Column::Aux { component: a, .. }, Column::Aux { component: b, .. }) =
+                            (cp, cq)
+                            && a != b
+                        {
+                            continue;
+                        }
+                        let (x, y) = (cp.unknown(), cq.unknown());
+                        entries.push((x.min(y), x.max(y)));
+                        pairs.push((0, p as u32, q as u32));
+                    }
+                }
+                blocks.push(Block {
+                    loop_index: l,
+                    terms: term_offset[l] + seg.start..term_offset[l] + seg.end,
+                    columns: col_start..columns.len(),
+                    last: s + 1 == count,
+                });
+                aux_in = aux_out;
+            }
+        }
+        if let Some(u) = used.iter().position(|&u| !u) {
+            return Err(SparseFailure::Unconstrained {
+                freedom: unknown_freedoms[u],
+            });
+        }
+        if unknowns >= NONE as usize {
+            return Err(SparseFailure::Factorization(
+                "more unknowns than 32-bit indices hold".into(),
+            ));
+        }
+        // The lower triangle of the normal matrix, column-major: (column, row) with row ≥ column.
+        entries.sort_unstable();
+        entries.dedup();
+        let mut col_ptr = vec![0u32; unknowns + 1];
+        for &(c, _) in &entries {
+            col_ptr[c as usize + 1] += 1;
+        }
+        for c in 0..unknowns {
+            col_ptr[c + 1] += col_ptr[c];
+        }
+        let row_idx: Vec<u32> = entries.iter().map(|&(_, r)| r).collect();
+        for pair in &mut pairs {
+            let (x, y) = (
+                columns[pair.1 as usize].unknown(),
+                columns[pair.2 as usize].unknown(),
+            );
+            let (c, r) = (x.min(y) as usize, x.max(y));
+            let rows = &row_idx[col_ptr[c] as usize..col_ptr[c + 1] as usize];
+            let at = rows
+                .binary_search(&r)
+                .expect("every pair's entry is in the pattern");
+            pair.0 = col_ptr[c] + at as u32;
+        }
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(unknowns, unknowns, &col_ptr, None, &row_idx);
+        let symbolic = SymbolicLlt::try_new(pattern, Side::Lower)
+            .map_err(|e| SparseFailure::Factorization(format!("{e:?}")))?;
+        Ok(Self {
+            unknown_freedoms: unknown_freedoms.to_vec(),
+            unknowns,
+            unknown_of,
+            term_offset,
+            term_freedoms,
+            blocks,
+            columns,
+            pairs,
+            col_ptr,
+            row_idx,
+            symbolic,
+        })
+    }
+
+    /// Number of stored entries of the normal matrix's lower triangle.
+    pub fn normal_entries(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    /// Number of six-row blocks.
+    pub fn blocks(&self) -> usize {
+        self.blocks.len()
+    }
+
+    /// The unknown of a freedom, if it is one.
+    pub fn unknown_of(&self, freedom: usize) -> Option<usize> {
+        let u = self.unknown_of[freedom];
+        (u != NONE).then_some(u as usize)
+    }
+
+    /// Factor the normal matrix for the term columns `c` (conditioned, one per flat term).
+    pub fn factor(&self, c: &[[f64; 6]]) -> Result<SparseFactor<'_>, SparseFailure> {
+        let mut values = vec![0.0; self.row_idx.len()];
+        let column = |k: u32| self.columns[k as usize];
+        for &(slot, p, q) in &self.pairs {
+            values[slot as usize] += match (column(p), column(q)) {
+                (Column::Term { term: a, .. }, Column::Term { term: b, .. }) => {
+                    dot(&c[a as usize], &c[b as usize])
+                }
+                (
+                    Column::Term { term, .. },
+                    Column::Aux {
+                        component, sign, ..
+                    },
+                )
+                | (
+                    Column::Aux {
+                        component, sign, ..
+                    },
+                    Column::Term { term, .. },
+                ) => sign * c[term as usize][component as usize],
+                (Column::Aux { sign: s, .. }, Column::Aux { sign: t, .. }) => s * t,
+            };
+        }
+        let pattern = SymbolicSparseColMatRef::new_checked(
+            self.unknowns,
+            self.unknowns,
+            &self.col_ptr,
+            None,
+            &self.row_idx,
+        );
+        let matrix = SparseColMatRef::new(pattern, &values);
+        let llt = Llt::try_new_with_symbolic(self.symbolic.clone(), matrix, Side::Lower).map_err(
+            |e| match e {
+                faer::sparse::linalg::LltError::Numeric(_) => SparseFailure::NotPositiveDefinite,
+                other => SparseFailure::Factorization(format!("{other:?}")),
+            },
+        )?;
+        Ok(SparseFactor {
+            structure: self,
+            llt,
+            c: c.to_vec(),
+        })
+    }
+}
+
+/// A factorised normal matrix at one configuration, with the term columns it was built from.
+pub struct SparseFactor<'s> {
+    structure: &'s SparseStructure,
+    llt: Llt<u32, f64>,
+    c: Vec<[f64; 6]>,
+}
+
+impl SparseFactor<'_> {
+    /// The term columns (conditioned) the factorisation was built from.
+    pub fn columns(&self) -> &[[f64; 6]] {
+        &self.c
+    }
+
+    /// A x per block (six rows each).
+    fn apply(&self, x: &[f64]) -> Vec<[f64; 6]> {
+        let s = self.structure;
+        s.blocks
+            .iter()
+            .map(|b| {
+                let mut out = [0.0; 6];
+                for col in &s.columns[b.columns.clone()] {
+                    match *col {
+                        Column::Term { term, unknown } => {
+                            let xu = x[unknown as usize];
+                            for (o, ci) in out.iter_mut().zip(&self.c[term as usize]) {
+                                *o += ci * xu;
+                            }
+                        }
+                        Column::Aux {
+                            unknown,
+                            component,
+                            sign,
+                        } => out[component as usize] += sign * x[unknown as usize],
+                    }
+                }
+                out
+            })
+            .collect()
+    }
+
+    /// Aᵀ r for block residuals `r`.
+    fn apply_transpose(&self, r: &[[f64; 6]]) -> Vec<f64> {
+        let s = self.structure;
+        let mut out = vec![0.0; s.unknowns];
+        for (b, rb) in s.blocks.iter().zip(r) {
+            for col in &s.columns[b.columns.clone()] {
+                match *col {
+                    Column::Term { term, unknown } => {
+                        out[unknown as usize] += dot(&self.c[term as usize], rb);
+                    }
+                    Column::Aux {
+                        unknown,
+                        component,
+                        sign,
+                    } => out[unknown as usize] += sign * rb[component as usize],
+                }
+            }
+        }
+        out
+    }
+
+    fn normal_solve(&self, rhs: Vec<f64>) -> Vec<f64> {
+        let mut x = faer::Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
+        let view: MatMut<'_, f64> = x.as_mut();
+        self.llt.solve_in_place_with_conj(Conj::No, view);
+        (0..rhs.len()).map(|i| x[(i, 0)]).collect()
+    }
+
+    /// Solve A x = b in the least-squares sense by corrected semi-normal equations. `b` is the
+    /// right-hand side per block. Returns the unknowns and the relative residual
+    /// |A x − b| / max(|b|, `floor`) on the original rows.
+    pub fn solve(&self, b: &[[f64; 6]], floor: f64) -> (Vec<f64>, f64) {
+        let mut x = self.normal_solve(self.apply_transpose(b));
+        let residual = |x: &[f64]| -> Vec<[f64; 6]> {
+            self.apply(x)
+                .iter()
+                .zip(b)
+                .map(|(ax, bb)| std::array::from_fn(|i| bb[i] - ax[i]))
+                .collect()
+        };
+        let r = residual(&x);
+        let dx = self.normal_solve(self.apply_transpose(&r));
+        for (xi, d) in x.iter_mut().zip(&dx) {
+            *xi += d;
+        }
+        let r = residual(&x);
+        let norm = |v: &[[f64; 6]]| v.iter().flatten().map(|x| x * x).sum::<f64>().sqrt();
+        let rel = norm(&r) / norm(b).max(floor);
+        (x, rel)
+    }
+
+    /// Block right-hand sides from loop-level vectors (residual or bias, one per loop, placed
+    /// on each loop's last block) minus the known freedoms' columns times their values.
+    pub fn rhs(&self, per_loop: Option<&[[f64; 6]]>, known: &[f64]) -> Vec<[f64; 6]> {
+        let s = self.structure;
+        s.blocks
+            .iter()
+            .map(|b| {
+                let mut out = match per_loop {
+                    Some(v) if b.last => v[b.loop_index],
+                    _ => [0.0; 6],
+                };
+                for t in b.terms.clone() {
+                    let f = s.term_freedoms[t] as usize;
+                    if s.unknown_of[f] == NONE && known[f] != 0.0 {
+                        for (o, ci) in out.iter_mut().zip(&self.c[t]) {
+                            *o -= ci * known[f];
+                        }
+                    }
+                }
+                out
+            })
+            .collect()
+    }
+}
+
+fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
