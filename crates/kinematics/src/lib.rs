@@ -26,6 +26,7 @@ pub mod sensitivity;
 pub mod singular;
 pub mod solve;
 pub mod sparse;
+pub mod sparse_rank;
 pub mod trajectory;
 
 pub use constraint::ConstraintMatrix;

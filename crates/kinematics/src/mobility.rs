@@ -8,6 +8,8 @@
 
 use crate::constraint::ConstraintMatrix;
 use crate::error::KinematicsError;
+use crate::model::{Geometry, KinematicModel};
+use crate::sparse_rank::sparse_rank;
 use screwkit_graph::{Mechanism, Topology};
 
 /// Relative threshold on singular values (σ / σ_max) below which they count as zero.
@@ -41,7 +43,14 @@ pub struct Mobility {
     pub singular_values: Vec<f64>,
     /// The length (m) that linear screw parts were divided by before the rank decision.
     pub length_scale: f64,
+    /// How the rank was decided: `dense SVD` (every singular value) or `sparse shift-invert`
+    /// (the smallest singular values only, see [`crate::sparse_rank`]).
+    pub method: &'static str,
 }
+
+/// `Mobility::at_reference` decides by dense SVD up to this many matrix entries (about a
+/// second of SVD) and by the sparse shift-invert iteration above it.
+pub const DENSE_RANK_ENTRIES: usize = 1_000_000;
 
 impl Mobility {
     /// Ratio of the smallest kept to the largest dropped singular value: the margin of the
@@ -83,8 +92,52 @@ impl Mobility {
         topology: &Topology,
         tolerance: f64,
     ) -> Result<Self, KinematicsError> {
+        let entries = (6 * topology.loops.len()).saturating_mul(m.freedoms());
+        if entries > DENSE_RANK_ENTRIES {
+            return Self::sparse_at_reference(m, topology, tolerance);
+        }
         let c = ConstraintMatrix::reference(m, topology)?;
         Self::from_matrix(m, topology, &c, tolerance)
+    }
+
+    /// Mobility at the reference by the sparse shift-invert iteration, whatever the size.
+    pub fn sparse_at_reference(
+        m: &Mechanism,
+        topology: &Topology,
+        tolerance: f64,
+    ) -> Result<Self, KinematicsError> {
+        let model = KinematicModel::new(m, topology)?;
+        let geo = Geometry::new(m, &m.param_values_f64())?;
+        for (j, joint) in geo.screws.iter().enumerate() {
+            if !joint.to_vector().iter().all(|x| x.is_finite()) {
+                return Err(KinematicsError::NonFinite {
+                    joint: model.joint_ids[model.freedoms[j].joint].clone(),
+                });
+            }
+        }
+        let q = vec![0.0; model.freedom_count()];
+        let r = sparse_rank(&model, &geo, &q, tolerance).map_err(|e| {
+            KinematicsError::BadInput(format!("the sparse rank decision failed: {e}"))
+        })?;
+        let freedoms = m.freedoms();
+        let loops = topology.loops.len();
+        Ok(Self {
+            mechanism: m.name.clone(),
+            bodies: m.bodies.len(),
+            joints: m.joints.len(),
+            freedoms,
+            loops,
+            rank: r.rank,
+            mobility: freedoms - r.rank,
+            redundant_constraints: 6 * loops - r.rank,
+            gruebler_kutzbach: m.gruebler_kutzbach(),
+            tolerance,
+            smallest_kept_sigma: r.smallest_kept,
+            largest_dropped_sigma: r.largest_dropped,
+            singular_values: r.smallest.iter().rev().copied().collect(),
+            length_scale: model.length_scale,
+            method: "sparse shift-invert",
+        })
     }
 
     /// Mobility from an assembled constraint matrix.
@@ -126,6 +179,7 @@ impl Mobility {
             largest_dropped_sigma: relative.get(rank).copied(),
             singular_values: relative,
             length_scale: c.length_scale,
+            method: "dense SVD",
         })
     }
 }

@@ -42,6 +42,9 @@ pub const SEGMENT_TERMS: usize = 8;
 
 const NONE: u32 = u32::MAX;
 
+/// Refinement steps of the corrected semi-normal equations, at most.
+const MAX_REFINEMENTS: usize = 6;
+
 /// One column of a block: a loop term (its freedom's unknown) or one component of an auxiliary
 /// running sum entering (+1) or leaving (−1) the block.
 #[derive(Debug, Clone, Copy)]
@@ -286,6 +289,39 @@ impl SparseStructure {
         })
     }
 
+    /// J v for the loop matrix itself (no auxiliary unknowns): Σ_i c_i v_(f_i) per loop, for a
+    /// vector `v` over all freedoms.
+    pub fn loop_apply(&self, c: &[[f64; 6]], v: &[f64]) -> Vec<[f64; 6]> {
+        (0..self.term_offset.len() - 1)
+            .map(|l| {
+                let mut out = [0.0; 6];
+                for t in self.term_offset[l]..self.term_offset[l + 1] {
+                    let x = v[self.term_freedoms[t] as usize];
+                    for (o, ci) in out.iter_mut().zip(&c[t]) {
+                        *o += ci * x;
+                    }
+                }
+                out
+            })
+            .collect()
+    }
+
+    /// Jᵀ w for per-loop `w`, over all freedoms (`freedoms` long).
+    pub fn loop_apply_transpose(
+        &self,
+        c: &[[f64; 6]],
+        w: &[[f64; 6]],
+        freedoms: usize,
+    ) -> Vec<f64> {
+        let mut out = vec![0.0; freedoms];
+        for (l, wl) in w.iter().enumerate() {
+            for t in self.term_offset[l]..self.term_offset[l + 1] {
+                out[self.term_freedoms[t] as usize] += dot(&c[t], wl);
+            }
+        }
+        out
+    }
+
     /// Number of stored entries of the normal matrix's lower triangle.
     pub fn normal_entries(&self) -> usize {
         self.row_idx.len()
@@ -304,7 +340,20 @@ impl SparseStructure {
 
     /// Factor the normal matrix for the term columns `c` (conditioned, one per flat term).
     pub fn factor(&self, c: &[[f64; 6]]) -> Result<SparseFactor<'_>, SparseFailure> {
+        self.factor_shifted(c, 0.0)
+    }
+
+    /// Factor the normal matrix plus `shift` times the identity.
+    pub fn factor_shifted(
+        &self,
+        c: &[[f64; 6]],
+        shift: f64,
+    ) -> Result<SparseFactor<'_>, SparseFailure> {
         let mut values = vec![0.0; self.row_idx.len()];
+        // Rows are sorted and row ≥ column, so each column's first entry is its diagonal.
+        for col in 0..self.unknowns {
+            values[self.col_ptr[col] as usize] = shift;
+        }
         let column = |k: u32| self.columns[k as usize];
         for &(slot, p, q) in &self.pairs {
             values[slot as usize] += match (column(p), column(q)) {
@@ -409,6 +458,11 @@ impl SparseFactor<'_> {
         out
     }
 
+    /// Solve the (shifted) normal equations for several right-hand sides at once, in place.
+    pub fn normal_solve_in_place(&self, rhs: MatMut<'_, f64>) {
+        self.llt.solve_in_place_with_conj(Conj::No, rhs);
+    }
+
     fn normal_solve(&self, rhs: Vec<f64>) -> Vec<f64> {
         let mut x = faer::Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
         let view: MatMut<'_, f64> = x.as_mut();
@@ -428,14 +482,31 @@ impl SparseFactor<'_> {
                 .map(|(ax, bb)| std::array::from_fn(|i| bb[i] - ax[i]))
                 .collect()
         };
-        let r = residual(&x);
-        let dx = self.normal_solve(self.apply_transpose(&r));
-        for (xi, d) in x.iter_mut().zip(&dx) {
-            *xi += d;
-        }
-        let r = residual(&x);
         let norm = |v: &[[f64; 6]]| v.iter().flatten().map(|x| x * x).sum::<f64>().sqrt();
-        let rel = norm(&r) / norm(b).max(floor);
+        let scale = norm(b).max(floor);
+        let mut r = residual(&x);
+        let mut rel = norm(&r) / scale;
+        // Each refinement gains about as many digits as the normal equations lose (cond²·ε);
+        // stop at roundoff or when a step no longer halves the residual.
+        for _ in 0..MAX_REFINEMENTS {
+            if rel <= 1e-15 {
+                break;
+            }
+            let dx = self.normal_solve(self.apply_transpose(&r));
+            let trial: Vec<f64> = x.iter().zip(&dx).map(|(a, d)| a + d).collect();
+            let r_trial = residual(&trial);
+            let rel_trial = norm(&r_trial) / scale;
+            if rel_trial >= rel {
+                break;
+            }
+            let halved = rel_trial < 0.5 * rel;
+            x = trial;
+            r = r_trial;
+            rel = rel_trial;
+            if !halved {
+                break;
+            }
+        }
         (x, rel)
     }
 

@@ -156,3 +156,74 @@ fn the_normal_matrix_grows_linearly() {
         );
     }
 }
+
+fn mobility(file: &str, params: &[&str], sparse: bool) -> screwkit_kinematics::Mobility {
+    let path = format!("{}/../../graphs/{file}", env!("CARGO_MANIFEST_DIR"));
+    let overrides: Vec<ParamOverride> = params
+        .iter()
+        .map(|p| ParamOverride::parse(p).unwrap())
+        .collect();
+    let m = load(
+        &Source::new(file, std::fs::read_to_string(&path).unwrap()),
+        &overrides,
+    )
+    .unwrap();
+    let t = Topology::new(&m);
+    let tol = screwkit_kinematics::DEFAULT_RANK_TOLERANCE;
+    if sparse {
+        screwkit_kinematics::Mobility::sparse_at_reference(&m, &t, tol).unwrap()
+    } else {
+        screwkit_kinematics::Mobility::from_matrix(
+            &m,
+            &t,
+            &screwkit_kinematics::ConstraintMatrix::reference(&m, &t).unwrap(),
+            tol,
+        )
+        .unwrap()
+    }
+}
+
+#[test]
+fn sparse_rank_matches_the_dense_svd_on_every_graph() {
+    let dir = format!("{}/../../graphs", env!("CARGO_MANIFEST_DIR"));
+    let mut files: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|f| f.ends_with(".toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 20);
+    for f in &files {
+        let (d, s) = (mobility(f, &[], false), mobility(f, &[], true));
+        assert_eq!((s.rank, s.mobility), (d.rank, d.mobility), "{f}");
+        assert_eq!(s.method, "sparse shift-invert");
+        // The dropped values are |J v| of null vectors: roundoff, like the SVD's.
+        if let Some(x) = s.largest_dropped_sigma {
+            assert!(x < 1e-12, "{f}: largest dropped {x:e}");
+        }
+        // The smallest kept one is an upper bound on σ_(m+1), and close to it.
+        if let (Some(ks), Some(kd)) = (s.smallest_kept_sigma, d.smallest_kept_sigma) {
+            assert!(
+                ks >= kd * (1.0 - 1e-6),
+                "{f}: kept {ks:e} below the SVD's {kd:e}"
+            );
+            assert!(
+                ks <= 10.0 * kd,
+                "{f}: kept {ks:e} far above the SVD's {kd:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn sparse_rank_of_large_mechanisms_matches_their_closed_forms() {
+    // Closed forms from the files' headers: the TSDAM ring has mobility 1 for every N; the
+    // spherical-hub ring N − 2; lazy tongs 1 for every n (a 400-cell chain is already
+    // ill-conditioned: its smallest kept singular value is near 1e-6).
+    assert_eq!(mobility("tsdam-ring.toml", &["units=96"], true).mobility, 1);
+    assert_eq!(
+        mobility("tsdam-ring-spherical.toml", &["units=30"], true).mobility,
+        28
+    );
+    assert_eq!(mobility("lazy-tongs.toml", &["n=400"], true).mobility, 1);
+}

@@ -1,0 +1,183 @@
+//! The loop solver as the mechanism grows: mobility, one position solve, velocity plus
+//! acceleration, and a 1,000-step trajectory.
+//!
+//! Families (both from `graphs/`, sized by a param):
+//! - `tsdam-ring`: the TSDAM ring of `graphs/tsdam-ring.toml`, `units` = N (25N joints,
+//!   9N + 1 loops, one of them round the ring), at N = 12, 20, 24, 48, 96, 200 (20 and 200
+//!   are the 500- and 5,000-joint sizes of the peer comparison in `benches/peers/`);
+//! - `scissor-chain`: the lazy tongs of `graphs/lazy-tongs.toml`, `n` = cells (3n + 1 joints,
+//!   n loops), from 10 to 10,000 cells.
+//!
+//! Tasks (the same as the peers'):
+//! - `mobility`: the rank decision at the reference ([`Mobility::at_reference`]) — load and
+//!   topology excluded;
+//! - `position`: one Newton corrector from the reference with the input moved by 0.01 (rad or
+//!   m; `Family::step`), to a conditioned residual of 1e-12; the sparse structure (symbolic
+//!   analysis) is built once outside the loop, as every solve after the first reuses it;
+//! - `motion`: velocity and acceleration at a solved configuration (evaluate the loops, factor,
+//!   two solves);
+//! - `trajectory1000`: the input follows the quintic profile from 0 to `TRAVEL` over 1 s, 1,001
+//!   samples, each with position (continuation from the previous sample), velocity and
+//!   acceleration of every joint, body and point ([`Trajectory::run`], what `screwkit
+//!   simulate` computes before writing CSV).
+//!
+//! Run: `cargo bench --bench solver` (all; about 15 minutes on 2 cores), or a part, e.g.
+//! `cargo bench --bench solver -- 'trajectory1000/tsdam-ring/(20|200)$'`.
+//! `SCREWKIT_BENCH_MAX_JOINTS` (default 60 000) skips larger sizes.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use screwkit_graph::{ParamOverride, Source, Topology, load};
+use screwkit_kinematics::engine;
+use screwkit_kinematics::sparse::SparseStructure;
+use screwkit_kinematics::{
+    DEFAULT_RANK_TOLERANCE, Kinematics, Mobility, Profile, Trajectory, TrajectorySpec,
+};
+use std::hint::black_box;
+use std::time::Duration;
+
+struct Family {
+    name: &'static str,
+    file: &'static str,
+    param: &'static str,
+    sizes: &'static [usize],
+    /// Joints for a size (closed form from the file's header).
+    joints: fn(usize) -> usize,
+    /// The input's increment for `position` and its travel for `trajectory1000`.
+    step: f64,
+    travel: f64,
+}
+
+const FAMILIES: &[Family] = &[
+    Family {
+        name: "tsdam-ring",
+        file: "tsdam-ring.toml",
+        param: "units",
+        sizes: &[4, 12, 20, 24, 48, 96, 200, 2000],
+        joints: |n| 25 * n,
+        step: 0.01,
+        travel: 0.3,
+    },
+    Family {
+        name: "scissor-chain",
+        file: "lazy-tongs.toml",
+        param: "n",
+        sizes: &[10, 100, 1000, 10_000],
+        joints: |n| 3 * n + 1,
+        // The slider S, in metres: 0.01 m opens the 30° cells to about 44°.
+        step: 0.001,
+        travel: 0.01,
+    },
+];
+
+fn max_joints() -> usize {
+    std::env::var("SCREWKIT_BENCH_MAX_JOINTS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(60_000)
+}
+
+fn mechanism(f: &Family, size: usize) -> (screwkit_graph::Mechanism, Kinematics) {
+    let path = format!("{}/graphs/{}", env!("CARGO_MANIFEST_DIR"), f.file);
+    let text = std::fs::read_to_string(&path).expect("graph file");
+    let over = ParamOverride::parse(&format!("{}={size}", f.param)).expect("param");
+    let m = load(&Source::new(f.file, text), &[over]).expect("loads");
+    let k = Kinematics::new(&m, &Topology::new(&m)).expect("model");
+    (m, k)
+}
+
+/// Sample counts and times that keep the whole run in minutes: big sizes get 10 samples.
+fn configure<'a>(
+    c: &'a mut Criterion,
+    group: &str,
+) -> criterion::BenchmarkGroup<'a, criterion::measurement::WallTime> {
+    let mut g = c.benchmark_group(group);
+    g.sample_size(10);
+    g.warm_up_time(Duration::from_millis(500));
+    g.measurement_time(Duration::from_secs(3));
+    g
+}
+
+fn bench_mobility(c: &mut Criterion) {
+    let mut g = configure(c, "mobility");
+    for f in FAMILIES {
+        for &n in f.sizes.iter().filter(|&&n| (f.joints)(n) <= max_joints()) {
+            let (m, _) = mechanism(f, n);
+            let t = Topology::new(&m);
+            g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
+                b.iter(|| {
+                    black_box(Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).unwrap())
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+fn bench_position(c: &mut Criterion) {
+    let mut g = configure(c, "position");
+    for f in FAMILIES {
+        for &n in f.sizes.iter().filter(|&&n| (f.joints)(n) <= max_joints()) {
+            let (_, k) = mechanism(f, n);
+            let passive: Vec<usize> = (0..k.model.freedom_count())
+                .filter(|x| !k.inputs.contains(x))
+                .collect();
+            let st = SparseStructure::new(&k.model, &passive).expect("sparse structure");
+            let mut q = k.reference();
+            q[k.inputs[0]] = f.step;
+            g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
+                b.iter(|| {
+                    let c = engine::newton(&st, &k.model, &k.geometry, q.clone(), &k.options)
+                        .map_err(|(_, e)| e)
+                        .expect("converges");
+                    black_box(c.q)
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+fn bench_motion(c: &mut Criterion) {
+    let mut g = configure(c, "motion");
+    for f in FAMILIES {
+        for &n in f.sizes.iter().filter(|&&n| (f.joints)(n) <= max_joints()) {
+            let (_, k) = mechanism(f, n);
+            let q = k.position(&k.reference(), &[f.step]).expect("solves").q;
+            g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
+                b.iter(|| black_box(k.motion(&q, &[1.0], &[0.5]).expect("motion")))
+            });
+        }
+    }
+    g.finish();
+}
+
+fn bench_trajectory(c: &mut Criterion) {
+    let mut g = configure(c, "trajectory1000");
+    for f in FAMILIES {
+        for &n in f.sizes.iter().filter(|&&n| (f.joints)(n) <= max_joints()) {
+            let (_, k) = mechanism(f, n);
+            let spec = TrajectorySpec {
+                input: k.model.freedoms[k.inputs[0]].label.clone(),
+                from: 0.0,
+                to: f.travel,
+                duration: 1.0,
+                steps: 1000,
+                profile: Profile::Quintic,
+            };
+            let traj = Trajectory::new(&k, spec).expect("valid trajectory");
+            g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
+                b.iter(|| black_box(traj.run(|_| {}).expect("runs").len()))
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_mobility,
+    bench_position,
+    bench_motion,
+    bench_trajectory
+);
+criterion_main!(benches);
