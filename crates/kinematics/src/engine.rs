@@ -154,12 +154,13 @@ fn rate_solve(
     factor: &SparseFactor<'_>,
     per_loop: Option<&[[f64; 6]]>,
     known: &[f64],
+    floor: f64,
 ) -> Result<Vec<f64>, SparseFailure> {
     let rhs = factor.rhs(per_loop, known);
     let floor = known
         .iter()
         .map(|v| v.abs())
-        .fold(0.0, f64::max)
+        .fold(floor, f64::max)
         .max(1e-300);
     let (x, rel) = factor.solve(&rhs, floor);
     if rel > CONSISTENCY_TOLERANCE && rhs.iter().flatten().any(|v| *v != 0.0) {
@@ -178,7 +179,7 @@ pub fn velocity(
     factor: &SparseFactor<'_>,
     known: &[f64],
 ) -> Result<Vec<f64>, SparseFailure> {
-    rate_solve(structure, factor, None, known)
+    rate_solve(structure, factor, None, known, 0.0)
 }
 
 /// The Lie-bracket bias Σ_{i<j} [q̇_i S_i, q̇_j S_j] of every loop in its own frame, conditioned.
@@ -212,5 +213,18 @@ pub fn acceleration(
         .iter()
         .map(|b| b.map(|x| -x))
         .collect();
-    rate_solve(structure, factor, Some(&minus_bias), known)
+    // The bias is a sum of brackets of size (Σ|c_i||q̇_i|)² per loop and may cancel to its
+    // roundoff (a linkage at a symmetric pose); measured against itself that roundoff would
+    // look inconsistent, so the brackets' size is the floor of the consistency test.
+    let mut t = 0;
+    let mut bracket_scale = 0.0f64;
+    for factors in &model.loops {
+        let mut s = 0.0;
+        for f in factors {
+            s += state.columns[t].iter().map(|x| x * x).sum::<f64>().sqrt() * qd[f.freedom].abs();
+            t += 1;
+        }
+        bracket_scale = bracket_scale.max(s * s);
+    }
+    rate_solve(structure, factor, Some(&minus_bias), known, bracket_scale)
 }

@@ -105,6 +105,18 @@ pub enum KinematicsError {
         "{what} cannot all be met: the inputs are not independent (relative residual {residual:.1e}); drive fewer joints"
     )]
     InconsistentInputs { what: String, residual: f64 },
+    /// Independent inputs whose rates have a first-order motion, but whose second-order
+    /// (Lie-bracket) terms leave the range of the passive joints' Jacobian: no motion with these
+    /// rates passes through the configuration. `sigma` is the Jacobian's smallest kept singular
+    /// value relative to the largest, `residual` the acceleration equations' relative residual.
+    #[error(
+        "the acceleration equations have no solution: the configuration is singular to second order (a dead centre, fold or bifurcation of the motion) — the rates close the loops to first order, but their second-order (Lie-bracket) terms are not in the range of the passive joints' Jacobian (rank {rank}, smallest kept σ/σ_max = {sigma:.2e}; relative residual {residual:.1e}), so no motion with these rates passes through here"
+    )]
+    SecondOrderSingular {
+        rank: usize,
+        sigma: f64,
+        residual: f64,
+    },
     /// A joint or value named on the command line that the mechanism does not have.
     #[error("{0}")]
     BadInput(String),

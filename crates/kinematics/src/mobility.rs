@@ -46,6 +46,8 @@ pub struct Mobility {
     /// How the rank was decided: `dense SVD` (every singular value) or `sparse shift-invert`
     /// (the smallest singular values only, see [`crate::sparse_rank`]).
     pub method: &'static str,
+    /// For the sparse method: why the smallest singular values may not have converged.
+    pub unsettled: Option<String>,
 }
 
 /// `Mobility::at_reference` decides by dense SVD up to this many matrix entries (about a
@@ -66,6 +68,12 @@ impl Mobility {
     /// singular values are too close to each other or to the tolerance (a long, ill-conditioned
     /// chain; axes nearly parallel or nearly intersecting).
     pub fn rank_warning(&self) -> Option<String> {
+        if let Some(why) = &self.unsettled {
+            return Some(format!(
+                "unsure rank decision: {why}; rank {} and mobility {} may be wrong (a dense SVD of a smaller copy of the mechanism decides exactly)",
+                self.rank, self.mobility
+            ));
+        }
         let kept = self.smallest_kept_sigma?;
         let gap = self.gap();
         let margin = kept / self.tolerance;
@@ -137,6 +145,10 @@ impl Mobility {
             singular_values: r.smallest.iter().rev().copied().collect(),
             length_scale: model.length_scale,
             method: "sparse shift-invert",
+            unsettled: (!r.settled).then(|| format!(
+                "the sparse iteration did not settle in {} iterations: the smallest kept singular value is at or below ~1e-6, where the normal equations cannot separate it from the null space",
+                r.iterations
+            )),
         })
     }
 
@@ -180,6 +192,7 @@ impl Mobility {
             singular_values: relative,
             length_scale: c.length_scale,
             method: "dense SVD",
+            unsettled: None,
         })
     }
 }

@@ -19,6 +19,7 @@ use faer::Mat;
 use nalgebra::Vector3;
 use num_dual::Dual2_64;
 use screwkit_screw::{Transform, Twist};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Relative SVD threshold for the kinematic Jacobians.
 pub const JACOBIAN_TOLERANCE: f64 = 1e-9;
@@ -26,6 +27,13 @@ pub const JACOBIAN_TOLERANCE: f64 = 1e-9;
 /// A consistent right-hand side leaves a relative residual at roundoff; an input set that the
 /// mechanism cannot follow leaves one of order 1.
 const CONSISTENCY_TOLERANCE: f64 = 1e-7;
+
+/// Which solve a right-hand side belongs to.
+#[derive(Clone, Copy, PartialEq)]
+enum Rhs {
+    Velocity,
+    Acceleration,
+}
 
 /// The world-frame constraint matrix at an assembled configuration, conditioned, split into
 /// passive and input columns.
@@ -37,6 +45,11 @@ pub struct VelocityProblem {
     pub j_passive: Mat<f64>,
     pub j_inputs: Mat<f64>,
     pub factor: LeastSquares,
+    /// (Σ_f |J_f| |q̇_f|)² of the last velocity solve (f64 bits): the size of the Lie-bracket
+    /// terms that make up the acceleration bias, so the scale of its roundoff. The bias itself
+    /// may cancel to roundoff (the Bennett linkage at its folded pose), and measured against
+    /// itself that roundoff would look like an inconsistent right-hand side.
+    bias_scale: AtomicU64,
 }
 
 /// What the velocity solve found out about the inputs.
@@ -71,16 +84,12 @@ impl VelocityProblem {
             j_passive,
             j_inputs,
             factor,
+            bias_scale: AtomicU64::new(0f64.to_bits()),
         })
     }
 
     /// Solve J_P x_P = rhs − J_I x_I for the passive part; full vector back.
-    fn solve(
-        &self,
-        x_inputs: &[f64],
-        rhs: &[f64],
-        what: &str,
-    ) -> Result<Vec<f64>, KinematicsError> {
+    fn solve(&self, x_inputs: &[f64], rhs: &[f64], kind: Rhs) -> Result<Vec<f64>, KinematicsError> {
         let n = self.passive.len() + self.inputs.len();
         let mut b = rhs.to_vec();
         for (c, xi) in x_inputs.iter().enumerate() {
@@ -89,17 +98,17 @@ impl VelocityProblem {
             }
         }
         let xp = self.factor.solve(&b);
-        let scale: f64 = x_inputs
+        let mut scale: f64 = x_inputs
             .iter()
             .map(|v| v.abs())
             .fold(0.0, f64::max)
             .max(1e-300);
+        if kind == Rhs::Acceleration {
+            scale = scale.max(f64::from_bits(self.bias_scale.load(Ordering::Relaxed)));
+        }
         let rel = relative_residual(&self.j_passive, &xp, &b, scale);
         if rel > CONSISTENCY_TOLERANCE && b.iter().any(|v| v.abs() > 0.0) {
-            return Err(KinematicsError::InconsistentInputs {
-                what: what.to_string(),
-                residual: rel,
-            });
+            return Err(self.inconsistent(kind, rel));
         }
         let mut x = vec![0.0; n];
         for (k, &f) in self.passive.iter().enumerate() {
@@ -111,10 +120,58 @@ impl VelocityProblem {
         Ok(x)
     }
 
+    /// Why a right-hand side has no solution. The input rates can only fail when the inputs
+    /// are not independent (an input column outside the passive columns' range). The
+    /// accelerations can fail that way too; but with independent inputs it is the bias, the
+    /// second-order terms of the motion with these rates, that leaves the range: the
+    /// configuration is singular to second order.
+    fn inconsistent(&self, kind: Rhs, residual: f64) -> KinematicsError {
+        let inputs_independent = (0..self.j_inputs.ncols()).all(|c| {
+            let col: Vec<f64> = (0..self.j_inputs.nrows())
+                .map(|r| self.j_inputs[(r, c)])
+                .collect();
+            let norm = col.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let x = self.factor.solve(&col);
+            norm == 0.0
+                || relative_residual(&self.j_passive, &x, &col, norm) <= CONSISTENCY_TOLERANCE
+        });
+        match kind {
+            Rhs::Acceleration if inputs_independent => KinematicsError::SecondOrderSingular {
+                rank: self.factor.rank,
+                sigma: self.factor.smallest_kept().unwrap_or(0.0),
+                residual,
+            },
+            Rhs::Acceleration => KinematicsError::InconsistentInputs {
+                what: "the input accelerations".to_string(),
+                residual,
+            },
+            Rhs::Velocity => KinematicsError::InconsistentInputs {
+                what: "the input rates".to_string(),
+                residual,
+            },
+        }
+    }
+
     /// Joint rates from input rates.
     pub fn velocity(&self, input_rates: &[f64]) -> Result<Vec<f64>, KinematicsError> {
         let rows = self.j_passive.nrows();
-        self.solve(input_rates, &vec![0.0; rows], "the input rates")
+        let qd = self.solve(input_rates, &vec![0.0; rows], Rhs::Velocity)?;
+        let column = |m: &Mat<f64>, c: usize| -> f64 {
+            (0..m.nrows())
+                .map(|r| m[(r, c)] * m[(r, c)])
+                .sum::<f64>()
+                .sqrt()
+        };
+        let size: f64 = (self.passive.iter().enumerate())
+            .map(|(c, &f)| column(&self.j_passive, c) * qd[f].abs())
+            .chain(
+                (self.inputs.iter().enumerate())
+                    .map(|(c, &f)| column(&self.j_inputs, c) * qd[f].abs()),
+            )
+            .sum();
+        self.bias_scale
+            .store((size * size).to_bits(), Ordering::Relaxed);
+        Ok(qd)
     }
 
     /// Joint accelerations from input accelerations and the bias term (conditioned rows).
@@ -124,7 +181,7 @@ impl VelocityProblem {
         bias: &[f64],
     ) -> Result<Vec<f64>, KinematicsError> {
         let rhs: Vec<f64> = bias.iter().map(|b| -b).collect();
-        self.solve(input_accels, &rhs, "the input accelerations")
+        self.solve(input_accels, &rhs, Rhs::Acceleration)
     }
 
     /// How many passive motions the inputs leave free, and how many of those are idle.

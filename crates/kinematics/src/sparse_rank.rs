@@ -31,6 +31,10 @@ pub struct SparseRank {
     pub unconstrained: usize,
     /// Subspace iterations used in all.
     pub iterations: usize,
+    /// Whether the iteration settled (the dropped count and the smallest kept value stopped
+    /// changing). It does not when the smallest kept σ² is below the shift (σ below ~1e-6): the
+    /// normal equations cannot separate it from the null space, and the decision is unsure.
+    pub settled: bool,
 }
 
 const MAX_ITERATIONS: usize = 60;
@@ -58,6 +62,7 @@ pub fn sparse_rank(
             largest_dropped: None,
             unconstrained,
             iterations: 0,
+            settled: true,
         });
     }
     let st = SparseStructure::new(model, &unknowns)?;
@@ -94,6 +99,7 @@ pub fn sparse_rank(
         });
         let mut previous: Option<Vec<f64>> = None;
         let mut ritz = Vec::new();
+        let mut settled = false;
         for it in 1..=MAX_ITERATIONS {
             iterations += 1;
             factor.normal_solve_in_place(x.as_mut());
@@ -106,7 +112,7 @@ pub fn sparse_rank(
             // margin reported) has converged to three digits; the rest of the block is not
             // needed.
             let count = |v: &[f64]| v.iter().filter(|&&s| s <= tolerance).count();
-            let settled = previous.as_ref().is_some_and(|p: &Vec<f64>| {
+            let settled_now = previous.as_ref().is_some_and(|p: &Vec<f64>| {
                 let k = count(&ritz);
                 k == count(p)
                     && match (p.get(k), ritz.get(k)) {
@@ -114,7 +120,8 @@ pub fn sparse_rank(
                         _ => true,
                     }
             });
-            if settled {
+            if settled_now {
+                settled = true;
                 break;
             }
             previous = Some(ritz.clone());
@@ -131,6 +138,7 @@ pub fn sparse_rank(
                 largest_dropped,
                 unconstrained,
                 iterations,
+                settled,
             });
         }
         b = (2 * b).min(nq);

@@ -451,3 +451,106 @@ fn stretched_five_bar_is_locked() {
     assert_eq!(r.refuted.len(), 6);
     assert!(r.refuted.iter().all(|p| !p.confirmed));
 }
+
+/// Bennett's relation tan(θ1/2) tan(θ2/2) = K, K = sin((β + α)/2) / sin((β − α)/2) (the file's
+/// header): θ2 = 2 atan(K cot(θ1/2)), and with c = cot(θ1/2)
+///   dθ2/dθ1   = −K (1 + c²) / (1 + K² c²),
+///   d²θ2/dθ1² = K c (1 + c²)(1 − K²) / (1 + K² c²)².
+/// Returns (θ2 − θ2_ref, dθ2/dθ1, d²θ2/dθ1²) at θ1 = θ1_ref + q1, for the file's α = 40°,
+/// β = 70°, θ1_ref = 120°.
+fn bennett_closed_form(q1: f64) -> (f64, f64, f64) {
+    let (alpha, beta, th1_ref) = (40f64.to_radians(), 70f64.to_radians(), 120f64.to_radians());
+    let k = ((beta + alpha) / 2.0).sin() / ((beta - alpha) / 2.0).sin();
+    let th2 = |th1: f64| 2.0 * (k / (th1 / 2.0).tan()).atan();
+    let c = 1.0 / ((th1_ref + q1) / 2.0).tan();
+    let d1 = -k * (1.0 + c * c) / (1.0 + k * k * c * c);
+    let d2 = k * c * (1.0 + c * c) * (1.0 - k * k) / (1.0 + k * k * c * c).powi(2);
+    (th2(th1_ref + q1) - th2(th1_ref), d1, d2)
+}
+
+/// J1 = +60° takes the Bennett linkage to its folded pose θ1 = π, θ2 = 0 (the file's "singular
+/// caveat"). It is not singular at all: the passive Jacobian keeps rank 3 with σ_min/σ_max ≈
+/// 0.11, and the motion θ2(θ1) is odd about θ1 = π, so the passive accelerations vanish there.
+/// The acceleration bias Σ[q̇_i S_i, q̇_j S_j] cancels to roundoff (~1e-15 against bracket
+/// terms of order 1), which the consistency test used to measure against itself and call
+/// "inputs not independent" (relative residual 0.91). At the fold and at a regular pose the
+/// velocities and accelerations are Bennett's closed form.
+#[test]
+fn bennett_fold_solves_velocity_and_acceleration_to_the_closed_form() {
+    let k = kinematics("bennett.toml", &[]);
+    let (j1, j2, j3, j4) = (
+        k.freedom("J1").unwrap(),
+        k.freedom("J2").unwrap(),
+        k.freedom("J3").unwrap(),
+        k.freedom("J4").unwrap(),
+    );
+    for (deg, rate, accel) in [
+        (60.0f64, 1.0, 0.0),
+        (60.0, 1.0, 0.5),
+        (30.0, 1.0, 0.0),
+        (30.0, 2.0, -0.7),
+    ] {
+        let q1 = deg.to_radians();
+        let c = k.position(&k.reference(), &[q1]).unwrap();
+        let p = VelocityProblem::new(&k.model, &k.geometry, &c.q, &k.inputs).unwrap();
+        assert_eq!(p.factor.rank, 3, "J1 = {deg}°");
+        assert!(p.factor.smallest_kept().unwrap() > 0.05, "J1 = {deg}°");
+        let s = k
+            .motion(&c.q, &[rate], &[accel])
+            .unwrap_or_else(|e| panic!("J1 = {deg}°, rate {rate}, accel {accel}: {e}"));
+        let (q2, d1, d2) = bennett_closed_form(q1);
+        let qd2 = d1 * rate;
+        let qdd2 = d2 * rate * rate + d1 * accel;
+        let what = format!(
+            "J1 = {deg}°, rate {rate}, accel {accel}: {:?} {:?}",
+            s.qd, s.qdd
+        );
+        assert!((s.q[j2] - q2).abs() < 1e-9, "{what}");
+        assert!((s.qd[j2] - qd2).abs() < 1e-9, "{what}");
+        assert!((s.qdd[j2] - qdd2).abs() < 1e-9, "{what}");
+        // θ3 = −θ1, θ4 = −θ2 along the motion.
+        assert!(
+            (s.qd[j3] + rate).abs() < 1e-9 && (s.qd[j4] + qd2).abs() < 1e-9,
+            "{what}"
+        );
+        assert!(
+            (s.qdd[j3] + accel).abs() < 1e-9 && (s.qdd[j4] + qdd2).abs() < 1e-9,
+            "{what}"
+        );
+        assert_eq!((s.qd[j1], s.qdd[j1]), (rate, accel));
+    }
+    // At the fold itself the passive accelerations vanish with a zero input acceleration.
+    assert!(bennett_closed_form(std::f64::consts::FRAC_PI_3).2.abs() < 1e-12);
+}
+
+/// The stretched four-bar (d = a + b + c) driven by two independent inputs: its rates close the
+/// loop to first order (the screw matrix has rank 2, the passive B, O4 columns span it), but the
+/// second-order part of the loop equation, −(a u² + b v² + c w²) along the line of the pivots
+/// (the file's header), cannot be met: the error names a configuration singular to second
+/// order, not dependent inputs.
+#[test]
+fn locked_dead_centre_is_singular_to_second_order() {
+    let mut k = kinematics("four-bar-dead-centre.toml", &[]);
+    k.set_inputs(&["O2".to_string(), "A".to_string()]).unwrap();
+    let q = k.reference();
+    let e = k.motion(&q, &[1.0, 0.0], &[0.0, 0.0]).unwrap_err();
+    match &e {
+        screwkit_kinematics::KinematicsError::SecondOrderSingular {
+            rank,
+            sigma,
+            residual,
+        } => {
+            assert_eq!(*rank, 2, "{e}");
+            assert!(*sigma > 1e-3, "{e}");
+            assert!(*residual > 1e-3, "{e}");
+        }
+        other => panic!("expected a second-order singularity, got {other:?}"),
+    }
+    let text = e.to_string();
+    assert!(text.contains("singular to second order"), "{text}");
+    assert!(!text.contains("not independent"), "{text}");
+    assert!(!e.is_input_error(), "a computation failure (exit status 1)");
+    // At rest nothing is asked of the second order.
+    let s = k.motion(&q, &[0.0, 0.0], &[0.0, 0.0]).unwrap();
+    assert!(s.qdd.iter().all(|x| x.abs() < 1e-12), "{:?}", s.qdd);
+}
