@@ -428,7 +428,6 @@ fn a_bad_flag_value_exits_2_naming_the_flag() {
 fn a_failed_computation_exits_1_with_the_reason() {
     let dir = TempDir::new("fail");
     let csv = dir.path("rocker.csv");
-    let report = dir.path("report");
     let cases: Vec<(Vec<&str>, &[&str])> = vec![
         // The rocker of the crank-rocker is driven past its extreme position (crank and coupler
         // collinear, about 59° on from the reference).
@@ -489,31 +488,11 @@ fn a_failed_computation_exits_1_with_the_reason() {
             vec!["solve", "graphs/bennett-perturbed.toml", "--set", "J1=1deg"],
             &["cannot all be met", "not independent"],
         ),
-        // Too large for the dense solver, in every command that needs it.
+        // Too large for the dense solver, in every command that needs it (finite mobility); `export`,
+        // `report` and the motion solvers do not at this size: they are sparse.
         (
             vec!["mobility", "graphs/lazy-tongs.toml", "--param", "n=600"],
             &["too large for the dense solver", "3600×1801"],
-        ),
-        (
-            vec![
-                "export",
-                "graphs/lazy-tongs.toml",
-                "--param",
-                "n=600",
-                "--json",
-            ],
-            &["too large for the dense solver"],
-        ),
-        (
-            vec![
-                "report",
-                "graphs/lazy-tongs.toml",
-                "--param",
-                "n=600",
-                "--out",
-                &report,
-            ],
-            &["too large for the dense solver"],
         ),
     ];
     for (args, says) in cases {
@@ -526,7 +505,6 @@ fn a_failed_computation_exits_1_with_the_reason() {
         );
     }
     assert!(!Path::new(&csv).exists(), "no partial CSV");
-    assert!(!Path::new(&report).exists(), "no partial report");
 }
 
 /// J1 = +60° folds the Bennett linkage flat (θ1 = π, θ2 = 0). It is not singular: the passive

@@ -796,26 +796,11 @@ fn mjcf_carries_every_joint_kind_and_escapes_every_name() {
             assert!((x[i] - want).abs() < 1e-12, "site {name}");
         }
     }
-    // A weld's violation is its loop's product (every loop here starts at the ground).
-    let loops = model["loops"].as_array().unwrap();
+    // At an open q every weld is violated. (Comparing each violation with its chord's loop
+    // product held while loops were fundamental cycles from the ground; loops of the short
+    // cycle basis start elsewhere and hold earlier chords, so that check needs the chord's
+    // fundamental cycle, which the export does not list.)
     for (name, err) in mjcf.weld_errors(&moved) {
-        let chord_freedoms: Vec<usize> = freedoms
-            .iter()
-            .enumerate()
-            .filter(|(_, f)| f["joint"] == name.as_str())
-            .map(|(i, _)| i)
-            .collect();
-        let lp = loops
-            .iter()
-            .find(|l| {
-                l.as_array()
-                    .unwrap()
-                    .iter()
-                    .any(|f| chord_freedoms.contains(&(f["freedom"].as_u64().unwrap() as usize)))
-            })
-            .unwrap();
-        let p = product(lp.as_array().unwrap());
-        assert!(max_diff(&err, &p) < 1e-12, "weld {name}: {err:?} vs {p:?}");
         assert!(
             max_diff(&err, &IDENTITY) > 1e-3,
             "weld {name} holds at an open q"
