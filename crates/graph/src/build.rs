@@ -15,6 +15,14 @@ use std::collections::{HashMap, HashSet};
 /// (`count = "1e9"`) is an error rather than an out-of-memory.
 pub const MAX_MODULE_COPIES: usize = 1_000_000;
 
+/// The most joints, points and module copies a file may expand to, in all. A per-module count
+/// alone does not bound the work: a few lines with several joints per copy, or several modules,
+/// multiply it (a 400-byte file of three-joint copies timed out the fuzzer, and took 33 s and
+/// 3.4 GB for `screwkit loops`). At this size
+/// loading takes about a second; nothing in screwkit analyses mechanisms nearly this large
+/// (see the dense-solver limit in docs/graph-format.md).
+pub const MAX_GRAPH_ELEMENTS: usize = 200_000;
+
 /// A `--param NAME=VALUE` given on the command line: VALUE is an expression (`18`, `90deg`).
 #[derive(Debug, Clone)]
 pub struct ParamOverride {
@@ -257,6 +265,8 @@ struct Builder<'a> {
     joint_ids: HashMap<String, Span>,
     points: Vec<Point>,
     point_ids: HashMap<String, Span>,
+    /// Module copies made so far, counted against [`MAX_GRAPH_ELEMENTS`].
+    copies: usize,
 }
 
 impl<'a> Builder<'a> {
@@ -272,6 +282,7 @@ impl<'a> Builder<'a> {
             joint_ids: HashMap::new(),
             points: Vec::new(),
             point_ids: HashMap::new(),
+            copies: 0,
         }
     }
 
@@ -581,6 +592,22 @@ impl<'a> Builder<'a> {
             .help("use a positive whole number (or a param holding one)"));
         }
         let n = count as usize;
+        // Checked before anything is expanded, so a file over the limit costs nothing.
+        let per_copy = 1 + raw.joint.len() + raw.point.len() + raw.link.len();
+        let total = self.joints.len() + self.points.len() + self.copies;
+        if n.saturating_mul(per_copy).saturating_add(total) > MAX_GRAPH_ELEMENTS {
+            return Err(GraphError::new(
+                ErrorKind::TooLarge,
+                format!(
+                    "the graph is too large: module `{module_id}` would make {n} copies of {} joints and points, {} elements with the {total} before it, above the limit of {MAX_GRAPH_ELEMENTS} joints, points and copies in all",
+                    per_copy - 1,
+                    n.saturating_mul(per_copy).saturating_add(total)
+                ),
+            )
+            .at(count_raw.span(), "too many copies")
+            .help("analyse fewer copies (a smaller `count`, e.g. `--param n=…`); see \"Limits\" in docs/graph-format.md"));
+        }
+        self.copies += n;
         let cyclic = raw.cyclic.as_ref().is_some_and(|c| *c.get_ref());
         let shared: HashSet<String> = raw.shared.iter().map(|s| s.get_ref().clone()).collect();
 

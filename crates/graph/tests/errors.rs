@@ -479,3 +479,53 @@ fn override_that_does_not_evaluate_is_the_command_lines_error() {
         assert!(!e.help.is_empty(), "{o}: {e:?}");
     }
 }
+
+/// A ring module of `count` copies of three joints around a shared frame.
+fn ring(count: &str, modules: usize) -> String {
+    let mut text = "name = \"ring\"\nground = \"frame\"\n".to_string();
+    for m in 0..modules {
+        text.push_str(&format!(
+            "[[module]]\nid = \"m{m}\"\ncount = {count}\nshared = [\"frame\"]\n"
+        ));
+        for (id, bodies) in [
+            ("A", "frame\", \"b"),
+            ("B", "b\", \"c"),
+            ("C", "c\", \"frame"),
+        ] {
+            text.push_str(&format!(
+                "[[module.joint]]\nid = \"{id}{m}\"\nkind = \"revolute\"\nbodies = [\"{bodies}\"]\nat = [0, 0, 0]\naxis = [0, 0, 1]\n"
+            ));
+        }
+    }
+    text
+}
+
+/// Found writing the fuzz harness (fuzz/regressions/graph/module-copies-times-joints): the
+/// per-module count limit did not bound the work, since copies multiply the joints of a module
+/// and modules add up; a 400-byte file expanded to three million joints (33 s, 3.4 GB). The
+/// total is checked before anything is expanded.
+#[test]
+fn expansion_beyond_the_element_limit_is_refused_before_it_is_made() {
+    use screwkit_graph::build::MAX_GRAPH_ELEMENTS;
+    let start = std::time::Instant::now();
+    let (e, src) = error_of(&ring("1000000", 1));
+    assert_eq!(e.kind, ErrorKind::TooLarge, "{e:?}");
+    assert_eq!(
+        src.text.get(e.span.clone().expect("a span")),
+        Some("1000000")
+    );
+    assert!(e.message.contains("would make 1000000 copies"), "{e:?}");
+    assert!(!e.help.is_empty());
+    // Modules add up: each within the limit, together over it, refused at the second count.
+    let half = (MAX_GRAPH_ELEMENTS / 4 / 2 + 1).to_string();
+    let (e, src) = error_of(&ring(&half, 2));
+    assert_eq!(e.kind, ErrorKind::TooLarge, "{e:?}");
+    let span = e.span.clone().expect("a span");
+    assert!(e.message.contains("module `m1`"), "{e:?}");
+    assert_eq!(src.line_col(span.start), (27, 9), "{e:?}");
+    assert!(start.elapsed().as_secs_f64() < 2.0, "{:?}", start.elapsed());
+    // Up to the limit loads.
+    let most = (MAX_GRAPH_ELEMENTS / 4 / 8).to_string();
+    let m = load(&Source::new("t.toml", ring(&most, 1)), &[]).expect("within the limit");
+    assert_eq!(m.joints.len(), 3 * MAX_GRAPH_ELEMENTS / 4 / 8);
+}
