@@ -19,7 +19,9 @@
 //! - `trajectory1000`: the input follows the quintic profile from 0 to `TRAVEL` over 1 s, 1,001
 //!   samples, each with position (continuation from the previous sample), velocity and
 //!   acceleration of every joint, body and point ([`Trajectory::run`], what `screwkit
-//!   simulate` computes before writing CSV).
+//!   simulate` computes before writing CSV), up to 200 ring units and 1,000 chain cells;
+//! - `trajectory10`: 10 steps with the same average input increment, at every size: the cost
+//!   per step up to 50,000 joints.
 //!
 //! Run: `cargo bench --bench solver` (all; about 15 minutes on 2 cores), or a part, e.g.
 //! `cargo bench --bench solver -- 'trajectory1000/tsdam-ring/(20|200)$'`.
@@ -45,6 +47,8 @@ struct Family {
     /// The input's increment for `position` and its travel for `trajectory1000`.
     step: f64,
     travel: f64,
+    /// Largest size for `trajectory1000` (10 samples of it must fit in minutes).
+    trajectory_max: usize,
 }
 
 const FAMILIES: &[Family] = &[
@@ -56,6 +60,7 @@ const FAMILIES: &[Family] = &[
         joints: |n| 25 * n,
         step: 0.01,
         travel: 0.3,
+        trajectory_max: 200,
     },
     Family {
         name: "scissor-chain",
@@ -66,6 +71,7 @@ const FAMILIES: &[Family] = &[
         // The slider S, in metres: 0.01 m opens the 30° cells to about 44°.
         step: 0.001,
         travel: 0.01,
+        trajectory_max: 1000,
     },
 ];
 
@@ -151,17 +157,23 @@ fn bench_motion(c: &mut Criterion) {
     g.finish();
 }
 
-fn bench_trajectory(c: &mut Criterion) {
-    let mut g = configure(c, "trajectory1000");
+/// A quintic motion of `steps` steps whose travel is `steps`/1000 of the family's: the same
+/// average input increment per step as the 1,000-step run.
+fn run_trajectory(c: &mut Criterion, group: &str, steps: usize, limit: fn(&Family) -> usize) {
+    let mut g = configure(c, group);
     for f in FAMILIES {
-        for &n in f.sizes.iter().filter(|&&n| (f.joints)(n) <= max_joints()) {
+        for &n in f
+            .sizes
+            .iter()
+            .filter(|&&n| (f.joints)(n) <= max_joints() && n <= limit(f))
+        {
             let (_, k) = mechanism(f, n);
             let spec = TrajectorySpec {
                 input: k.model.freedoms[k.inputs[0]].label.clone(),
                 from: 0.0,
-                to: f.travel,
-                duration: 1.0,
-                steps: 1000,
+                to: f.travel * steps as f64 / 1000.0,
+                duration: steps as f64 / 1000.0,
+                steps,
                 profile: Profile::Quintic,
             };
             let traj = Trajectory::new(&k, spec).expect("valid trajectory");
@@ -173,11 +185,20 @@ fn bench_trajectory(c: &mut Criterion) {
     g.finish();
 }
 
+fn bench_trajectory(c: &mut Criterion) {
+    run_trajectory(c, "trajectory1000", 1000, |f| f.trajectory_max);
+}
+
+fn bench_trajectory_steps(c: &mut Criterion) {
+    run_trajectory(c, "trajectory10", 10, |_| usize::MAX);
+}
+
 criterion_group!(
     benches,
     bench_mobility,
     bench_position,
     bench_motion,
+    bench_trajectory_steps,
     bench_trajectory
 );
 criterion_main!(benches);

@@ -488,10 +488,18 @@ fn a_failed_computation_exits_1_with_the_reason() {
             vec!["solve", "graphs/bennett-perturbed.toml", "--set", "J1=1deg"],
             &["cannot all be met", "not independent"],
         ),
-        // Too large for the dense solver, in every command that needs it (finite mobility); `export`,
-        // `report` and the motion solvers do not at this size: they are sparse.
+        // Too large for the dense solver where only it will do: exact sensitivities.
         (
-            vec!["mobility", "graphs/lazy-tongs.toml", "--param", "n=600"],
+            vec![
+                "solve",
+                "graphs/lazy-tongs.toml",
+                "--param",
+                "n=600",
+                "--set",
+                "S=0.001",
+                "--sensitivity",
+                "s",
+            ],
             &["too large for the dense solver", "3600×1801"],
         ),
     ];
@@ -545,4 +553,28 @@ fn bennett_at_its_fold_solves_velocity_and_acceleration() {
         "J1=0.5",
     ])
     .success();
+}
+
+#[test]
+fn mobility_beyond_the_dense_limit_is_sparse_and_says_what_it_skips() {
+    // 600 cells: a 3600×1801 matrix, above the 1e6 entries of the dense rank decision. Closed
+    // form (the file's header): mobility 1 for every n.
+    let r = run(&[
+        "mobility",
+        "graphs/lazy-tongs.toml",
+        "--param",
+        "n=600",
+        "--json",
+    ]);
+    assert_eq!(r.status, Some(0), "{}", r.describe());
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v["mobility"], 1);
+    assert_eq!(v["method"], "sparse shift-invert");
+    assert!(v["finite_mobility"].is_null());
+    assert!(
+        v["finite_mobility_note"]
+            .as_str()
+            .unwrap()
+            .contains("not analysed")
+    );
 }

@@ -97,18 +97,61 @@ fn mobility(a: MobilityArgs) -> Result<(), CliError> {
     let topology = Topology::new(&m);
     let mob = Mobility::at_reference(&m, &topology, a.tolerance)
         .map_err(|e| kinematics_error(e, &source))?;
-    let finite = screwkit_kinematics::singular::at_reference(&m, &topology, a.tolerance)
-        .map_err(|e| kinematics_error(e, &source))?;
-    if a.json {
-        println!("{}", mobility_json(&mob, &finite));
+    // The finite-mobility analysis steps the dense solver; above the size where the rank itself
+    // is decided sparse it would take minutes, so it is reported as not analysed.
+    let finite = if mob.method == "dense SVD" {
+        Some(
+            screwkit_kinematics::singular::at_reference(&m, &topology, a.tolerance)
+                .map_err(|e| kinematics_error(e, &source))?,
+        )
     } else {
-        print!("{}", mobility_text(&mob, &finite));
+        None
+    };
+    if a.json {
+        println!("{}", mobility_json(&mob, finite.as_ref()));
+    } else {
+        print!("{}", mobility_text(&mob, finite.as_ref()));
     }
     Ok(())
 }
 
-/// The contract's fields (in its order), then ours.
-fn mobility_json(m: &Mobility, f: &FiniteMobility) -> serde_json::Value {
+/// Why the finite mobility was not analysed.
+fn finite_not_analysed(m: &Mobility) -> String {
+    format!(
+        "not analysed: the {}×{} loop-closure matrix is above the {:.0e} entries up to which the rank is decided by dense SVD, and the finite-mobility test steps the dense solver",
+        6 * m.loops,
+        m.freedoms,
+        screwkit_kinematics::mobility::DENSE_RANK_ENTRIES as f64
+    )
+}
+
+/// The contract's fields (in its order), then ours. Without a finite-mobility analysis its
+/// fields are null and `finite_mobility_note` says why.
+fn mobility_json(m: &Mobility, f: Option<&FiniteMobility>) -> serde_json::Value {
+    let Some(f) = f else {
+        return serde_json::json!({
+            "mechanism": m.mechanism,
+            "bodies": m.bodies,
+            "joints": m.joints,
+            "freedoms": m.freedoms,
+            "loops": m.loops,
+            "rank": m.rank,
+            "mobility": m.mobility,
+            "redundant_constraints": m.redundant_constraints,
+            "gruebler_kutzbach": m.gruebler_kutzbach,
+            "singular": null,
+            "finite_mobility": null,
+            "idle_freedoms": null,
+            "tolerance": m.tolerance,
+            "smallest_kept_sigma": m.smallest_kept_sigma,
+            "largest_dropped_sigma": m.largest_dropped_sigma,
+            "singular_values": m.singular_values,
+            "length_scale": m.length_scale,
+            "method": m.method,
+            "finite_mobility_note": finite_not_analysed(m),
+            "rank_warning": m.rank_warning(),
+        });
+    };
     serde_json::json!({
         "mechanism": m.mechanism,
         "bodies": m.bodies,
@@ -127,6 +170,7 @@ fn mobility_json(m: &Mobility, f: &FiniteMobility) -> serde_json::Value {
         "largest_dropped_sigma": m.largest_dropped_sigma,
         "singular_values": m.singular_values,
         "length_scale": m.length_scale,
+        "method": m.method,
         "branches": f.branches,
         "rank_nearby": f.rank_nearby,
         "rank_warning": m.rank_warning(),
@@ -137,7 +181,7 @@ fn sci(x: Option<f64>) -> String {
     x.map_or_else(|| "none".to_string(), |v| format!("{v:.3e}"))
 }
 
-fn mobility_text(m: &Mobility, f: &FiniteMobility) -> String {
+fn mobility_text(m: &Mobility, f: Option<&FiniteMobility>) -> String {
     let mut out = format!("{}\n", m.mechanism);
     if let Some(w) = m.rank_warning() {
         out.push_str(&format!("  WARNING: {w}\n"));
@@ -153,7 +197,8 @@ fn mobility_text(m: &Mobility, f: &FiniteMobility) -> String {
         m.rank
     ));
     out.push_str(&format!(
-        "    singular values / largest: smallest kept {}, largest dropped {} (tolerance {:e}",
+        "    singular values / largest ({}): smallest kept {}, largest dropped {} (tolerance {:e}",
+        m.method,
         sci(m.smallest_kept_sigma),
         sci(m.largest_dropped_sigma),
         m.tolerance
@@ -176,7 +221,10 @@ fn mobility_text(m: &Mobility, f: &FiniteMobility) -> String {
         "differs: the counting formula ignores the special geometry"
     };
     out.push_str(&format!("  Grübler–Kutzbach count: {gk} ({note})\n"));
-    out.push_str(&format!("  finite mobility: {}\n", f.summary()));
+    match f {
+        Some(f) => out.push_str(&format!("  finite mobility: {}\n", f.summary())),
+        None => out.push_str(&format!("  finite mobility: {}\n", finite_not_analysed(m))),
+    }
     out
 }
 

@@ -16,6 +16,7 @@ use clap::Parser;
 
 fn main() -> std::process::ExitCode {
     restore_default_sigpipe();
+    screwkit_kinematics::single_threaded();
     let cli = args::Cli::parse();
     match commands::run(cli) {
         Ok(()) => std::process::ExitCode::SUCCESS,

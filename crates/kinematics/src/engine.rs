@@ -162,7 +162,7 @@ fn rate_solve(
         .map(|v| v.abs())
         .fold(floor, f64::max)
         .max(1e-300);
-    let (x, rel) = factor.solve(&rhs, floor);
+    let (x, rel) = factor.solve_with(&rhs, floor, true);
     if rel > CONSISTENCY_TOLERANCE && rhs.iter().flatten().any(|v| *v != 0.0) {
         return Err(SparseFailure::Inconsistent { residual: rel });
     }

@@ -40,3 +40,11 @@ pub use solve::{Engine, Kinematics, SPARSE_FROM_FREEDOMS};
 pub use trajectory::{
     InvalidTrajectory, Profile, ProfileValue, Sample, SimulationError, Trajectory, TrajectorySpec,
 };
+
+/// Run every factorisation of this process on one thread. The solves here are small enough that
+/// threads within one do not pay, parallelism belongs across configurations (`screwkit sweep`),
+/// and faer's parallel SVD changes the last digits with the number of cores: one thread makes a
+/// run's numbers the same on every machine.
+pub fn single_threaded() {
+    faer::set_global_parallelism(faer::Par::Seq);
+}

@@ -30,10 +30,12 @@
 use crate::model::KinematicModel;
 use faer::Side;
 use faer::linalg::solvers::SolveCore;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::linalg::solvers::SolveLstsqCore;
+use faer::sparse::linalg::solvers::{Llt, Qr, SymbolicLlt, SymbolicQr};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut};
 use std::ops::Range;
+use std::sync::OnceLock;
 
 /// Loops with at most this many terms are one block of six rows.
 pub const DIRECT_TERMS: usize = 24;
@@ -41,6 +43,10 @@ pub const DIRECT_TERMS: usize = 24;
 pub const SEGMENT_TERMS: usize = 8;
 
 const NONE: u32 = u32::MAX;
+
+/// A rate solve whose refined normal equations leave a relative residual above this is solved
+/// again by sparse QR.
+pub const QR_TRIGGER: f64 = 1e-12;
 
 /// Refinement steps of the corrected semi-normal equations, at most.
 const MAX_REFINEMENTS: usize = 6;
@@ -134,6 +140,20 @@ pub struct SparseStructure {
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
     symbolic: SymbolicLlt<u32>,
+    /// The system matrix A itself (6 rows per block), column-major, for the QR fallback: where
+    /// each entry's value comes from.
+    a_col_ptr: Vec<u32>,
+    a_row_idx: Vec<u32>,
+    a_source: Vec<Entry>,
+    /// Its symbolic QR analysis, made the first time a solve needs it.
+    symbolic_qr: OnceLock<Result<SymbolicQr<u32>, String>>,
+}
+
+/// The value of an entry of A: a component of a term's column, or ±1 of a running sum.
+#[derive(Debug, Clone, Copy)]
+enum Entry {
+    Term { term: u32, component: u8 },
+    Constant(f64),
 }
 
 impl SparseStructure {
@@ -274,7 +294,46 @@ impl SparseStructure {
             SymbolicSparseColMatRef::new_checked(unknowns, unknowns, &col_ptr, None, &row_idx);
         let symbolic = SymbolicLlt::try_new(pattern, Side::Lower)
             .map_err(|e| SparseFailure::Factorization(format!("{e:?}")))?;
+        // A's pattern: six rows per block; a term fills its six, a running sum one.
+        let mut a_entries: Vec<(u32, u32, Entry)> = Vec::new();
+        for (b, block) in blocks.iter().enumerate() {
+            let row = 6 * b as u32;
+            for col in &columns[block.columns.clone()] {
+                match *col {
+                    Column::Term { term, unknown } => {
+                        for r in 0..6u8 {
+                            a_entries.push((
+                                unknown,
+                                row + u32::from(r),
+                                Entry::Term { term, component: r },
+                            ));
+                        }
+                    }
+                    Column::Aux {
+                        unknown,
+                        component,
+                        sign,
+                    } => {
+                        a_entries.push((unknown, row + u32::from(component), Entry::Constant(sign)))
+                    }
+                }
+            }
+        }
+        a_entries.sort_unstable_by_key(|&(c, r, _)| (c, r));
+        let mut a_col_ptr = vec![0u32; unknowns + 1];
+        for &(c, _, _) in &a_entries {
+            a_col_ptr[c as usize + 1] += 1;
+        }
+        for c in 0..unknowns {
+            a_col_ptr[c + 1] += a_col_ptr[c];
+        }
+        let a_row_idx = a_entries.iter().map(|&(_, r, _)| r).collect();
+        let a_source = a_entries.iter().map(|&(_, _, e)| e).collect();
         Ok(Self {
+            a_col_ptr,
+            a_row_idx,
+            a_source,
+            symbolic_qr: OnceLock::new(),
             unknown_freedoms: unknown_freedoms.to_vec(),
             unknowns,
             unknown_of,
@@ -393,6 +452,7 @@ impl SparseStructure {
             structure: self,
             llt,
             c: c.to_vec(),
+            qr: OnceLock::new(),
         })
     }
 }
@@ -402,6 +462,8 @@ pub struct SparseFactor<'s> {
     structure: &'s SparseStructure,
     llt: Llt<u32, f64>,
     c: Vec<[f64; 6]>,
+    /// A sparse QR of A, made the first time the normal equations are not accurate enough.
+    qr: OnceLock<Option<Qr<u32, f64>>>,
 }
 
 impl SparseFactor<'_> {
@@ -474,6 +536,13 @@ impl SparseFactor<'_> {
     /// right-hand side per block. Returns the unknowns and the relative residual
     /// |A x − b| / max(|b|, `floor`) on the original rows.
     pub fn solve(&self, b: &[[f64; 6]], floor: f64) -> (Vec<f64>, f64) {
+        self.solve_with(b, floor, false)
+    }
+
+    /// As [`Self::solve`]; with `accurate`, a system the refined normal equations leave above
+    /// [`QR_TRIGGER`] is solved again by sparse QR of A, which does not square the condition
+    /// number (a long, ill-conditioned chain), and the better answer is kept.
+    pub fn solve_with(&self, b: &[[f64; 6]], floor: f64, accurate: bool) -> (Vec<f64>, f64) {
         let mut x = self.normal_solve(self.apply_transpose(b));
         let residual = |x: &[f64]| -> Vec<[f64; 6]> {
             self.apply(x)
@@ -507,7 +576,62 @@ impl SparseFactor<'_> {
                 break;
             }
         }
+        if accurate
+            && rel > QR_TRIGGER
+            && let Some(qr) = self.qr()
+        {
+            let rows = 6 * self.structure.blocks.len();
+            let mut rhs = faer::Mat::from_fn(rows, 1, |i, _| b[i / 6][i % 6]);
+            qr.solve_lstsq_in_place_with_conj(Conj::No, rhs.as_mut());
+            let xq: Vec<f64> = (0..self.structure.unknowns).map(|i| rhs[(i, 0)]).collect();
+            let rel_q = norm(&residual(&xq)) / scale;
+            if rel_q < rel {
+                return (xq, rel_q);
+            }
+        }
         (x, rel)
+    }
+
+    /// The sparse QR of A at this configuration, if faer can make it.
+    fn qr(&self) -> Option<&Qr<u32, f64>> {
+        self.qr
+            .get_or_init(|| {
+                let s = self.structure;
+                let symbolic = s
+                    .symbolic_qr
+                    .get_or_init(|| {
+                        let pattern = SymbolicSparseColMatRef::new_checked(
+                            6 * s.blocks.len(),
+                            s.unknowns,
+                            &s.a_col_ptr,
+                            None,
+                            &s.a_row_idx,
+                        );
+                        SymbolicQr::try_new(pattern).map_err(|e| format!("{e:?}"))
+                    })
+                    .as_ref()
+                    .ok()?;
+                let values: Vec<f64> = s
+                    .a_source
+                    .iter()
+                    .map(|e| match *e {
+                        Entry::Term { term, component } => {
+                            self.c[term as usize][component as usize]
+                        }
+                        Entry::Constant(v) => v,
+                    })
+                    .collect();
+                let pattern = SymbolicSparseColMatRef::new_checked(
+                    6 * s.blocks.len(),
+                    s.unknowns,
+                    &s.a_col_ptr,
+                    None,
+                    &s.a_row_idx,
+                );
+                Qr::try_new_with_symbolic(symbolic.clone(), SparseColMatRef::new(pattern, &values))
+                    .ok()
+            })
+            .as_ref()
     }
 
     /// Block right-hand sides from loop-level vectors (residual or bias, one per loop, placed

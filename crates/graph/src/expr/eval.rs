@@ -137,7 +137,7 @@ fn node<T: Scalar>(e: &Expr, vars: &dyn Fn(&str) -> Option<T>) -> Result<(T, boo
                     if b.value() == 0.0 {
                         return zero;
                     }
-                    let q = a / b;
+                    let q = divide(a, b);
                     if !q.value().is_finite() {
                         return zero;
                     }
@@ -161,20 +161,33 @@ fn node<T: Scalar>(e: &Expr, vars: &dyn Fn(&str) -> Option<T>) -> Result<(T, boo
     Ok((finite(v, span)?, constant))
 }
 
+/// The largest integer exponent evaluated with `powi`. num-dual's `powi` multiplies
+/// `n (n − 1)` in `i32` for second derivatives (`Dual2`, `HyperDual`), which overflows beyond
+/// this; larger exponents take the `powf` path, whose value differs only by rounding.
+const MAX_POWI: i32 = 46_340;
+
 /// `b^e`; `e_const` says `e` is free of variables.
 ///
 /// The value never depends on `e_const`, so substituting numbers for variables (or folding)
-/// cannot change it: an integer-valued exponent always goes through `powi`.
+/// cannot change it: an integer-valued exponent up to [`MAX_POWI`] always goes through `powi`.
+/// In every scalar type the value is the one `f64` computes, so that all of them take the same
+/// branches (see [`with_f64_value`]).
 fn pow<T: Scalar>(b: T, e: T, e_const: bool, span: &Span) -> Result<T, EvalError> {
     let (bv, ev) = (b.value(), e.value());
     let integer = ev.fract() == 0.0;
     let zero_to_negative = || domain("^", format!("0 raised to the negative power {ev}"), span);
-    if integer && ev.abs() <= f64::from(i32::MAX) {
+    if integer && ev.abs() <= f64::from(MAX_POWI) {
         if bv == 0.0 && ev < 0.0 {
             return zero_to_negative();
         }
         // In range and integral, so the cast is exact.
-        let p = b.powi(ev as i32);
+        let n = ev as i32;
+        // num-dual computes `b^n` as `b^(n−3)·b·b·b` (to share `b^(n−3)` with the
+        // derivatives), which for a negative n overflows or underflows before the result does:
+        // `(2.1e-307)^-1` is 4.8e306 but was infinite in dual numbers, `(1e100)^-3` was 0. As a
+        // power of 1/b every intermediate lies between 1 and the result.
+        let p = if n < 0 { b.recip().powi(-n) } else { b.powi(n) };
+        let p = with_power_value(p, b, T::cst(ev), bv.powi(n));
         if e_const || bv == 0.0 {
             return Ok(p);
         }
@@ -184,7 +197,8 @@ fn pow<T: Scalar>(b: T, e: T, e_const: bool, span: &Span) -> Result<T, EvalError
         return Ok(p * ComplexField::exp(shift));
     }
     if bv > 0.0 {
-        Ok(b.powf(e))
+        // Dual numbers compute this as exp(e ln b), which rounds differently from `f64::powf`.
+        Ok(with_power_value(b.powf(e), b, e, bv.powf(ev)))
     } else if bv == 0.0 {
         if ev > 0.0 {
             Ok(T::zero())
@@ -194,7 +208,7 @@ fn pow<T: Scalar>(b: T, e: T, e_const: bool, span: &Span) -> Result<T, EvalError
     } else if integer {
         // A huge even or odd integer.
         let odd = (ev / 2.0).fract() != 0.0;
-        let m = (-b).powf(e);
+        let m = with_power_value((-b).powf(e), -b, e, (-bv).powf(ev));
         Ok(if odd { -m } else { m })
     } else {
         domain(
@@ -203,6 +217,44 @@ fn pow<T: Scalar>(b: T, e: T, e_const: bool, span: &Span) -> Result<T, EvalError
             span,
         )
     }
+}
+
+/// `x` with its value replaced by `value` (what `f64` computes for it) and its derivative parts
+/// kept. Branch decisions look at values, so a dual number whose value differed from `f64`'s
+/// by rounding could take another branch (`1 / (2^0.5 - sqrt(2))` divides by zero in `f64`,
+/// and did not in dual numbers); with the same value it cannot. The two differ by a few ulps,
+/// so the shift is exact, and an `f64` (or any `x` already right) is returned unchanged.
+fn with_f64_value<T: Scalar>(x: T, value: f64) -> T {
+    if x.value() == value {
+        x
+    } else {
+        x + T::cst(value - x.value())
+    }
+}
+
+/// A power `x = b^e` (b ≠ 0) with the value `value` that `f64` computes. When num-dual's own
+/// power overflowed where `f64`'s did not (its intermediate products pass the result, or its
+/// exp(e ln b) rounds past `f64::MAX`), it is rebuilt as `value · exp(e ln|b| − that value)`:
+/// the exponential is exactly 1 in value, carries the derivatives, and cannot overflow.
+fn with_power_value<T: Scalar>(x: T, b: T, e: T, value: f64) -> T {
+    if x.value().is_finite() || !value.is_finite() {
+        return with_f64_value(x, value);
+    }
+    let l = e * ComplexField::ln(ComplexField::abs(b));
+    T::cst(value) * ComplexField::exp(l - T::cst(l.value()))
+}
+
+/// `a / b` (b ≠ 0) with `f64`'s value. Dual numbers divide as `a · (1/b)`, which rounds
+/// differently and, for a subnormal `b`, overflows even where `a / b` does not (`0 / 1e-310`
+/// was NaN); such a `b` is scaled first by 2^64, exactly.
+fn divide<T: Scalar>(a: T, b: T) -> T {
+    let q = if b.value().abs() < f64::MIN_POSITIVE {
+        let s = T::cst(2f64.powi(64));
+        (a * s) / (b * s)
+    } else {
+        a / b
+    };
+    with_f64_value(q, a.value() / b.value())
 }
 
 fn call<T: Scalar>(func: Func, args: &[T], span: &Span) -> Result<T, EvalError> {
@@ -229,7 +281,8 @@ fn call<T: Scalar>(func: Func, args: &[T], span: &Span) -> Result<T, EvalError> 
     Ok(match func {
         Func::Sin => ComplexField::sin(x),
         Func::Cos => ComplexField::cos(x),
-        Func::Tan => ComplexField::tan(x),
+        // Dual numbers compute tan as sin / cos, which rounds differently.
+        Func::Tan => with_f64_value(ComplexField::tan(x), xv.tan()),
         Func::Atan => ComplexField::atan(x),
         Func::Asin | Func::Acos => {
             if !(-1.0..=1.0).contains(&xv) {
@@ -527,5 +580,100 @@ mod tests {
         let e = parse("1 / (x - 0.5)").unwrap();
         let r = e.eval(&|_: &str| Some(Dual64::new(0.5, 1.0)));
         assert!(matches!(r, Err(EvalError::DivisionByZero { .. })));
+    }
+
+    /// `src` at x = `x0` in f64, and the values of `Dual64`, `Dual2_64` and `HyperDual64`
+    /// (which must all equal it exactly, or all be errors).
+    fn every_scalar(src: &str, x0: f64) -> Result<f64, EvalError> {
+        let e = parse(src).unwrap_or_else(|err| panic!("{src}: {err}"));
+        let var = |n: &str| n == "x";
+        let f = e.eval::<f64>(&|n| var(n).then_some(x0));
+        let d1 = e
+            .eval(&|n| var(n).then(|| Dual64::new(x0, 1.0)))
+            .map(|d| d.re);
+        let d2 = e
+            .eval(&|n| var(n).then(|| Dual2_64::new(x0, 1.0, 0.0)))
+            .map(|d| d.re);
+        let h = e
+            .eval(&|n| var(n).then(|| HyperDual64::new(x0, 1.0, 1.0, 0.0)))
+            .map(|d| d.re);
+        for (name, v) in [("Dual64", &d1), ("Dual2_64", &d2), ("HyperDual64", &h)] {
+            match (&f, v) {
+                (Ok(a), Ok(b)) => assert_eq!(a.to_bits(), b.to_bits(), "{src}: {name}"),
+                (Err(_), Err(_)) => {}
+                _ => panic!("{src}: f64 {f:?} but {name} {v:?}"),
+            }
+        }
+        f
+    }
+
+    /// Fuzzing (fuzz/regressions/expr/dual-power-overflows-early) found `21e-308^-1` finite in
+    /// f64 but infinite in dual numbers: num-dual computes `b^n` as `b^(n−3)·b·b·b`. Dual
+    /// numbers also rounded `powf` differently, and their second derivatives of `powi`
+    /// multiplied `n (n − 1)` in i32 (a panic with overflow checks).
+    #[test]
+    fn powers_have_the_f64_value_in_every_scalar_type() {
+        assert_eq!(every_scalar("21e-308^-1", 0.0), Ok(1.0 / 21e-308));
+        assert_eq!(every_scalar("1e100^-3", 0.0), Ok(1e100f64.powi(-3)));
+        assert_eq!(every_scalar("x^-2", 1e-154), Ok(1e-154f64.powi(-2)));
+        assert!((every_scalar("x^-3", 0.35).unwrap() - 0.35f64.powi(-3)).abs() < 1e-14);
+        for (src, x0) in [
+            ("x^0.5", 2.0),
+            ("2^x", 0.3),
+            ("x^x", 1.7),
+            ("x^50000", 1.00001),
+            ("x^-46341", 1.00001),
+            ("(-x)^46341", 1.00001),
+            ("(-x)^-46342", 1.00001),
+            ("x^46340", 1.00001),
+            ("x^1e300", 1.0),
+        ] {
+            every_scalar(src, x0).unwrap_or_else(|err| panic!("{src}: {err}"));
+        }
+        // A difference that a division by it would see: f64 divides by zero, so must duals.
+        let r = every_scalar("1 / (2^0.5 - sqrt(2))", 0.0);
+        assert!(matches!(r, Err(EvalError::DivisionByZero { .. })), "{r:?}");
+        // Quotients and tangents, which dual numbers round their own way, and a power past
+        // which num-dual's exp(e ln b) overflows.
+        for (src, x0) in [
+            ("x / 3", 0.7),
+            ("0 / x", 1e-310),
+            ("x / 1e-310", 1e-310),
+            ("tan(x)", 0.7),
+            ("tan(x)", 1.5707963267948966),
+            ("1 / (tan(x) - tan(0.7))", 0.7),
+        ] {
+            let _ = every_scalar(src, x0);
+        }
+        // f64 says 1.7976931348622794e308; num-dual's exp(e ln 3) overflowed.
+        let top = 3f64.powf(646.0720676571724);
+        assert!(top.is_finite());
+        assert_eq!(every_scalar("3^646.0720676571724", 0.0), Ok(top));
+        assert_eq!(every_scalar("x^646.0720676571724", 3.0), Ok(top));
+        let d = parse("x^646.0720676571724")
+            .unwrap()
+            .eval(&|_: &str| Some(Dual64::new(3.0, 1e-300)))
+            .unwrap();
+        let expected = top * 1e-300 / 3.0 * 646.0720676571724;
+        assert!((d.eps / expected - 1.0).abs() < 1e-12, "{d:?}");
+        assert_eq!(every_scalar("0 / x", 1e-310), Ok(0.0));
+        assert_eq!(every_scalar("x / 1e-310", 1e-310), Ok(1.0));
+        // The derivatives are still those of the power.
+        let d = parse("x^-3")
+            .unwrap()
+            .eval(&|_: &str| Some(Dual64::new(1e-50, 1.0)))
+            .unwrap();
+        assert_eq!(d.re, 1e-50f64.powi(-3));
+        assert!((d.eps / -3e200 - 1.0).abs() < 1e-12, "{d:?}");
+        let d = parse("x^50000")
+            .unwrap()
+            .eval(&|_: &str| Some(Dual2_64::new(1.00001, 1.0, 0.0)))
+            .unwrap();
+        let v = 1.00001f64.powf(50000.0);
+        assert!(
+            (d.v1 / (50000.0 * v / 1.00001) - 1.0).abs() < 1e-12,
+            "{d:?}"
+        );
+        assert!((d.v2 / (50000.0 * 49999.0 * v / 1.00001 / 1.00001) - 1.0).abs() < 1e-12);
     }
 }
