@@ -1,0 +1,392 @@
+"""Peers in the same run: screwkit against a NumPy/SciPy implementation of its algorithm and
+against MuJoCo, on the TSDAM ring, with agreement checks. Started by `benches/peers/run`, which
+prepares the venv and the release build first; see `run --help`.
+
+For each ring size N (graphs/tsdam-ring.toml --param units=N: 25 N joints, input O#1):
+  mobility        numpy_peer: rank of the dense conditioned screw matrix by SVD
+  position        numpy_peer: one Newton corrector from the reference, input at 0.01 rad
+  trajectory1000  numpy_peer: quintic 0 -> 0.3 rad over 1 s at 1001 instants, Newton + velocity +
+                  acceleration at each; MuJoCo: 1000 mj_step of the exported MJCF, input servoed
+screwkit's times are criterion's mean (target/criterion/<task>/tsdam-ring/<N>/new/estimates.json,
+mean.point_estimate) from `cargo bench --bench solver`, when that bench exists.
+Agreement: the same mobility as `screwkit mobility --json`; point positions within 1e-6 m of
+`screwkit solve FILE --param units=N --set O#1=V --json` after the same motion.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+GRAPH = "graphs/tsdam-ring.toml"
+INPUT = "O#1"
+POSITION_VALUE = 0.01
+TRAJECTORY_TO = 0.3
+TOLERANCE_M = 1e-6
+TASKS = ["mobility", "position", "trajectory1000"]
+
+
+def log(msg):
+    print(f"[peers {time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
+
+
+def sh(cmd, timeout=None, env=None, cwd=ROOT):
+    """Run a command; (ok, stdout, stderr or reason, seconds)."""
+    t0 = time.perf_counter()
+    try:
+        p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, env=env)
+    except subprocess.TimeoutExpired:
+        return False, "", f"timed out after {timeout:.0f} s", time.perf_counter() - t0
+    dt = time.perf_counter() - t0
+    if p.returncode != 0:
+        err = [e.strip(" │×") for e in p.stderr.strip().splitlines() if e.strip(" │×")]
+        # a Python traceback ends with the error; a screwkit diagnostic starts with it
+        keep = err[-1:] if err and err[0].startswith("Traceback") else err[:3]
+        return False, p.stdout, f"exit {p.returncode}: " + " ".join(keep), dt
+    return True, p.stdout, p.stderr, dt
+
+
+def fmt_time(s):
+    if s is None:
+        return "n/a"
+    if s >= 1:
+        return f"{s:.2f} s"
+    if s >= 1e-3:
+        return f"{s * 1e3:.2f} ms"
+    return f"{s * 1e6:.1f} µs"
+
+
+def max_point_deviation(points, solved):
+    """Largest coordinate difference between {id: [x, y, z]} and solve's points (m)."""
+    worst = 0.0
+    for pid, p in solved["points"].items():
+        q = points[pid]
+        worst = max(worst, *(abs(a - b) for a, b in zip(q, p["position"])))
+    return worst
+
+
+# ---------------------------------------------------------------------------------------------
+# screwkit's times from criterion
+
+
+def solver_bench_present():
+    cargo = (ROOT / "Cargo.toml").read_text()
+    return (ROOT / "benches" / "solver.rs").exists() and re.search(r'name\s*=\s*"solver"', cargo)
+
+
+def run_criterion(sizes, started, env):
+    """{(task, units): seconds or None}, and a note per missing value."""
+    times, notes = {}, {}
+    if not solver_bench_present():
+        for t in TASKS:
+            for n in sizes:
+                times[(t, n)] = None
+                notes[(t, n)] = "benches/solver.rs not present"
+        return times, notes
+    regex = f"^({'|'.join(TASKS)})/tsdam-ring/({'|'.join(str(n) for n in sizes)})$"
+    env = dict(env)
+    env.setdefault("SCREWKIT_BENCH_MAX_JOINTS", str(25 * max(sizes)))  # skip building larger models
+    log(f"cargo bench --bench solver -- '{regex}'")
+    ok, out, err, dt = sh(["cargo", "bench", "--bench", "solver", "--", regex], env=env)
+    log(f"criterion: {'done' if ok else 'FAILED: ' + err} in {dt:.0f} s")
+    for t in TASKS:
+        for n in sizes:
+            f = ROOT / "target" / "criterion" / t / "tsdam-ring" / str(n) / "new" / "estimates.json"
+            if not ok:
+                times[(t, n)], notes[(t, n)] = None, "cargo bench failed"
+            elif not f.exists():
+                times[(t, n)], notes[(t, n)] = None, f"no {f.relative_to(ROOT)}"
+            elif f.stat().st_mtime < started:
+                times[(t, n)], notes[(t, n)] = None, "estimates.json not written by this run"
+            else:
+                times[(t, n)] = json.loads(f.read_text())["mean"]["point_estimate"] * 1e-9
+    return times, notes
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def one_size(n, a, work, peer_env):
+    exe = str(ROOT / "target" / "release" / "screwkit")
+    param = ["--param", f"units={n}"]
+    res = {"units": n, "joints": None, "errors": {}}
+    js, xml = work / f"ring-{n}.json", work / f"ring-{n}.xml"
+    ok, out, err, _ = sh([exe, "export", GRAPH, *param, "--json"], timeout=a.timeout)
+    if not ok:
+        res["errors"]["export"] = f"screwkit export --json: {err}"
+        return res
+    js.write_text(out)
+    res["joints"] = len(json.loads(out)["freedoms"])  # every ring joint is a revolute: 1 freedom
+    ok, out, err, _ = sh([exe, "export", GRAPH, *param, "--mjcf"], timeout=a.timeout)
+    if ok:
+        xml.write_text(out)
+    else:
+        res["errors"]["mjcf"] = f"screwkit export --mjcf: {err}"
+
+    log(f"N={n}: screwkit mobility / solve for the agreement checks")
+    ok, out, err, dt = sh([exe, "mobility", GRAPH, *param, "--json"], timeout=a.timeout)
+    res["sk_mobility"] = json.loads(out)["mobility"] if ok else None
+    if not ok:
+        res["errors"]["sk_mobility"] = f"screwkit mobility: {err}"
+    for key, v in (("solve_position", POSITION_VALUE), ("solve_trajectory", TRAJECTORY_TO)):
+        path = work / f"ring-{n}-solve-{v}.json"
+        ok, out, err, dt = sh([exe, "solve", GRAPH, *param, "--set", f"{INPUT}={v}", "--json"], timeout=a.timeout)
+        if ok:
+            path.write_text(out)
+            res[key] = json.loads(out)
+            log(f"N={n}: screwkit solve {INPUT}={v} in {dt:.1f} s")
+        else:
+            res[key] = None
+            res["errors"][key] = f"screwkit solve --set {INPUT}={v}: {err}"
+            log(f"N={n}: screwkit solve {INPUT}={v}: {err}")
+
+    py = str(HERE / ".venv" / "bin" / "python")
+    log(f"N={n}: numpy peer ({', '.join(TASKS)})")
+    cmd = [py, str(HERE / "numpy_peer.py"), str(js), "--tasks", ",".join(TASKS)]
+    if n <= 50:
+        cmd.append("--selfcheck")
+    ok, out, err, dt = sh(cmd, timeout=a.peer_timeout, env=peer_env)
+    res["numpy"] = json.loads(out) if ok else None
+    if not ok:
+        res["errors"]["numpy"] = f"numpy peer: {err}"
+    log(f"N={n}: numpy peer {'done' if ok else 'FAILED: ' + err} in {dt:.0f} s")
+
+    if xml.exists():
+        log(f"N={n}: MuJoCo, 1000 steps")
+        cmd = [py, str(HERE / "mujoco_peer.py"), str(xml), str(js), "--to", str(TRAJECTORY_TO),
+               "--max-seconds", str(a.mujoco_seconds)]
+        if res.get("solve_trajectory"):
+            cmd += ["--solved", str(work / f"ring-{n}-solve-{TRAJECTORY_TO}.json")]
+        # cwd: MuJoCo writes its warnings to MUJOCO_LOG.TXT in the working directory
+        ok, out, err, dt = sh(cmd, timeout=a.peer_timeout, env=peer_env, cwd=work)
+        res["mujoco"] = json.loads(out) if ok else None
+        if not ok:
+            res["errors"]["mujoco"] = f"MuJoCo peer: {err}"
+        log(f"N={n}: MuJoCo {'done' if ok else 'FAILED: ' + err} in {dt:.0f} s")
+    return res
+
+
+def rows_for(res, sk_times, sk_notes):
+    n = res["units"]
+    size = f"{n} ({res['joints']})" if res["joints"] else f"{n}"
+    rows = []
+    npr = res.get("numpy") or {}
+    err = res["errors"]
+
+    def skt(task):
+        t = sk_times.get((task, n))
+        return t, (fmt_time(t) if t is not None else f"n/a ({sk_notes.get((task, n), '?')})")
+
+    def ratio(peer, sk):
+        return f"{peer / sk:.1f}" if peer is not None and sk is not None else "n/a"
+
+    # mobility
+    t, ts = skt("mobility")
+    p = npr.get("mobility")
+    if p is None:
+        agree = "n/a"
+    elif res.get("sk_mobility") is None:
+        agree = f"not checked (numpy: {p['mobility']}; {err.get('sk_mobility', 'no screwkit mobility')})"
+    else:
+        same = p["mobility"] == res["sk_mobility"]
+        agree = f"{'yes' if same else 'NO'} (numpy {p['mobility']}, screwkit {res['sk_mobility']})"
+    rows.append(["mobility", size, "NumPy/SciPy (dense SVD)", fmt_time(p and p["mean_s"]), ts,
+                 ratio(p and p["mean_s"], t), agree if p else f"n/a ({err.get('numpy', err.get('export', ''))})"])
+
+    # position
+    t, ts = skt("position")
+    p = npr.get("position")
+    agree = "n/a"
+    if p is not None:
+        if res.get("solve_position"):
+            dev = max_point_deviation(p["points"], res["solve_position"])
+            agree = f"{'yes' if dev <= TOLERANCE_M else 'NO'} (max dev {dev:.1e} m)"
+        else:
+            agree = f"not checked ({err.get('solve_position', '')})"
+    else:
+        agree = f"n/a ({err.get('numpy', err.get('export', ''))})"
+    rows.append(["position", size, "NumPy/SciPy (sparse)", fmt_time(p and p["mean_s"]), ts,
+                 ratio(p and p["mean_s"], t), agree])
+
+    # trajectory: numpy
+    t, ts = skt("trajectory1000")
+    p = npr.get("trajectory1000")
+    if p is not None:
+        if res.get("solve_trajectory"):
+            dev = max_point_deviation(p["points"], res["solve_trajectory"])
+            agree = f"{'yes' if dev <= TOLERANCE_M else 'NO'} (max dev {dev:.1e} m)"
+        else:
+            agree = f"not checked ({err.get('solve_trajectory', '')})"
+    else:
+        agree = f"n/a ({err.get('numpy', err.get('export', ''))})"
+    rows.append(["trajectory1000", size, "NumPy/SciPy (sparse)", fmt_time(p and p["mean_s"]), ts,
+                 ratio(p and p["mean_s"], t), agree])
+
+    # trajectory: MuJoCo
+    mj = res.get("mujoco")
+    if mj is not None and mj["steps_done"] < mj["steps"]:
+        k = mj["steps_done"]
+        extra = f"loop drift {mj['loop_drift_final']:.1e} at step {k}, input lag {mj['input_lag']:.1e} rad"
+        rows.append(["trajectory1000", size, f"MuJoCo {mj['mujoco']} (1000 steps)",
+                     f"stopped: {k} steps in {fmt_time(mj['time_s'])} ({fmt_time(mj['time_s'] / k)}/step)", ts,
+                     "n/a (incomplete)", f"not checked (stopped after {k} of {mj['steps']} steps; {extra})"])
+    elif mj is not None:
+        extra = f"loop drift {mj['loop_drift_final']:.1e}, input lag {mj['input_lag']:.1e} rad"
+        if "site_deviation" in mj:
+            dev = mj["site_deviation"]
+            agree = f"{'yes' if dev <= TOLERANCE_M else 'NO'} (max dev {dev:.1e} m; {extra})"
+        else:
+            agree = f"not checked ({err.get('solve_trajectory', '')}; {extra})"
+        rows.append(["trajectory1000", size, f"MuJoCo {mj['mujoco']} (1000 steps)", fmt_time(mj["time_s"]), ts,
+                     ratio(mj["time_s"], t), agree])
+    else:
+        rows.append(["trajectory1000", size, "MuJoCo", "n/a", ts, "n/a",
+                     f"n/a ({err.get('mujoco', err.get('mjcf', err.get('export', '')))})"])
+    return rows
+
+
+def markdown_table(rows):
+    head = ["task", "size: units (joints)", "peer", "peer time", "screwkit time", "ratio peer/screwkit", "agree"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] * len(head)) + "|"]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def machine():
+    cpu = "?"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{os.cpu_count()} cores, {cpu}, Linux {platform.release()}"
+
+
+def versions(peer_env):
+    py = str(HERE / ".venv" / "bin" / "python")
+    ok, out, _, _ = sh([py, "-c", "import numpy, scipy, mujoco; print(numpy.__version__, scipy.__version__, mujoco.__version__)"], env=peer_env)
+    v = out.split() if ok else ["?"] * 3
+    ok, rustc, _, _ = sh(["rustc", "--version"])
+    ok2, commit, _, _ = sh(["git", "rev-parse", "--short", "HEAD"])
+    ok3, dirty, _, _ = sh(["git", "status", "--porcelain"])
+    return {"numpy": v[0], "scipy": v[1], "mujoco": v[2], "python": platform.python_version(),
+            "rustc": rustc.strip() if ok else "?",
+            "commit": (commit.strip() + (" (with uncommitted changes)" if dirty.strip() else "")) if ok2 else "?"}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="benches/peers/run", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="only N = 20 (500 joints)")
+    ap.add_argument("--sizes", default=None, help="comma-separated ring sizes (default 20,200)")
+    ap.add_argument("--no-bench", action="store_true", help="skip cargo bench (screwkit times n/a)")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="threads for the peers' BLAS and for screwkit's rayon (default: all cores)")
+    ap.add_argument("--timeout", type=float, default=300, help="seconds for each screwkit command (default 300)")
+    ap.add_argument("--mujoco-seconds", type=float, default=180,
+                    help="stop MuJoCo's stepping after this much wall time (default 180; at 5,000 joints "
+                         "a step takes about a second, the deep tree makes its constraint Jacobian dense)")
+    ap.add_argument("--peer-timeout", type=float, default=900, help="seconds for each peer process (default 900)")
+    ap.add_argument("--out", default=str(HERE / "results.md"), help="where to write the table (markdown)")
+    a = ap.parse_args(argv)
+    sizes = [20] if a.quick else [int(s) for s in (a.sizes or "20,200").split(",")]
+    started = time.time()
+    load0 = os.getloadavg()[0]
+    work = ROOT / "target" / "peers"
+    work.mkdir(parents=True, exist_ok=True)
+    env = dict(os.environ)
+    peer_env = dict(os.environ)
+    peer_env["PYTHONPATH"] = str(HERE)
+    peer_env["PYTHONDONTWRITEBYTECODE"] = "1"  # no __pycache__ in the source tree
+    if a.threads:
+        for k in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+            peer_env[k] = str(a.threads)
+        env["RAYON_NUM_THREADS"] = str(a.threads)
+
+    if a.no_bench:
+        sk_times = {(t, n): None for t in TASKS for n in sizes}
+        sk_notes = {(t, n): "--no-bench" for t in TASKS for n in sizes}
+    else:
+        sk_times, sk_notes = run_criterion(sizes, started, env)
+    results = [one_size(n, a, work, peer_env) for n in sizes]
+    rows = [r for res in results for r in rows_for(res, sk_times, sk_notes)]
+    table = markdown_table(rows)
+    load1 = os.getloadavg()[0]
+    v = versions(peer_env)
+    elapsed = time.time() - started
+    (work / "results.json").write_text(json.dumps({"results": results, "screwkit_times": {f"{k[0]}/{k[1]}": t for k, t in sk_times.items()}}, default=str))
+
+    notes = []
+    for res in results:
+        for k, e in res["errors"].items():
+            notes.append(f"- N = {res['units']}: {e}")
+        mj = res.get("mujoco")
+        if mj:
+            notes.append(
+                f"- N = {res['units']}, MuJoCo ({mj['steps_done']} of {mj['steps']} steps; the MJCF compiled in "
+                f"{fmt_time(mj['load_s'])}, not timed): loop residual at the end {mj['loop_drift_final']:.1e} "
+                f"(largest on the way {mj['loop_drift_max']:.1e}; rad and m, screwkit's measure at MuJoCo's qpos), "
+                f"weld violation {mj['weld_violation_final']:.1e}, input {mj['final_input'][0]:.8f} rad for "
+                f"{mj['target_final']:.8f} (lag {mj['input_lag']:.1e}); with screwkit's solved configuration as qpos "
+                f"the sites sit {mj.get('static_site_deviation', float('nan')):.1e} m from screwkit's points "
+                f"(the export itself)."
+            )
+        npr = res.get("numpy") or {}
+        if "trajectory1000" in npr:
+            tr = npr["trajectory1000"]
+            notes.append(f"- N = {res['units']}, NumPy: {tr['newton_iterations']} Newton iterations over the 1001 "
+                         f"instants; final conditioned residual {tr['residual']:.1e}; {npr['loop_terms']} loop terms; "
+                         f"repetitions: mobility {npr['mobility']['reps']}, position {npr['position']['reps']}, "
+                         f"trajectory {tr['reps']}.")
+        if "selfcheck" in npr:
+            notes.append(f"- N = {res['units']}, NumPy self-check: the scanned loop residuals equal sequential "
+                         f"products to {npr['selfcheck']['loop_products']:.1e}; Jacobian = central differences; along q + t qd + t²/2 qdd the loops stay closed to second order ({npr['selfcheck']['acceleration_second_difference']:.1e}, {npr['selfcheck']['without_acceleration']:.1e} without qdd).")
+    md = f"""# Peers in the same run: TSDAM ring
+
+`benches/peers/run{' --quick' if a.quick else ''}` on {datetime.datetime.now().strftime('%Y-%m-%d %H:%M')},
+{machine()}; load average {load0:.2f} at the start, {load1:.2f} at the end; {elapsed / 60:.1f} min in all.
+Code {v['commit']}, {v['rustc']}; Python {v['python']}, NumPy {v['numpy']}, SciPy {v['scipy']}, MuJoCo {v['mujoco']}.
+Threads: {a.threads or 'default (all cores)'}.
+
+{table}
+
+- Sizes: `graphs/tsdam-ring.toml --param units=N`, 25 N joints (all revolute), 9 N + 1 loops, input `O#1`.
+- Times: the peers' are the mean wall time of the computation (model loaded and compiled first;
+  NumPy repeats `mobility` and `position` after a warm-up until 1 s has passed, at least 3 times,
+  and times the trajectory once, after a warm-up run below 1,000 joints; the 5,000-joint
+  mobility runs once); screwkit's are criterion's mean
+  (`target/criterion/<task>/tsdam-ring/<N>/new/estimates.json`). Ratio > 1: screwkit is faster.
+- Not quite the same work, in the peers' favour: screwkit's timed trajectory (`Trajectory::run`)
+  also computes every body's and point's motion at every sample and polishes each Newton solve
+  with one more step; NumPy computes the joints' q, q̇, q̈ and stops at the tolerance. Above 1M
+  dense entries screwkit decides the rank by shift-invert subspace iteration on the sparse
+  matrix; the NumPy peer always takes the full dense SVD.
+- Agree: mobility equal to `screwkit mobility --json`; point positions within {TOLERANCE_M:g} m of
+  `screwkit solve {GRAPH} --param units=N --set O#1=V --json` (V = {POSITION_VALUE} for position,
+  {TRAJECTORY_TO} after the trajectory).
+- MuJoCo steps the exported MJCF (soft welds close the loops, a position servo drives the input):
+  it does not meet the loop equations exactly, so its drift and lag are reported beside it.
+
+{chr(10).join(notes)}
+"""
+    Path(a.out).write_text(md)
+    print(table)
+    print(f"\n(written to {Path(a.out).relative_to(ROOT) if Path(a.out).is_relative_to(ROOT) else a.out}; "
+          f"raw results in target/peers/results.json)")
+    if notes:
+        print("\n" + "\n".join(notes))
+
+
+if __name__ == "__main__":
+    main()
