@@ -49,6 +49,10 @@ struct Family {
     travel: f64,
     /// Largest size for `trajectory1000` (10 samples of it must fit in minutes).
     trajectory_max: usize,
+    /// Largest size for `motion` and `trajectory10`: the 10 000-cell lazy tongs are too
+    /// ill-conditioned for the normal equations (relative residual 1e-5) and their sparse QR
+    /// is above `QR_MEMORY`; the solver says so and stops (see benches/README.md).
+    motion_max: usize,
 }
 
 const FAMILIES: &[Family] = &[
@@ -61,6 +65,7 @@ const FAMILIES: &[Family] = &[
         step: 0.01,
         travel: 0.3,
         trajectory_max: 200,
+        motion_max: usize::MAX,
     },
     Family {
         name: "scissor-chain",
@@ -72,6 +77,7 @@ const FAMILIES: &[Family] = &[
         step: 0.001,
         travel: 0.01,
         trajectory_max: 1000,
+        motion_max: 1000,
     },
 ];
 
@@ -146,7 +152,11 @@ fn bench_position(c: &mut Criterion) {
 fn bench_motion(c: &mut Criterion) {
     let mut g = configure(c, "motion");
     for f in FAMILIES {
-        for &n in f.sizes.iter().filter(|&&n| (f.joints)(n) <= max_joints()) {
+        for &n in f
+            .sizes
+            .iter()
+            .filter(|&&n| (f.joints)(n) <= max_joints() && n <= f.motion_max)
+        {
             let (_, k) = mechanism(f, n);
             let q = k.position(&k.reference(), &[f.step]).expect("solves").q;
             g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
@@ -190,7 +200,7 @@ fn bench_trajectory(c: &mut Criterion) {
 }
 
 fn bench_trajectory_steps(c: &mut Criterion) {
-    run_trajectory(c, "trajectory10", 10, |_| usize::MAX);
+    run_trajectory(c, "trajectory10", 10, |f| f.motion_max);
 }
 
 criterion_group!(

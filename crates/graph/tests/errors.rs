@@ -525,7 +525,11 @@ fn expansion_beyond_the_element_limit_is_refused_before_it_is_made() {
     assert_eq!(src.line_col(span.start), (27, 9), "{e:?}");
     // The expansion it replaces took 33 s; refusing must stay far below that even on a loaded
     // 2-core CI machine in a debug build (measured 0.3–2.6 s), so the bound is loose.
-    assert!(start.elapsed().as_secs_f64() < 15.0, "{:?}", start.elapsed());
+    assert!(
+        start.elapsed().as_secs_f64() < 15.0,
+        "{:?}",
+        start.elapsed()
+    );
     // Up to the limit loads.
     let most = (MAX_GRAPH_ELEMENTS / 4 / 8).to_string();
     let m = load(&Source::new("t.toml", ring(&most, 1)), &[]).expect("within the limit");

@@ -48,6 +48,9 @@ const NONE: u32 = u32::MAX;
 /// again by sparse QR.
 pub const QR_TRIGGER: f64 = 1e-12;
 
+/// The most memory the QR fallback may take (its factors' values and indices).
+pub const QR_MEMORY: usize = 256 << 20;
+
 /// Refinement steps of the corrected semi-normal equations, at most.
 const MAX_REFINEMENTS: usize = 6;
 
@@ -607,6 +610,17 @@ impl SparseFactor<'_> {
                             None,
                             &s.a_row_idx,
                         );
+                        // The QR's factors can fill far beyond the normal equations' (a long
+                        // planar chain); refuse it above QR_MEMORY rather than swap.
+                        let sizes = faer::sparse::linalg::qr::factorize_symbolic_qr(
+                            pattern,
+                            Default::default(),
+                        )
+                        .map_err(|e| format!("{e:?}"))?;
+                        let bytes = 8 * sizes.len_val() + 4 * sizes.len_idx();
+                        if bytes > QR_MEMORY {
+                            return Err(format!("the sparse QR would take {bytes} bytes"));
+                        }
                         SymbolicQr::try_new(pattern).map_err(|e| format!("{e:?}"))
                     })
                     .as_ref()

@@ -640,7 +640,7 @@ mod tests {
             ("0 / x", 1e-310),
             ("x / 1e-310", 1e-310),
             ("tan(x)", 0.7),
-            ("tan(x)", 1.5707963267948966),
+            ("tan(x)", std::f64::consts::FRAC_PI_2),
             ("1 / (tan(x) - tan(0.7))", 0.7),
         ] {
             let _ = every_scalar(src, x0);
