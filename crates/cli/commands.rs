@@ -128,31 +128,7 @@ fn finite_not_analysed(m: &Mobility) -> String {
 /// The contract's fields (in its order), then ours. Without a finite-mobility analysis its
 /// fields are null and `finite_mobility_note` says why.
 fn mobility_json(m: &Mobility, f: Option<&FiniteMobility>) -> serde_json::Value {
-    let Some(f) = f else {
-        return serde_json::json!({
-            "mechanism": m.mechanism,
-            "bodies": m.bodies,
-            "joints": m.joints,
-            "freedoms": m.freedoms,
-            "loops": m.loops,
-            "rank": m.rank,
-            "mobility": m.mobility,
-            "redundant_constraints": m.redundant_constraints,
-            "gruebler_kutzbach": m.gruebler_kutzbach,
-            "singular": null,
-            "finite_mobility": null,
-            "idle_freedoms": null,
-            "tolerance": m.tolerance,
-            "smallest_kept_sigma": m.smallest_kept_sigma,
-            "largest_dropped_sigma": m.largest_dropped_sigma,
-            "singular_values": m.singular_values,
-            "length_scale": m.length_scale,
-            "method": m.method,
-            "finite_mobility_note": finite_not_analysed(m),
-            "rank_warning": m.rank_warning(),
-        });
-    };
-    serde_json::json!({
+    let mut v = serde_json::json!({
         "mechanism": m.mechanism,
         "bodies": m.bodies,
         "joints": m.joints,
@@ -162,19 +138,28 @@ fn mobility_json(m: &Mobility, f: Option<&FiniteMobility>) -> serde_json::Value 
         "mobility": m.mobility,
         "redundant_constraints": m.redundant_constraints,
         "gruebler_kutzbach": m.gruebler_kutzbach,
-        "singular": f.singular,
-        "finite_mobility": f.finite,
-        "idle_freedoms": f.idle_freedoms,
+        "singular": f.map(|f| f.singular),
+        "finite_mobility": f.map(|f| f.finite),
+        "idle_freedoms": f.map(|f| f.idle_freedoms),
         "tolerance": m.tolerance,
         "smallest_kept_sigma": m.smallest_kept_sigma,
         "largest_dropped_sigma": m.largest_dropped_sigma,
         "singular_values": m.singular_values,
         "length_scale": m.length_scale,
         "method": m.method,
-        "branches": f.branches,
-        "rank_nearby": f.rank_nearby,
-        "rank_warning": m.rank_warning(),
-    })
+    });
+    let fields = v.as_object_mut().expect("an object");
+    match f {
+        Some(f) => {
+            fields.insert("branches".into(), serde_json::json!(f.branches));
+            fields.insert("rank_nearby".into(), serde_json::json!(f.rank_nearby));
+        }
+        None => {
+            fields.insert("finite_mobility_note".into(), finite_not_analysed(m).into());
+        }
+    }
+    fields.insert("rank_warning".into(), serde_json::json!(m.rank_warning()));
+    v
 }
 
 fn sci(x: Option<f64>) -> String {

@@ -384,6 +384,17 @@ impl SparseStructure {
         out
     }
 
+    /// The pattern of A itself (six rows per block).
+    fn a_pattern(&self) -> SymbolicSparseColMatRef<'_, u32> {
+        SymbolicSparseColMatRef::new_checked(
+            6 * self.blocks.len(),
+            self.unknowns,
+            &self.a_col_ptr,
+            None,
+            &self.a_row_idx,
+        )
+    }
+
     /// Number of stored entries of the normal matrix's lower triangle.
     pub fn normal_entries(&self) -> usize {
         self.row_idx.len()
@@ -603,13 +614,7 @@ impl SparseFactor<'_> {
                 let symbolic = s
                     .symbolic_qr
                     .get_or_init(|| {
-                        let pattern = SymbolicSparseColMatRef::new_checked(
-                            6 * s.blocks.len(),
-                            s.unknowns,
-                            &s.a_col_ptr,
-                            None,
-                            &s.a_row_idx,
-                        );
+                        let pattern = s.a_pattern();
                         // The QR's factors can fill far beyond the normal equations' (a long
                         // planar chain); refuse it above QR_MEMORY rather than swap.
                         let sizes = faer::sparse::linalg::qr::factorize_symbolic_qr(
@@ -635,13 +640,7 @@ impl SparseFactor<'_> {
                         Entry::Constant(v) => v,
                     })
                     .collect();
-                let pattern = SymbolicSparseColMatRef::new_checked(
-                    6 * s.blocks.len(),
-                    s.unknowns,
-                    &s.a_col_ptr,
-                    None,
-                    &s.a_row_idx,
-                );
+                let pattern = s.a_pattern();
                 Qr::try_new_with_symbolic(symbolic.clone(), SparseColMatRef::new(pattern, &values))
                     .ok()
             })
