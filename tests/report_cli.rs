@@ -86,7 +86,8 @@ fn every_example_graph_reports() {
     assert!(graphs.len() >= 10, "the examples are there");
     for g in &graphs {
         let stem = g.file_stem().unwrap().to_string_lossy().into_owned();
-        let dir = temp_dir(&stem);
+        // Its own prefix: `bennett_report` runs in parallel and owns `bennett`.
+        let dir = temp_dir(&format!("every-{stem}"));
         let rel = format!("graphs/{}", g.file_name().unwrap().to_string_lossy());
         let out = screwkit(&["report", &rel, "--out", dir.to_str().unwrap()]);
         assert!(

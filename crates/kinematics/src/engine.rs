@@ -164,7 +164,11 @@ fn rate_solve(
         .max(1e-300);
     let (x, rel) = factor.solve_with(&rhs, floor, true);
     if rel > CONSISTENCY_TOLERANCE && rhs.iter().flatten().any(|v| *v != 0.0) {
-        return Err(SparseFailure::Inconsistent { residual: rel });
+        return Err(if factor.qr_refused() {
+            SparseFailure::IllConditioned { residual: rel }
+        } else {
+            SparseFailure::Inconsistent { residual: rel }
+        });
     }
     let mut out = known.to_vec();
     for (u, &f) in structure.unknown_freedoms.iter().enumerate() {

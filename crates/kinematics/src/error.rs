@@ -22,8 +22,8 @@ pub enum Failure {
     /// reference: the edge of the workspace or a dead centre, beyond which the inputs have no
     /// assembly on this branch.
     Boundary { sigma: f64, sigma_reference: f64 },
-    /// The sparse solver found the passive joints' columns dependent (or the rate equations
-    /// without a solution) and the mechanism is beyond the dense solver that would say which.
+    /// The sparse solver could not answer (dependent passive columns, or rate equations too
+    /// ill-conditioned for it) and the mechanism is beyond the dense solver.
     Degenerate { detail: String },
 }
 
@@ -60,10 +60,9 @@ impl std::fmt::Display for Failure {
                 f,
                 "workspace boundary: the passive joints' Jacobian is nearly singular here (smallest kept σ/σ_max = {sigma:.2e}, {sigma_reference:.2e} at the reference); the inputs ask for a configuration beyond a dead centre or the edge of the workspace"
             ),
-            Failure::Degenerate { detail } => write!(
-                f,
-                "degenerate configuration: {detail}; a singular configuration, or inputs that do not fix the motion here (the dense SVD that would tell which is beyond the size limit: analyse a smaller copy of the mechanism)"
-            ),
+            Failure::Degenerate { detail } => {
+                write!(f, "the sparse solver cannot answer here: {detail}")
+            }
         }
     }
 }

@@ -273,10 +273,7 @@ impl Kinematics {
         rates: &[f64],
         accels: &[f64],
     ) -> Result<MotionState, KinematicsError> {
-        let structure = self.sparse_structure();
-        let Ok(st) = structure.as_ref() else {
-            unreachable!("a converged sparse state has a structure")
-        };
+        let st = end.factor.structure();
         let known = |values: &[f64]| {
             let mut v = vec![0.0; self.model.freedom_count()];
             for (k, &f) in self.inputs.iter().enumerate() {
@@ -335,25 +332,23 @@ impl Kinematics {
             && let Ok(st) = self.sparse_structure().as_ref()
         {
             let state = engine::evaluate(&self.model, &self.geometry, q);
-            let result = st
-                .factor(&state.columns)
-                .map_err(SparseStop::Sparse)
-                .and_then(|factor| {
+            match st.factor(&state.columns) {
+                Ok(factor) => {
                     let end = Converged {
                         q: q.to_vec(),
                         iterations: 0,
                         state,
                         factor,
                     };
-                    self.sparse_motion(&end, rates, accels).map_err(|e| {
-                        SparseStop::Position(Failure::Degenerate {
-                            detail: e.to_string(),
-                        })
-                    })
-                });
-            match result {
-                Ok(s) => return Ok(s),
-                Err(stop) if !self.dense_fits() => return Err(self.sparse_error(q, stop)),
+                    match self.sparse_motion(&end, rates, accels) {
+                        Ok(s) => return Ok(s),
+                        Err(e) if !self.dense_fits() => return Err(e),
+                        Err(_) => {}
+                    }
+                }
+                Err(e) if !self.dense_fits() => {
+                    return Err(self.sparse_error(q, SparseStop::Sparse(e)));
+                }
                 Err(_) => {}
             }
         }

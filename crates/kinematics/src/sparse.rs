@@ -98,6 +98,9 @@ pub enum SparseFailure {
     NotPositiveDefinite,
     /// The solve left a relative residual above the consistency tolerance on the original rows.
     Inconsistent { residual: f64 },
+    /// The refined normal equations left `residual` and the sparse QR that would resolve it is
+    /// above [`QR_MEMORY`]: too ill-conditioned for this solver.
+    IllConditioned { residual: f64 },
     /// faer reported something other than a numerical failure (out of memory, index overflow).
     Factorization(String),
 }
@@ -108,9 +111,15 @@ impl std::fmt::Display for SparseFailure {
             SparseFailure::Unconstrained { freedom } => {
                 write!(f, "freedom {freedom} is in no loop")
             }
-            SparseFailure::NotPositiveDefinite => {
-                write!(f, "the passive columns are dependent (non-positive pivot)")
-            }
+            SparseFailure::NotPositiveDefinite => write!(
+                f,
+                "the passive columns are dependent (non-positive pivot): a singular configuration, or inputs that do not fix the motion here (the dense SVD that would tell which is beyond its size limit: analyse a smaller copy of the mechanism)"
+            ),
+            SparseFailure::IllConditioned { residual } => write!(
+                f,
+                "the rate equations are too ill-conditioned for the sparse normal equations (relative residual {residual:.1e} after refinement) and their sparse QR would take more than {} MB",
+                QR_MEMORY >> 20
+            ),
             SparseFailure::Inconsistent { residual } => {
                 write!(
                     f,
@@ -481,6 +490,16 @@ pub struct SparseFactor<'s> {
 }
 
 impl SparseFactor<'_> {
+    /// The structure this factorisation belongs to.
+    pub fn structure(&self) -> &SparseStructure {
+        self.structure
+    }
+
+    /// Whether a solve asked for the QR fallback and could not have it.
+    pub fn qr_refused(&self) -> bool {
+        matches!(self.qr.get(), Some(None))
+    }
+
     /// The term columns (conditioned) the factorisation was built from.
     pub fn columns(&self) -> &[[f64; 6]] {
         &self.c

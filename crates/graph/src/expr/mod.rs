@@ -201,11 +201,14 @@ impl Expr {
     /// Evaluates the expression in the scalar type `T`, looking variables up with `vars`.
     ///
     /// Branch decisions (zero divisors, domains, integer exponents) look at [`Scalar::value`],
-    /// so `f64` and dual numbers take the same branch. No NaN or infinity is ever returned:
-    /// every node's value is checked and the first offending sub-expression is reported.
+    /// and every node's value is exactly the one `f64` computes (dual numbers round quotients,
+    /// tangents and powers their own way; those values are corrected), so `f64` and dual
+    /// numbers take the same branches and give the same value or the same error. No NaN or
+    /// infinity is ever returned: every node's value is checked and the first offending
+    /// sub-expression is reported.
     ///
-    /// `x^y` with `y` free of variables and integer-valued uses `powi` (so `(-2)^3 = -8` and
-    /// derivatives are exact); otherwise a positive base uses `powf`, a negative base needs an
+    /// `x^y` with `y` integer-valued, |y| ≤ 46340, uses `powi` (so `(-2)^3 = -8`); otherwise a
+    /// positive base uses `powf`, a negative base needs an
     /// integer-valued exponent (its derivative with respect to the exponent is then that of
     /// `±|x|^y`), and a zero base gives 0 for `y > 0`, 1 for `y = 0`.
     pub fn eval<T: Scalar>(&self, vars: &dyn Fn(&str) -> Option<T>) -> Result<T, EvalError> {
