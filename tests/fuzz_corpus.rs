@@ -1,0 +1,105 @@
+//! Replays the committed fuzz corpus (`fuzz/corpus/<target>/`) and every saved reproducer
+//! (`fuzz/regressions/<target>/`) through the very harness code the cargo-fuzz targets run
+//! (`fuzz/harness.rs`), on stable and without libFuzzer, so CI catches a regression the fuzzers
+//! once found without a nightly toolchain. `fuzz/run` is the fuzzing itself.
+
+#[path = "../fuzz/harness.rs"]
+mod harness;
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+
+/// Reproducers whose fix belongs in `crates/kinematics`, which is being refactored on another
+/// branch: they are kept (and fuzzing still reports them) but not replayed until that fix lands.
+/// Each entry is `(target/file, why)`; remove it with the fix.
+const KNOWN_KINEMATICS_FINDINGS: &[(&str, &str)] = &[];
+
+type Harness = fn(&[u8]);
+
+/// Each directory with the harnesses its files go through. Graph files go through both graph
+/// harnesses: the mobility corpus keeps only what adds to the graph corpus's coverage (see
+/// `fuzz/run`), so the two together are what the mobility fuzzer covered.
+const TARGETS: [(&str, &[(&str, Harness)]); 3] = [
+    (
+        "graph",
+        &[("graph", harness::graph), ("mobility", harness::mobility)],
+    ),
+    ("expr", &[("expr", harness::expr)]),
+    (
+        "mobility",
+        &[("mobility", harness::mobility), ("graph", harness::graph)],
+    ),
+];
+
+fn fuzz_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz")
+}
+
+fn files(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut files: Vec<PathBuf> = entries
+        .map(|e| e.expect("readable directory entry").path())
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    files
+}
+
+/// Runs every file of `fuzz/<kind>/<target>/` through its harness and fails listing every file
+/// that panicked (not just the first), each with its panic message.
+fn replay(kind: &str) -> usize {
+    let mut failures = Vec::new();
+    let mut count = 0;
+    for (dir, harnesses) in TARGETS {
+        for path in files(&fuzz_dir().join(kind).join(dir)) {
+            let name = format!("{dir}/{}", path.file_name().unwrap().to_string_lossy());
+            if KNOWN_KINEMATICS_FINDINGS.iter().any(|(n, _)| *n == name) {
+                continue;
+            }
+            let data = std::fs::read(&path).expect("readable corpus file");
+            count += 1;
+            for &(target, harness) in harnesses {
+                if let Err(panic) = catch_unwind(AssertUnwindSafe(|| harness(&data))) {
+                    let message = panic
+                        .downcast_ref::<String>()
+                        .map(String::as_str)
+                        .or_else(|| panic.downcast_ref::<&str>().copied())
+                        .unwrap_or("(no message)");
+                    failures.push(format!("fuzz/{kind}/{name} ({target} harness): {message}"));
+                }
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {count} inputs fail:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    count
+}
+
+#[test]
+fn corpus_replays_cleanly() {
+    let n = replay("corpus");
+    // An empty or misplaced corpus would pass vacuously.
+    assert!(n >= 50, "only {n} corpus files under fuzz/corpus");
+}
+
+#[test]
+fn regressions_replay_cleanly() {
+    replay("regressions");
+}
+
+#[test]
+fn skipped_findings_exist_and_say_why() {
+    for (name, why) in KNOWN_KINEMATICS_FINDINGS {
+        assert!(
+            fuzz_dir().join("regressions").join(name).is_file(),
+            "{name} is listed but not saved"
+        );
+        assert!(!why.is_empty(), "{name} is skipped without a reason");
+    }
+}
