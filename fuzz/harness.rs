@@ -197,7 +197,9 @@ pub fn mobility(data: &[u8]) {
         assert!(x.is_finite(), "non-finite number in the mobility: {mob:?}");
     }
     let _ = (mob.gap(), mob.rank_warning());
-    if mob.mobility > MAX_FINITE_MOBILITY {
+    // The CLI runs the finite-mobility step only after a dense rank decision (within the
+    // bounds above it always is); the harness also bounds its cost.
+    if mob.method != "dense SVD" || mob.mobility > MAX_FINITE_MOBILITY {
         return;
     }
 

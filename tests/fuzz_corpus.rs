@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 
 /// Reproducers whose fix belongs in `crates/kinematics`, which is being refactored on another
 /// branch: they are kept (and fuzzing still reports them) but not replayed until that fix lands.
-/// Each entry is `(target/file, why)`; remove it with the fix.
+/// Each entry is `(dir/file, why)`, e.g. `("mobility/crash-…", "…")`; remove it with the fix.
+/// (A misspelt entry skips nothing, so the input fails loudly rather than hiding.)
 const KNOWN_KINEMATICS_FINDINGS: &[(&str, &str)] = &[];
 
 type Harness = fn(&[u8]);
@@ -90,16 +91,26 @@ fn corpus_replays_cleanly() {
 
 #[test]
 fn regressions_replay_cleanly() {
-    replay("regressions");
+    let n = replay("regressions");
+    assert!(n >= 6, "only {n} reproducers under fuzz/regressions");
 }
 
+/// The worked examples were the seeds; whatever the corpus keeps of them, they pass too.
 #[test]
-fn skipped_findings_exist_and_say_why() {
-    for (name, why) in KNOWN_KINEMATICS_FINDINGS {
-        assert!(
-            fuzz_dir().join("regressions").join(name).is_file(),
-            "{name} is listed but not saved"
-        );
-        assert!(!why.is_empty(), "{name} is skipped without a reason");
+fn example_graphs_pass_the_graph_harnesses() {
+    let graphs = Path::new(env!("CARGO_MANIFEST_DIR")).join("graphs");
+    let examples: Vec<PathBuf> = files(&graphs)
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    assert!(
+        examples.len() >= 20,
+        "{} examples in graphs/",
+        examples.len()
+    );
+    for path in examples {
+        let data = std::fs::read(&path).expect("readable example");
+        harness::graph(&data);
+        harness::mobility(&data);
     }
 }
