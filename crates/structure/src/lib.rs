@@ -1,0 +1,29 @@
+//! Linear 3D frame analysis of a structure: the numerical core of screwkit's structural half.
+//!
+//! **Owns**: cross-sections ([`section`]) and materials ([`material`]); the 3D frame element,
+//! Timoshenko or Euler–Bernoulli, with consistent mass and loads ([`element`]); the model of
+//! nodes, elements, links (joints as released relative motions, rigid offsets), supports and
+//! load cases ([`model`]); sparse assembly with faer ([`assembly`]); linear static and modal
+//! analysis with mechanism detection ([`analysis`]); and the equilibrium-matrix analysis of
+//! Pellegrino & Calladine — mechanisms and states of self-stress ([`equilibrium`]).
+//!
+//! **Does not own**: graph files, bodies, anchors and joint kinds (the graph integration turns
+//! those into nodes, elements and links), configurations (the kinematics solves them), the CLI,
+//! exports and reports. Nothing here reads a file or prints.
+//!
+//! Units are SI throughout; freedoms are six per node in world axes, ux uy uz rx ry rz.
+
+pub mod element;
+pub mod error;
+pub mod material;
+pub mod model;
+pub mod section;
+
+pub use element::BeamTheory;
+pub use error::{Freedom, Motion, StructureError};
+pub use material::Material;
+pub use model::{Element, ElementId, LinkId, LoadCase, Model, NodeId};
+pub use section::Section;
+
+/// Names of a node's six freedoms, in order.
+pub const DOF_NAMES: [&str; 6] = ["ux", "uy", "uz", "rx", "ry", "rz"];
