@@ -7,170 +7,15 @@
 //! under the system temp dir, each from one valid base text with a single edit, so the expected
 //! `file:line:column` is computed from the edit itself.
 
+mod common;
+
+use common::{PANIC_SIGNS, TempDir, field, graph, int, num, run, screwkit, uint};
+use screwkit_test_support::read_graph;
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::process::Stdio;
 
 // ---------------------------------------------------------------------------------------------
 // helpers
-
-/// The outcome of one run of the binary.
-struct Run {
-    args: Vec<String>,
-    status: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-impl Run {
-    fn describe(&self) -> String {
-        format!(
-            "screwkit {}\nstatus: {:?}\n--- stdout\n{}\n--- stderr\n{}",
-            self.args.join(" "),
-            self.status,
-            self.stdout,
-            self.stderr
-        )
-    }
-
-    #[track_caller]
-    fn success(&self) -> &Self {
-        assert_eq!(
-            self.status,
-            Some(0),
-            "expected success\n{}",
-            self.describe()
-        );
-        self
-    }
-
-    #[track_caller]
-    fn json(&self) -> Value {
-        self.success();
-        serde_json::from_str(&self.stdout)
-            .unwrap_or_else(|e| panic!("stdout is not JSON ({e})\n{}", self.describe()))
-    }
-
-    /// stderr with the report's frame removed and whitespace collapsed, so that a message
-    /// wrapped over two lines still matches.
-    fn flat_stderr(&self) -> String {
-        flatten(&self.stderr)
-    }
-}
-
-fn flatten(text: &str) -> String {
-    let mut out = String::new();
-    for line in text
-        .lines()
-        .map(|l| l.trim().trim_start_matches(['│', '×', '·']).trim())
-        .filter(|l| !l.is_empty())
-    {
-        // A word broken at a hyphen by the wrapping continues on the next line.
-        if !out.is_empty() && !out.ends_with('-') {
-            out.push(' ');
-        }
-        out.push_str(line);
-    }
-    out.split_whitespace().collect::<Vec<_>>().join(" ")
-}
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Run the binary from the package root with `args`; never a panic or a backtrace.
-#[track_caller]
-fn run<S: AsRef<str>>(args: &[S]) -> Run {
-    let args: Vec<String> = args.iter().map(|a| a.as_ref().to_string()).collect();
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .args(&args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .env_remove("CLICOLOR_FORCE")
-        .env_remove("FORCE_COLOR")
-        .stdin(Stdio::null())
-        .output()
-        .expect("the screwkit binary runs");
-    let r = Run {
-        args,
-        status: out.status.code(),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    };
-    assert_no_panic(&r);
-    r
-}
-
-#[track_caller]
-fn assert_no_panic(r: &Run) {
-    for bad in ["panicked", "RUST_BACKTRACE", "stack backtrace"] {
-        assert!(
-            !r.stderr.contains(bad),
-            "stderr contains `{bad}`\n{}",
-            r.describe()
-        );
-    }
-    assert!(r.status.is_some(), "killed by a signal\n{}", r.describe());
-}
-
-/// A usage or input error: exit status 2, every fragment in stderr, a help line, no stdout.
-#[track_caller]
-fn assert_input_error(r: &Run, fragments: &[&str]) {
-    assert_eq!(
-        r.status,
-        Some(2),
-        "expected exit status 2\n{}",
-        r.describe()
-    );
-    let flat = r.flat_stderr();
-    for f in fragments {
-        assert!(
-            flat.contains(&flatten(f)),
-            "stderr lacks `{f}`\n{}",
-            r.describe()
-        );
-    }
-    assert!(
-        r.stderr
-            .lines()
-            .any(|l| l.trim_start().starts_with("help:")),
-        "stderr has no help line\n{}",
-        r.describe()
-    );
-    assert!(
-        r.stdout.is_empty(),
-        "an error prints nothing on stdout\n{}",
-        r.describe()
-    );
-}
-
-/// A fresh directory under the system temp dir, removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> Self {
-        static NEXT: AtomicUsize = AtomicUsize::new(0);
-        let n = NEXT.fetch_add(1, Ordering::Relaxed);
-        let dir =
-            std::env::temp_dir().join(format!("screwkit-cli-{}-{tag}-{n}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create a temp dir");
-        TempDir(dir)
-    }
-
-    fn write(&self, name: &str, text: &str) -> String {
-        let path = self.0.join(name);
-        std::fs::write(&path, text).expect("write a temp file");
-        path.display().to_string()
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 /// 1-based line and column (in characters) of a byte offset, as `file:line:column` counts them.
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
@@ -178,41 +23,6 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let line = before.matches('\n').count() + 1;
     let start = before.rfind('\n').map_or(0, |i| i + 1);
     (line, before[start..].chars().count() + 1)
-}
-
-fn graph(name: &str) -> String {
-    format!("graphs/{name}")
-}
-
-fn read_graph(name: &str) -> String {
-    std::fs::read_to_string(root().join("graphs").join(name)).expect("example graph exists")
-}
-
-#[track_caller]
-fn field<'v>(v: &'v Value, key: &str) -> &'v Value {
-    v.get(key)
-        .unwrap_or_else(|| panic!("no field `{key}` in {v}"))
-}
-
-#[track_caller]
-fn uint(v: &Value, key: &str) -> u64 {
-    field(v, key)
-        .as_u64()
-        .unwrap_or_else(|| panic!("`{key}` is not an unsigned integer in {v}"))
-}
-
-#[track_caller]
-fn int(v: &Value, key: &str) -> i64 {
-    field(v, key)
-        .as_i64()
-        .unwrap_or_else(|| panic!("`{key}` is not an integer in {v}"))
-}
-
-#[track_caller]
-fn num(v: &Value, key: &str) -> f64 {
-    field(v, key)
-        .as_f64()
-        .unwrap_or_else(|| panic!("`{key}` is not a number in {v}"))
 }
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -328,7 +138,9 @@ fn bennett_json_has_the_contract_fields_and_values() {
     // Bennett (1903): a movable spatial 4R loop. One loop of four revolutes whose screws lie
     // in a 3-system: rank 3, mobility 4 - 3 = 1, 3 redundant constraints, while the spatial
     // Grübler–Kutzbach count says 6(4 - 1 - 4) + 4 = -2.
-    let v = run(&["mobility", &graph("bennett.toml"), "--json"]).json();
+    let v = run(&["mobility", &graph("bennett.toml"), "--json"])
+        .success()
+        .json();
     assert_fields_in_order(&v, &CONTRACT_FIELDS);
     assert!(
         field(&v, "mechanism").as_str().unwrap().contains("Bennett"),
@@ -378,7 +190,9 @@ fn bennett_text_names_the_singular_values_and_grubler_kutzbach() {
 fn lazy_tongs_param_n_sets_the_number_of_loops() {
     // n scissor cells: bodies 2n + 2, joints 3n + 1, n loops, mobility 1 for every n;
     // Grübler–Kutzbach 1 - 3n.
-    let v = run(&["mobility", &graph("lazy-tongs.toml"), "--json"]).json();
+    let v = run(&["mobility", &graph("lazy-tongs.toml"), "--json"])
+        .success()
+        .json();
     assert_eq!(uint(&v, "loops"), 5, "the file's own n = 5");
     assert_eq!(uint(&v, "mobility"), 1);
 
@@ -389,6 +203,7 @@ fn lazy_tongs_param_n_sets_the_number_of_loops() {
         "n=12",
         "--json",
     ])
+    .success()
     .json();
     assert_eq!(uint(&v, "loops"), 12);
     assert_eq!(uint(&v, "mobility"), 1);
@@ -407,6 +222,7 @@ fn lazy_tongs_param_n_sets_the_number_of_loops() {
         "n=2*4",
         "--json",
     ])
+    .success()
     .json();
     assert_eq!(uint(&v, "loops"), 8);
     assert_eq!(uint(&v, "mobility"), 1);
@@ -433,7 +249,7 @@ fn example_graphs_give_their_expected_mobility() {
         ("spherical-four-bar.toml", 1, 0),
     ];
     for (file, mobility, idle) in expected {
-        let v = run(&["mobility", &graph(file), "--json"]).json();
+        let v = run(&["mobility", &graph(file), "--json"]).success().json();
         let (b, j, f) = (uint(&v, "bodies"), uint(&v, "joints"), uint(&v, "freedoms"));
         let (l, rank) = (uint(&v, "loops"), uint(&v, "rank"));
         assert_fields_in_order(&v, &CONTRACT_FIELDS);
@@ -464,7 +280,9 @@ fn example_graphs_give_their_expected_mobility() {
 fn tolerance_flag_moves_the_rank_decision() {
     // bennett-perturbed is rigid, but its smallest singular value is ~2e-4 of the largest:
     // a tolerance above that reads it as the mobile Bennett loop.
-    let v = run(&["mobility", &graph("bennett-perturbed.toml"), "--json"]).json();
+    let v = run(&["mobility", &graph("bennett-perturbed.toml"), "--json"])
+        .success()
+        .json();
     assert_eq!(uint(&v, "mobility"), 0);
     let kept = num(&v, "smallest_kept_sigma");
     assert!(kept > 1e-5 && kept < 1e-3, "{v}");
@@ -475,6 +293,7 @@ fn tolerance_flag_moves_the_rank_decision() {
         "1e-3",
         "--json",
     ])
+    .success()
     .json();
     assert_eq!(num(&v, "tolerance"), 1e-3);
     assert_eq!(uint(&v, "rank"), 3);
@@ -547,7 +366,9 @@ fn loops_latex_is_an_align_with_escaped_ids() {
 
 #[test]
 fn loops_json_lists_terms_and_screws_of_every_joint() {
-    let v = run(&["loops", &graph("four-bar.toml"), "--format", "json"]).json();
+    let v = run(&["loops", &graph("four-bar.toml"), "--format", "json"])
+        .success()
+        .json();
     let ids = ["O2", "A", "B", "O4"];
 
     let loops = field(&v, "loops").as_array().expect("`loops` is an array");
@@ -642,6 +463,7 @@ fn loops_json_follows_param_overrides() {
         "--format",
         "json",
     ])
+    .success()
     .json();
     let loops = field(&v, "loops").as_array().unwrap();
     assert_eq!(loops.len(), 12);
@@ -656,7 +478,9 @@ fn loops_json_follows_param_overrides() {
 #[test]
 fn loops_json_screws_of_a_spatial_loop_are_unit_lines() {
     // Bennett: every revolute screw (ω; p × ω) has |ω| = 1 and ω · v = 0 (pitch 0).
-    let v = run(&["loops", &graph("bennett.toml"), "--format", "json"]).json();
+    let v = run(&["loops", &graph("bennett.toml"), "--format", "json"])
+        .success()
+        .json();
     for s in field(&v, "screws").as_array().unwrap() {
         let f = &field(s, "freedoms").as_array().unwrap()[0];
         let x: Vec<f64> = field(f, "value")
@@ -880,7 +704,7 @@ const CASES: &[Case] = &[
 fn base_file_is_valid() {
     let dir = TempDir::new("base");
     let path = dir.write("base.toml", BASE);
-    let v = run(&["mobility", &path, "--json"]).json();
+    let v = run(&["mobility", &path, "--json"]).success().json();
     assert_eq!(uint(&v, "mobility"), 1);
     run(&["loops", &path]).success();
 }
@@ -905,7 +729,7 @@ fn invalid_files_are_rejected_with_file_line_column_and_help() {
         let location = format!("{path}:{line}:{col}");
         for command in ["mobility", "loops"] {
             let r = run(&[command, &path]);
-            assert_input_error(&r, &[&location, case.message]);
+            r.input_error(&[&location, case.message]);
             // The location comes first, on the message's own line.
             let first = r.stderr.lines().find(|l| l.contains('×')).unwrap_or("");
             assert!(
@@ -929,10 +753,7 @@ fn module_count_errors_point_at_the_count() {
     let location = format!("{}:{line}:{col}", graph("lazy-tongs.toml"));
     for n in ["n=0", "n=2.5", "n=2000000"] {
         let r = run(&["mobility", &graph("lazy-tongs.toml"), "--param", n]);
-        assert_input_error(
-            &r,
-            &[&location, "module `cell`: count must be a whole number"],
-        );
+        r.input_error(&[&location, "module `cell`: count must be a whole number"]);
     }
 }
 
@@ -942,10 +763,10 @@ fn module_count_errors_point_at_the_count() {
 #[test]
 fn missing_file_is_an_input_error() {
     let dir = TempDir::new("missing");
-    let path = dir.0.join("no-such-graph.toml").display().to_string();
+    let path = dir.path("no-such-graph.toml");
     for command in ["mobility", "loops"] {
         let r = run(&[command, &path]);
-        assert_input_error(&r, &[&format!("cannot read `{path}`")]);
+        r.input_error(&[&format!("cannot read `{path}`")]);
     }
 }
 
@@ -953,7 +774,7 @@ fn missing_file_is_an_input_error() {
 fn unknown_param_override_is_an_input_error() {
     for command in ["mobility", "loops"] {
         let r = run(&[command, &graph("lazy-tongs.toml"), "--param", "nosuch=1"]);
-        assert_input_error(&r, &["the file has no param `nosuch`"]);
+        r.input_error(&["the file has no param `nosuch`"]);
         // The help names the params there are.
         assert!(r.stderr.contains("`n`"), "{}", r.describe());
     }
@@ -963,19 +784,19 @@ fn unknown_param_override_is_an_input_error() {
 fn malformed_param_override_is_an_input_error() {
     for p in ["n=", "n", "=5", " = "] {
         let r = run(&["mobility", &graph("lazy-tongs.toml"), "--param", p]);
-        assert_input_error(&r, &["is not of the form NAME=VALUE"]);
+        r.input_error(&["is not of the form NAME=VALUE"]);
     }
     let r = run(&["loops", &graph("lazy-tongs.toml"), "--param", "n="]);
-    assert_input_error(&r, &["`--param n=` is not of the form NAME=VALUE"]);
+    r.input_error(&["`--param n=` is not of the form NAME=VALUE"]);
     // A value that does not parse as an expression.
     let r = run(&["mobility", &graph("lazy-tongs.toml"), "--param", "n=2*("]);
-    assert_input_error(&r, &["`--param n=2*(`"]);
+    r.input_error(&["`--param n=2*(`"]);
 }
 
 #[test]
 fn tolerance_outside_0_1_is_an_input_error() {
     let r = run(&["mobility", &graph("bennett.toml"), "--tolerance", "2"]);
-    assert_input_error(&r, &["--tolerance 2 is not between 0 and 1"]);
+    r.input_error(&["--tolerance 2 is not between 0 and 1"]);
     // A negative value needs the `=` form (clap reads `-1` as a flag otherwise).
     for t in ["1", "0", "-1e-9", "NaN", "inf"] {
         let r = run(&[
@@ -983,7 +804,7 @@ fn tolerance_outside_0_1_is_an_input_error() {
             &graph("bennett.toml"),
             &format!("--tolerance={t}"),
         ]);
-        assert_input_error(&r, &["is not between 0 and 1"]);
+        r.input_error(&["is not between 0 and 1"]);
     }
     // Not a number at all: clap's own usage error, also exit 2.
     let r = run(&["mobility", &graph("bennett.toml"), "--tolerance", "abc"]);
@@ -1026,10 +847,8 @@ fn closed_stdout_is_not_a_panic() {
             "--json",
         ][..],
     ] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_screwkit"))
+        let mut child = screwkit()
             .args(args)
-            .current_dir(root())
-            .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
@@ -1038,7 +857,7 @@ fn closed_stdout_is_not_a_panic() {
         drop(child.stdout.take());
         let out = child.wait_with_output().expect("wait for screwkit");
         let stderr = String::from_utf8_lossy(&out.stderr);
-        for bad in ["panicked", "RUST_BACKTRACE", "stack backtrace"] {
+        for bad in PANIC_SIGNS {
             assert!(
                 !stderr.contains(bad),
                 "{args:?}: stderr contains `{bad}`\n{stderr}"
@@ -1053,20 +872,18 @@ fn closed_stdout_is_not_a_panic() {
 fn driving_a_linkage_locked_at_its_reference_names_the_singular_configuration() {
     // Closed form: d = a + b + c folded straight is an isolated point of the configuration
     // space (finite mobility 0), though its screws allow first-order motion.
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args([
-            "solve",
-            "graphs/four-bar-dead-centre.toml",
-            "--set",
-            "O2=5deg",
-        ])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("singular configuration"), "{err}");
-    assert!(!err.contains("panicked"), "{err}");
+    let r = run(&[
+        "solve",
+        "graphs/four-bar-dead-centre.toml",
+        "--set",
+        "O2=5deg",
+    ]);
+    r.status(1);
+    assert!(
+        r.stderr.contains("singular configuration"),
+        "{}",
+        r.describe()
+    );
 }
 
 #[test]
@@ -1077,20 +894,16 @@ fn driving_a_slider_past_its_stroke_names_the_workspace_boundary() {
     let t = 45f64.to_radians();
     let x0 = r * t.cos() + (l * l - (e - r * t.sin()).powi(2)).sqrt();
     let stroke = ((r + l).powi(2) - e * e).sqrt() - x0;
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args([
-            "solve",
-            "graphs/slider-crank.toml",
-            "--input",
-            "S",
-            "--set",
-            "S=0.5",
-        ])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
+    let r = run(&[
+        "solve",
+        "graphs/slider-crank.toml",
+        "--input",
+        "S",
+        "--set",
+        "S=0.5",
+    ]);
+    r.status(1);
+    let err = &r.stderr;
     assert!(err.contains("workspace boundary"), "{err}");
     let at: f64 = err
         .split("S = ")

@@ -8,10 +8,11 @@
 //! structure: LaTeX is compared, line by line, with the output of a benign twin file of the same
 //! structure; SVG files are checked to be well-formed XML, HTML to hold no raw user markup.
 
+mod common;
+
+use common::{TempDir, read_csv, stdout_of};
 use serde_json::Value;
 use std::collections::BTreeSet;
-use std::path::PathBuf;
-use std::process::{Command, Stdio};
 
 const NAME: &str =
     "<script>alert(1)</script> & \"quotes\" 'apos' \\ { } $ % # _ ^ ~ , x\ny \u{1}\u{1b}[31m";
@@ -89,49 +90,6 @@ fn fixture(n: &Names) -> String {
     )
 }
 
-/// A fresh directory under the system temp dir, removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("screwkit-esc-{}-{tag}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create a temp dir");
-        TempDir(dir)
-    }
-
-    fn write(&self, name: &str, text: &str) -> String {
-        let path = self.0.join(name);
-        std::fs::write(&path, text).expect("write a temp file");
-        path.display().to_string()
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-/// Run the binary; it must succeed without a panic. Returns stdout.
-#[track_caller]
-fn run(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("NO_COLOR", "1")
-        .stdin(Stdio::null())
-        .output()
-        .expect("the screwkit binary runs");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success() && !stderr.contains("panicked"),
-        "screwkit {args:?}: {:?}\n{stderr}",
-        out.status
-    );
-    String::from_utf8(out.stdout).expect("stdout is UTF-8")
-}
-
 fn hostile_file(dir: &TempDir) -> String {
     dir.write(&format!("{FILE_STEM}.toml"), &fixture(&HOSTILE))
 }
@@ -179,11 +137,11 @@ fn json_outputs_carry_every_string_exactly() {
         assert_eq!(text.trim_end().lines().count(), 1, "{what}: {text}");
     };
 
-    let out = run(&["mobility", &file, "--json"]);
+    let out = stdout_of(&["mobility", &file, "--json"]);
     check_raw("mobility", &out);
     assert_eq!(json(&out)["mechanism"], NAME);
 
-    let out = run(&["loops", &file, "--format", "json"]);
+    let out = stdout_of(&["loops", &file, "--format", "json"]);
     check_raw("loops", &out);
     let v = json(&out);
     assert_eq!(v["mechanism"], NAME);
@@ -203,7 +161,7 @@ fn json_outputs_carry_every_string_exactly() {
     assert_eq!(strings(&screws[0]["bodies"]), set(&[GROUND, CRANK]));
     assert_eq!(screws[1]["freedoms"][0]["label"], A);
 
-    let out = run(&[
+    let out = stdout_of(&[
         "solve", &file, "--set", "O2=5deg", "--rate", "O2=1", "--json",
     ]);
     check_raw("solve", &out);
@@ -220,7 +178,7 @@ fn json_outputs_carry_every_string_exactly() {
     assert_eq!(keys("points"), set(&[P]));
     assert_eq!(strings(&v["inputs"]), set(&[O2]));
 
-    let out = run(&["export", &file, "--json"]);
+    let out = stdout_of(&["export", &file, "--json"]);
     check_raw("export", &out);
     let v = json(&out);
     assert_eq!(v["mechanism"], NAME);
@@ -243,7 +201,7 @@ fn json_outputs_carry_every_string_exactly() {
 #[test]
 fn loops_text_shows_the_ids_as_written() {
     let dir = TempDir::new("text");
-    let out = run(&["loops", &hostile_file(&dir)]);
+    let out = stdout_of(&["loops", &hostile_file(&dir)]);
     assert!(out.starts_with(NAME), "{out}");
     for id in [A, B, O4] {
         assert!(
@@ -304,8 +262,8 @@ fn latex_line(line: &str) -> LatexLine {
 #[test]
 fn loops_latex_escapes_every_special_character() {
     let dir = TempDir::new("latex");
-    let hostile = run(&["loops", &hostile_file(&dir), "--format", "latex"]);
-    let benign = run(&[
+    let hostile = stdout_of(&["loops", &hostile_file(&dir), "--format", "latex"]);
+    let benign = stdout_of(&[
         "loops",
         &dir.write("benign.toml", &fixture(&BENIGN)),
         "--format",
@@ -352,39 +310,6 @@ fn loops_latex_escapes_every_special_character() {
 // ---------------------------------------------------------------------------------------------
 // CSV
 
-/// RFC 4180 records: fields separated by commas, quoted fields may hold commas, doubled quotes
-/// and line breaks.
-fn parse_csv(text: &str) -> Vec<Vec<String>> {
-    let mut records = Vec::new();
-    let (mut record, mut field) = (Vec::new(), String::new());
-    let (mut quoted, mut chars) = (false, text.chars().peekable());
-    while let Some(c) = chars.next() {
-        match (quoted, c) {
-            (true, '"') if chars.peek() == Some(&'"') => {
-                field.push('"');
-                chars.next();
-            }
-            (true, '"') => quoted = false,
-            (true, c) => field.push(c),
-            (false, '"') => {
-                assert!(field.is_empty(), "a quote inside an unquoted field: {text}");
-                quoted = true;
-            }
-            (false, ',') => record.push(std::mem::take(&mut field)),
-            (false, '\n') => {
-                record.push(std::mem::take(&mut field));
-                records.push(std::mem::take(&mut record));
-            }
-            (false, c) => field.push(c),
-        }
-    }
-    assert!(
-        !quoted && field.is_empty() && record.is_empty(),
-        "cut short: {text}"
-    );
-    records
-}
-
 fn columns(freedom: &[&str], per: &[&str], point: &[&str], per_point: &[&str]) -> Vec<String> {
     let mut out = Vec::new();
     for f in freedom {
@@ -400,7 +325,7 @@ fn columns(freedom: &[&str], per: &[&str], point: &[&str], per_point: &[&str]) -
 fn simulate_csv_header_reads_back_as_the_ids() {
     let dir = TempDir::new("csv");
     let file = hostile_file(&dir);
-    let out = run(&[
+    let out = stdout_of(&[
         "simulate",
         &file,
         "--input",
@@ -414,7 +339,7 @@ fn simulate_csv_header_reads_back_as_the_ids() {
         "--steps",
         "4",
     ]);
-    let records = parse_csv(&out);
+    let records = read_csv(&out);
     let mut want = vec!["t".to_string()];
     want.extend(columns(
         &HOSTILE.joints,
@@ -556,8 +481,8 @@ fn escaped(s: &str) -> String {
 fn report_escapes_user_text_in_html_svg_and_csv() {
     let dir = TempDir::new("report");
     let file = hostile_file(&dir);
-    let out_dir = dir.0.join("out");
-    run(&["report", &file, "--out", out_dir.to_str().unwrap()]);
+    let out_dir = dir.join("out");
+    stdout_of(&["report", &file, "--out", out_dir.to_str().unwrap()]);
     let read = |name: &str| -> String {
         std::fs::read_to_string(out_dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
     };
@@ -628,7 +553,7 @@ fn report_escapes_user_text_in_html_svg_and_csv() {
     }
     assert!(blocks >= 4, "{blocks} MathML blocks");
 
-    let csv = parse_csv(&read("motion.csv"));
+    let csv = read_csv(&read("motion.csv"));
     let want = columns(
         &HOSTILE.joints,
         &["q"],

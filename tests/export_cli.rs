@@ -3,22 +3,10 @@
 //! the exported loop factors with an SE(3) exponential written here (Rodrigues), and the
 //! product must be the identity.
 
-use serde_json::Value;
-use std::process::Command;
+mod common;
 
-fn screwkit(args: &[&str]) -> Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+use common::{TempDir, json_of, run, stdout_of};
+use serde_json::Value;
 
 type M4 = [[f64; 4]; 4];
 
@@ -75,10 +63,10 @@ fn exported_loops_close_at_a_solved_configuration() {
         ("graphs/rssr.toml", "R1=0.9"),
         ("graphs/six-bar.toml", "O2=0.7"),
     ] {
-        let model = screwkit(&["export", file, "--json"]);
+        let model = json_of(&["export", file, "--json"]);
         let input = model["inputs"][0].as_str().unwrap().to_string();
         let set = format!("{input}={}", set.split('=').nth(1).unwrap());
-        let solved = screwkit(&["solve", file, "--set", &set, "--json"]);
+        let solved = json_of(&["solve", file, "--set", &set, "--json"]);
         let freedoms = model["freedoms"].as_array().unwrap();
         let q: Vec<f64> = freedoms
             .iter()
@@ -128,12 +116,7 @@ fn exported_loops_close_at_a_solved_configuration() {
 
 #[test]
 fn export_requires_a_format() {
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["export", "graphs/bennett.toml"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
+    run(&["export", "graphs/bennett.toml"]).status(2);
 }
 
 // ---- `screwkit export --mjcf` -------------------------------------------------------------
@@ -144,20 +127,6 @@ fn export_requires_a_format() {
 // hinge rotates about `axis` through `pos`, a slide translates along `axis`); a weld holds
 // body2 at `relpose` in body1's frame. The counts are checked against the JSON export, the
 // positions against `screwkit solve` and against the JSON model's own tree and loops.
-
-fn screwkit_text(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
 
 const IDENTITY: M4 = [
     [1.0, 0.0, 0.0, 0.0],
@@ -477,8 +446,8 @@ fn mjcf_counts_match_the_model_for_the_example_graphs() {
         if let Some(p) = params {
             args.extend(["--param", p]);
         }
-        let model = screwkit(&[args.as_slice(), &["--json"]].concat());
-        let mjcf = parse_mjcf(&screwkit_text(&[args.as_slice(), &["--mjcf"]].concat()));
+        let model = json_of(&[args.as_slice(), &["--json"]].concat());
+        let mjcf = parse_mjcf(&stdout_of(&[args.as_slice(), &["--mjcf"]].concat()));
         check_counts(file, &mjcf, &model);
     }
 }
@@ -492,10 +461,10 @@ fn mjcf_sites_and_welds_match_a_solved_configuration() {
         ("graphs/slider-crank.toml", "0.6"),
         ("graphs/tsdam-unit.toml", "0.2"),
     ] {
-        let model = screwkit(&["export", file, "--json"]);
-        let mjcf = parse_mjcf(&screwkit_text(&["export", file, "--mjcf"]));
+        let model = json_of(&["export", file, "--json"]);
+        let mjcf = parse_mjcf(&stdout_of(&["export", file, "--mjcf"]));
         let input = model["inputs"][0].as_str().unwrap();
-        let solved = screwkit(&[
+        let solved = json_of(&[
             "solve",
             file,
             "--set",
@@ -679,13 +648,10 @@ joints = ["R<1>"]
 
 #[test]
 fn mjcf_carries_every_joint_kind_and_escapes_every_name() {
-    let dir = std::env::temp_dir().join(format!("screwkit-mjcf-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("all-kinds.toml");
-    std::fs::write(&file, ALL_KINDS).unwrap();
-    let file = file.to_str().unwrap();
-    let model = screwkit(&["export", file, "--json"]);
-    let xml = screwkit_text(&["export", file, "--mjcf"]);
+    let dir = TempDir::new("mjcf");
+    let file = &dir.write("all-kinds.toml", ALL_KINDS);
+    let model = json_of(&["export", file, "--json"]);
+    let xml = stdout_of(&["export", file, "--mjcf"]);
     let mjcf = parse_mjcf(&xml);
     check_counts("all kinds", &mjcf, &model);
     assert_eq!(mjcf.welds.len(), 7);
@@ -806,7 +772,6 @@ fn mjcf_carries_every_joint_kind_and_escapes_every_name() {
             "weld {name} holds at an open q"
         );
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -815,15 +780,11 @@ fn export_takes_exactly_one_format() {
         &["export", "graphs/bennett.toml", "--json", "--mjcf"][..],
         &["export", "graphs/bennett.toml"][..],
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .args(args)
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        let err = String::from_utf8_lossy(&out.stderr);
+        let r = run(args);
+        r.status(2);
+        let err = &r.stderr;
         assert!(err.contains("--json") && err.contains("--mjcf"), "{err}");
     }
-    let help = screwkit_text(&["export", "--help"]);
+    let help = stdout_of(&["export", "--help"]);
     assert!(help.contains("--mjcf") && help.contains("<weld>") && help.contains("qpos"));
 }

@@ -6,8 +6,12 @@
 #[path = "../fuzz/harness.rs"]
 mod harness;
 
+mod common;
+
+use common::{files_in as files, root};
+use screwkit_test_support::{graph_files, graph_path};
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Reproducers whose fix belongs in `crates/kinematics`, which is being refactored on another
 /// branch: they are kept (and fuzzing still reports them) but not replayed until that fix lands.
@@ -33,19 +37,7 @@ const TARGETS: [(&str, &[(&str, Harness)]); 3] = [
 ];
 
 fn fuzz_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz")
-}
-
-fn files(dir: &Path) -> Vec<PathBuf> {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return Vec::new();
-    };
-    let mut files: Vec<PathBuf> = entries
-        .map(|e| e.expect("readable directory entry").path())
-        .filter(|p| p.is_file())
-        .collect();
-    files.sort();
-    files
+    root().join("fuzz")
 }
 
 /// Runs every file of `fuzz/<kind>/<target>/` through its harness and fails listing every file
@@ -98,11 +90,7 @@ fn regressions_replay_cleanly() {
 /// The worked examples were the seeds; whatever the corpus keeps of them, they pass too.
 #[test]
 fn example_graphs_pass_the_graph_harnesses() {
-    let graphs = Path::new(env!("CARGO_MANIFEST_DIR")).join("graphs");
-    let examples: Vec<PathBuf> = files(&graphs)
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
+    let examples: Vec<PathBuf> = graph_files().iter().map(|n| graph_path(n)).collect();
     assert!(
         examples.len() >= 20,
         "{} examples in graphs/",

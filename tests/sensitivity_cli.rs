@@ -2,34 +2,10 @@
 //! derivatives; they agree with central differences of the binary's own output under
 //! `--param PARAM=p±h`; an unknown param is a usage error (exit 2) whose help lists the params.
 
+mod common;
+
+use common::{json_of, run};
 use serde_json::Value;
-use std::path::Path;
-use std::process::{Command, Output, Stdio};
-
-fn run(args: &[&str]) -> Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .args(args)
-        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")))
-        .env("NO_COLOR", "1")
-        .stdin(Stdio::null())
-        .output()
-        .expect("the screwkit binary runs");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    out
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = run(args);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "screwkit {}\n{}",
-        args.join(" "),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
-}
 
 fn num(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
@@ -55,7 +31,7 @@ const BASE: [&str; 7] = [
 fn solve_json_has_the_sensitivities_object() {
     let mut args = BASE.to_vec();
     args.extend(["--sensitivity", "b"]);
-    let v = json(&args);
+    let v = json_of(&args);
     // The solve's own fields are still there.
     assert!(v["points"]["P"]["velocity"].is_array());
     let b = &v["sensitivities"]["b"];
@@ -90,12 +66,12 @@ fn solve_sensitivities_agree_with_differences_of_the_cli_itself() {
     let h = 1e-4 * b0;
     let mut args = BASE.to_vec();
     args.extend(["--accel", "O2=-0.5", "--sensitivity", "b"]);
-    let exact = json(&args);
+    let exact = json_of(&args);
     let at = |b: f64| {
         let set = format!("b={b:.17e}");
         let mut args = BASE.to_vec();
         args.extend(["--accel", "O2=-0.5", "--param", &set]);
-        json(&args)
+        json_of(&args)
     };
     let (plus, minus) = (at(b0 + h), at(b0 - h));
     let mut worst = 0.0f64;
@@ -136,10 +112,10 @@ fn several_params_and_the_text_table() {
         "--sensitivity",
         "a",
     ]);
-    let v = json(&args);
+    let v = json_of(&args);
     let keys: Vec<&String> = v["sensitivities"].as_object().unwrap().keys().collect();
     assert_eq!(keys, ["a", "d"]);
-    let out = run(&[
+    let r = run(&[
         "solve",
         "graphs/four-bar.toml",
         "--set",
@@ -149,8 +125,7 @@ fn several_params_and_the_text_table() {
         "--sensitivity",
         "c",
     ]);
-    assert_eq!(out.status.code(), Some(0));
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = &r.success().stdout;
     assert!(text.contains("sensitivity to c"), "{text}");
     assert!(text.contains("dq/dc") && text.contains("d|v|/dc"), "{text}");
 }
@@ -159,18 +134,8 @@ fn several_params_and_the_text_table() {
 fn an_unknown_param_exits_2_listing_the_params() {
     let mut args = BASE.to_vec();
     args.extend(["--sensitivity", "nosuch"]);
-    let out = run(&args);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(out.stdout.is_empty());
-    let flat = String::from_utf8_lossy(&out.stderr)
-        .lines()
-        .map(|l| l.trim().trim_start_matches(['│', '×']).trim())
-        .collect::<Vec<_>>()
-        .join(" ");
-    let flat = flat.split_whitespace().collect::<Vec<_>>().join(" ");
-    assert!(flat.contains("no param `nosuch`"), "{flat}");
-    assert!(
-        flat.contains("help: the params of this file are: d, a, b, c, theta"),
-        "{flat}"
-    );
+    run(&args).input_error(&[
+        "no param `nosuch`",
+        "help: the params of this file are: d, a, b, c, theta",
+    ]);
 }

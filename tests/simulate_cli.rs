@@ -2,85 +2,17 @@
 //! (`shared/design/cli-contract.md`, "simulate"): the CSV's header and rows, `--out`, and the
 //! exit status and message of bad invocations and of runs that cannot proceed.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-struct Run {
-    status: Option<i32>,
-    stdout: String,
-    stderr: String,
-    what: String,
-}
+use common::{TempDir, read_csv, run};
 
-fn screwkit(args: &[&str]) -> Run {
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run screwkit");
-    let run = Run {
-        status: out.status.code(),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        what: format!("screwkit {}", args.join(" ")),
-    };
-    assert!(
-        !run.stderr.contains("panicked") && !run.stderr.contains("RUST_BACKTRACE"),
-        "{} panicked:\n{}",
-        run.what,
-        run.stderr
-    );
-    run
-}
-
-impl Run {
-    #[track_caller]
-    fn status(&self, code: i32) -> &Self {
-        assert_eq!(
-            self.status,
-            Some(code),
-            "{}\n--- stdout\n{}\n--- stderr\n{}",
-            self.what,
-            self.stdout,
-            self.stderr
-        );
-        self
-    }
-
-    /// stderr with the report's frame removed and whitespace collapsed.
-    fn flat_stderr(&self) -> String {
-        self.stderr
-            .replace(['│', '×'], " ")
-            .split_whitespace()
-            .collect::<Vec<_>>()
-            .join(" ")
-    }
-}
-
-fn temp_dir() -> PathBuf {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    static N: AtomicUsize = AtomicUsize::new(0);
-    let dir = std::env::temp_dir().join(format!(
-        "screwkit-simulate-cli-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::SeqCst)
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// Header and rows of a CSV whose fields need no quoting.
+/// Header and rows of a CSV of numbers (read as RFC 4180, so a stray quote fails too).
 fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .expect("a header row")
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| {
-            l.split(',')
+    let mut records = read_csv(text).into_iter();
+    let header = records.next().expect("a header row");
+    let rows = records
+        .map(|r| {
+            r.iter()
                 .map(|v| v.parse::<f64>().unwrap_or_else(|e| panic!("`{v}`: {e}")))
                 .collect::<Vec<f64>>()
         })
@@ -108,7 +40,7 @@ const FOUR_BAR: &str = "graphs/four-bar.toml";
 fn four_bar_csv_follows_the_contract() {
     let n = 40;
     let steps = n.to_string();
-    let run = screwkit(&[
+    let r = run(&[
         "simulate",
         FOUR_BAR,
         "--input",
@@ -122,8 +54,8 @@ fn four_bar_csv_follows_the_contract() {
         "--steps",
         &steps,
     ]);
-    run.status(0);
-    let (header, rows) = parse_csv(&run.stdout);
+    r.status(0);
+    let (header, rows) = parse_csv(&r.stdout);
     assert_eq!(header, four_bar_header());
     assert_eq!(rows.len(), n + 1);
     for (k, r) in rows.iter().enumerate() {
@@ -156,7 +88,7 @@ fn four_bar_csv_follows_the_contract() {
 
 #[test]
 fn out_writes_the_same_csv_into_a_file() {
-    let dir = temp_dir();
+    let dir = TempDir::new("csv");
     let file = dir.join("motion.csv");
     let f = file.to_str().unwrap();
     let args = [
@@ -175,30 +107,25 @@ fn out_writes_the_same_csv_into_a_file() {
         "--profile",
         "cycloidal",
     ];
-    let to_stdout = screwkit(&args);
+    let to_stdout = run(&args);
     to_stdout.status(0);
     let mut with_out = args.to_vec();
     with_out.extend(["--out", f]);
-    let run = screwkit(&with_out);
-    run.status(0);
-    assert!(run.stdout.is_empty(), "nothing on stdout with --out");
-    assert!(
-        run.stderr.contains("motion.csv"),
-        "says where: {}",
-        run.stderr
-    );
+    let r = run(&with_out);
+    r.status(0);
+    assert!(r.stdout.is_empty(), "nothing on stdout with --out");
+    assert!(r.stderr.contains("motion.csv"), "says where: {}", r.stderr);
     let text = std::fs::read_to_string(&file).unwrap();
     assert_eq!(text, to_stdout.stdout);
     let (_, rows) = parse_csv(&text);
     assert_eq!(rows.len(), 9);
     assert!((rows[0][1] + 30f64.to_radians()).abs() < 1e-15);
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn the_input_flag_overrides_the_files_input() {
     // slider-crank.toml drives the crank O; here the slider S drives it, 5 mm inwards.
-    let run = screwkit(&[
+    let r = run(&[
         "simulate",
         "graphs/slider-crank.toml",
         "--input",
@@ -214,8 +141,8 @@ fn the_input_flag_overrides_the_files_input() {
         "--profile",
         "constant",
     ]);
-    run.status(0);
-    let (header, rows) = parse_csv(&run.stdout);
+    r.status(0);
+    let (header, rows) = parse_csv(&r.stdout);
     let s = header.iter().position(|h| h == "qd:S").unwrap();
     for r in &rows {
         assert!((r[s] + 0.005).abs() < 1e-15, "constant slider rate");
@@ -294,18 +221,15 @@ fn bad_invocations_exit_2_with_a_help_line() {
         (base(&["--out", "/nonexistent-dir/x.csv"]), "does not exist"),
     ];
     for (args, says) in cases {
-        let run = screwkit(&args);
-        run.status(2);
-        let err = run.flat_stderr();
-        assert!(err.contains(says), "{}: {err}", run.what);
-        assert!(err.contains("help:"), "{}: no help line: {err}", run.what);
-        assert!(run.stdout.is_empty(), "{}", run.what);
+        let r = run(&args);
+        // `says` and a help line in stderr, nothing on stdout
+        r.fails(2, &[says, "help:"]);
     }
     // a missing required flag: clap's own usage error, also status 2
-    let run = screwkit(&["simulate", FOUR_BAR, "--input", "O2"]);
-    run.status(2);
+    let r = run(&["simulate", FOUR_BAR, "--input", "O2"]);
+    r.status(2);
     // one input cannot drive the two-freedom five-bar: an input error, before any sample
-    let run = screwkit(&[
+    let r = run(&[
         "simulate",
         "graphs/five-bar.toml",
         "--input",
@@ -319,15 +243,15 @@ fn bad_invocations_exit_2_with_a_help_line() {
         "--steps",
         "10",
     ]);
-    run.status(2);
-    assert!(run.flat_stderr().contains("t = 0 s"), "{}", run.stderr);
+    r.status(2);
+    assert!(r.flat_stderr().contains("t = 0 s"), "{}", r.stderr);
 }
 
 #[test]
 fn a_run_past_the_stroke_exits_1_says_when_and_writes_nothing() {
-    let dir = temp_dir();
+    let dir = TempDir::new("csv");
     let file = dir.join("stroke.csv");
-    let run = screwkit(&[
+    let r = run(&[
         "simulate",
         "graphs/slider-crank.toml",
         "--input",
@@ -345,21 +269,20 @@ fn a_run_past_the_stroke_exits_1_says_when_and_writes_nothing() {
         "--out",
         file.to_str().unwrap(),
     ]);
-    run.status(1);
-    let err = run.flat_stderr();
+    r.status(1);
+    let err = r.flat_stderr();
     // the slider reaches its dead centre 14.43 mm out, at t = 0.2886 s: sample 15 (t = 0.3 s)
     assert!(err.contains("t = 0.3 s"), "{err}");
     assert!(err.contains("nothing was written"), "{err}");
     assert!(!err.contains("NaN") && !err.contains("inf"), "{err}");
     assert!(!file.exists(), "no partial file");
-    assert!(run.stdout.is_empty());
-    std::fs::remove_dir_all(dir).unwrap();
+    assert!(r.stdout.is_empty());
 }
 
 #[test]
 fn help_teaches_the_profiles_and_the_columns() {
-    let run = screwkit(&["simulate", "--help"]);
-    run.status(0);
+    let r = run(&["simulate", "--help"]);
+    r.status(0);
     for word in [
         "quintic",
         "cycloidal",
@@ -369,6 +292,6 @@ fn help_teaches_the_profiles_and_the_columns() {
         "q:ID",
         "Example:",
     ] {
-        assert!(run.stdout.contains(word), "--help lacks `{word}`");
+        assert!(r.stdout.contains(word), "--help lacks `{word}`");
     }
 }

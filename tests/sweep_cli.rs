@@ -5,184 +5,9 @@
 //! status 1), for bad usage (exit status 2) and for CSV quoting (read back with an RFC 4180
 //! reader written here).
 
-use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+mod common;
 
-struct Run {
-    args: Vec<String>,
-    status: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-impl Run {
-    fn describe(&self) -> String {
-        format!(
-            "screwkit {}\nstatus: {:?}\n--- stdout\n{}\n--- stderr\n{}",
-            self.args.join(" "),
-            self.status,
-            self.stdout,
-            self.stderr
-        )
-    }
-
-    #[track_caller]
-    fn status(&self, expected: i32) -> &Self {
-        assert_eq!(
-            self.status,
-            Some(expected),
-            "expected exit status {expected}\n{}",
-            self.describe()
-        );
-        self
-    }
-
-    #[track_caller]
-    fn json(&self) -> Value {
-        serde_json::from_str(&self.stdout)
-            .unwrap_or_else(|e| panic!("stdout is not JSON ({e})\n{}", self.describe()))
-    }
-
-    /// stderr with the report's frame removed and whitespace collapsed.
-    fn flat_stderr(&self) -> String {
-        flatten(&self.stderr)
-    }
-}
-
-fn flatten(text: &str) -> String {
-    let mut out = String::new();
-    for line in text
-        .lines()
-        .map(|l| l.trim().trim_start_matches(['│', '×', '·']).trim())
-        .filter(|l| !l.is_empty())
-    {
-        if !out.is_empty() && !out.ends_with('-') {
-            out.push(' ');
-        }
-        out.push_str(line);
-    }
-    out.split_whitespace().collect::<Vec<_>>().join(" ")
-}
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Run the binary from the package root; never a panic or a backtrace.
-#[track_caller]
-fn run<S: AsRef<str>>(args: &[S]) -> Run {
-    let args: Vec<String> = args.iter().map(|a| a.as_ref().to_string()).collect();
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .args(&args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .stdin(Stdio::null())
-        .output()
-        .expect("the screwkit binary runs");
-    let r = Run {
-        args,
-        status: out.status.code(),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    };
-    for bad in ["panicked", "RUST_BACKTRACE", "stack backtrace"] {
-        assert!(
-            !r.stderr.contains(bad),
-            "stderr has `{bad}`\n{}",
-            r.describe()
-        );
-    }
-    r
-}
-
-/// A usage error: exit status 2, every fragment in stderr, a help line, nothing on stdout.
-#[track_caller]
-fn assert_usage_error(r: &Run, fragments: &[&str]) {
-    r.status(2);
-    let flat = r.flat_stderr();
-    for f in fragments {
-        assert!(
-            flat.contains(&flatten(f)),
-            "stderr lacks `{f}`\n{}",
-            r.describe()
-        );
-    }
-    assert!(
-        r.stderr.lines().any(|l| {
-            let l = l.trim_start();
-            l.starts_with("help:") || l.starts_with("For more information")
-        }),
-        "stderr has no help line\n{}",
-        r.describe()
-    );
-    assert!(r.stdout.is_empty(), "stdout is not empty\n{}", r.describe());
-}
-
-#[track_caller]
-fn uint(row: &Value, key: &str) -> u64 {
-    row[key]
-        .as_u64()
-        .unwrap_or_else(|| panic!("`{key}` is not an unsigned integer in {row}"))
-}
-
-#[track_caller]
-fn int(row: &Value, key: &str) -> i64 {
-    row[key]
-        .as_i64()
-        .unwrap_or_else(|| panic!("`{key}` is not an integer in {row}"))
-}
-
-/// An RFC 4180 reader: records of fields; quoted fields may hold commas, doubled quotes and
-/// line breaks. Panics on a malformed quote, so a wrongly escaped field fails the test.
-fn read_csv(text: &str) -> Vec<Vec<String>> {
-    let mut records = Vec::new();
-    let mut record = Vec::new();
-    let mut field = String::new();
-    let mut chars = text.chars().peekable();
-    let mut at_start = true;
-    while let Some(c) = chars.next() {
-        match c {
-            '"' if at_start => {
-                loop {
-                    match chars.next() {
-                        Some('"') if chars.peek() == Some(&'"') => {
-                            chars.next();
-                            field.push('"');
-                        }
-                        Some('"') => break,
-                        Some(c) => field.push(c),
-                        None => panic!("unterminated quoted field in\n{text}"),
-                    }
-                }
-                match chars.peek() {
-                    Some(',') | Some('\n') | None => {}
-                    Some(c) => panic!("`{c}` after a closing quote in\n{text}"),
-                }
-                at_start = false;
-            }
-            '"' => panic!("a quote inside an unquoted field in\n{text}"),
-            ',' => {
-                record.push(std::mem::take(&mut field));
-                at_start = true;
-            }
-            '\n' => {
-                record.push(std::mem::take(&mut field));
-                records.push(std::mem::take(&mut record));
-                at_start = true;
-            }
-            c => {
-                field.push(c);
-                at_start = false;
-            }
-        }
-    }
-    assert!(
-        field.is_empty() && record.is_empty(),
-        "the CSV does not end with a line break"
-    );
-    records
-}
+use common::{TempDir, flatten, int, read_csv, root, run, uint};
 
 /// The CSV as maps from the header's column names, checking every record has every column.
 fn csv_rows(text: &str) -> Vec<std::collections::HashMap<String, String>> {
@@ -194,24 +19,6 @@ fn csv_rows(text: &str) -> Vec<std::collections::HashMap<String, String>> {
             head.iter().cloned().zip(r.iter().cloned()).collect()
         })
         .collect()
-}
-
-/// A fresh directory under the system temp dir, removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("screwkit-sweep-{}-{tag}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create a temp dir");
-        TempDir(dir)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -510,7 +317,7 @@ fn bad_usage_exits_2_with_a_helpful_message() {
     for (args, fragments) in cases {
         let mut all = vec!["sweep", tongs];
         all.extend_from_slice(args);
-        assert_usage_error(&run(&all), fragments);
+        run(&all).usage_error(fragments);
     }
     // clap's own checks: no --vary at all, --jobs 0, an unknown format.
     for args in [
@@ -528,10 +335,10 @@ fn bad_usage_exits_2_with_a_helpful_message() {
 #[test]
 fn csv_quotes_fields_with_commas_and_quotes() {
     let dir = TempDir::new("quoting");
-    let path = dir.0.join("tongs, \"quoted\".toml");
+    let path = dir.join("tongs, \"quoted\".toml");
     std::fs::copy(root().join("graphs/lazy-tongs.toml"), &path).expect("copy");
     let path = path.display().to_string();
-    let out = dir.0.join("sweep.csv");
+    let out = dir.join("sweep.csv");
     let r = run(&[
         "sweep",
         &path,

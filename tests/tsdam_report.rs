@@ -3,38 +3,30 @@
 //! a test build); if this fails after a change, rebuild the report with `cargo run --release`
 //! and commit it.
 
+mod common;
+
+use common::{TempDir, files_in, root, run};
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::Command;
 
+/// The report's files by name (not the screenshots' folder: reports/screenshot.sh makes those,
+/// and they are not part of the report).
 fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    for entry in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
-        let path = entry.unwrap().path();
-        // Screenshots are made by reports/screenshot.sh and are not part of the report.
-        if path.is_file() {
+    files_in(dir)
+        .into_iter()
+        .map(|path| {
             let name = path.file_name().unwrap().to_string_lossy().to_string();
-            out.insert(name, std::fs::read(&path).unwrap());
-        }
-    }
-    out
+            (name, std::fs::read(&path).unwrap())
+        })
+        .collect()
 }
 
 #[test]
 fn committed_tsdam_report_is_what_the_command_produces() {
-    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports/tsdam");
-    let fresh = std::env::temp_dir().join(format!("screwkit-tsdam-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&fresh);
-    let out = Command::new(env!("CARGO_BIN_EXE_screwkit"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["report", "--out", fresh.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let committed = root().join("reports/tsdam");
+    let tmp = TempDir::new("tsdam");
+    let fresh = tmp.join("report");
+    run(&["report", "--out", fresh.to_str().unwrap()]).success();
     let (a, b) = (files(&committed), files(&fresh));
     let names_a: Vec<&String> = a.keys().collect();
     let names_b: Vec<&String> = b.keys().collect();
@@ -51,5 +43,4 @@ fn committed_tsdam_report_is_what_the_command_produces() {
     for required in ["index.html", "node-stats.csv", "audit.csv"] {
         assert!(a.contains_key(required), "{required} missing");
     }
-    std::fs::remove_dir_all(&fresh).unwrap();
 }
