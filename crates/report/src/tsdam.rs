@@ -1204,8 +1204,9 @@ fn deployment_csv(dep: &Deployment) -> String {
         "measured_scissor_deg".into(),
         "closure_residual".into(),
     ];
-    let mut pos_cols: Vec<(Frame, usize)> = Vec::new();
-    let mut mag_cols: Vec<(Frame, usize)> = Vec::new();
+    // One list in header order: (frame, node index, whether it is the position group). Rows
+    // are written from the same list, so a cell always sits under its own header.
+    let mut cols: Vec<(Frame, usize, bool)> = Vec::new();
     for frame in [Frame::Unit, Frame::Ring] {
         if dep.frame(frame).is_none() {
             continue;
@@ -1215,7 +1216,7 @@ fn deployment_csv(dep: &Deployment) -> String {
                 for c in ["x", "y", "z"] {
                     head.push(format!("{frame}:{}#1:{c}", node.name()));
                 }
-                pos_cols.push((frame, i));
+                cols.push((frame, i, true));
             }
         }
         for u in [1usize, 2] {
@@ -1224,7 +1225,7 @@ fn deployment_csv(dep: &Deployment) -> String {
                     for q in ["v", "w", "a", "e"] {
                         head.push(format!("{frame}:{}#{u}:{q}", node.name()));
                     }
-                    mag_cols.push((frame, i));
+                    cols.push((frame, i, false));
                 }
             }
         }
@@ -1240,15 +1241,15 @@ fn deployment_csv(dep: &Deployment) -> String {
             sci(dep.measured_scissor_deg[s], 10),
             sci(dep.residuals[s], 2),
         ];
-        for &(frame, i) in &pos_cols {
-            if let Some(data) = dep.frame(frame) {
+        for &(frame, i, position) in &cols {
+            let Some(data) = dep.frame(frame) else {
+                continue;
+            };
+            if position {
                 for c in 0..3 {
                     row.push(sci(data[s][i].position[c], 7));
                 }
-            }
-        }
-        for &(frame, i) in &mag_cols {
-            if let Some(data) = dep.frame(frame) {
+            } else {
                 for q in ["v", "w", "a", "e"] {
                     row.push(sci(magnitude(&data[s][i], q), 7));
                 }
