@@ -1,11 +1,15 @@
-//! The committed `reports/tsdam/` is exactly what `screwkit report` (no FILE) writes: the same
-//! files with the same bytes. Regenerating runs the 12-unit ring deployment (about a minute in
-//! a test build); if this fails after a change, rebuild the report with `cargo run --release`
-//! and commit it.
+//! The committed `reports/tsdam/` is what `screwkit report` (no FILE) writes: the same files,
+//! the same text, and the same numbers to 1e-12 relative ([`numeric_diff`]; bytes would fail
+//! on a machine whose SIMD kernels or libm move the last bits). Regenerating runs the 12-unit
+//! ring deployment (seconds in a test build); if this fails after a change, rebuild the report
+//! with `cargo run --release` and commit it. That the committed numbers are right is checked
+//! independently, against the closed form, by crates/deployable/tests/committed_report.rs.
 
 mod common;
+mod numeric_diff;
 
 use common::{TempDir, files_in, root, run};
+use numeric_diff::{Tolerance, compare};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -35,10 +39,15 @@ fn committed_tsdam_report_is_what_the_command_produces() {
         "the committed report has other files than the command writes"
     );
     for (name, bytes) in &a {
-        assert!(
-            bytes == &b[name],
-            "reports/tsdam/{name} differs from what `screwkit report` writes now: run `cargo run --release` and commit the report"
-        );
+        let (committed, fresh) = (std::str::from_utf8(bytes), std::str::from_utf8(&b[name]));
+        let (Ok(committed), Ok(fresh)) = (committed, fresh) else {
+            panic!("reports/tsdam/{name} is not UTF-8 text");
+        };
+        if let Err(m) = compare(committed, fresh, Tolerance::REPORT) {
+            panic!(
+                "reports/tsdam/{name} differs from what `screwkit report` writes now ({m}): run `cargo run --release` and commit the report"
+            );
+        }
     }
     for required in ["index.html", "node-stats.csv", "audit.csv"] {
         assert!(a.contains_key(required), "{required} missing");
