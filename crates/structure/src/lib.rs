@@ -13,12 +13,15 @@
 //!
 //! Units are SI throughout; freedoms are six per node in world axes, ux uy uz rx ry rz.
 
+pub mod analysis;
+pub mod assembly;
 pub mod element;
 pub mod error;
 pub mod material;
 pub mod model;
 pub mod section;
 
+pub use analysis::{StaticSolution, solve_static};
 pub use element::BeamTheory;
 pub use error::{Freedom, Motion, StructureError};
 pub use material::Material;

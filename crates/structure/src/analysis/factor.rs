@@ -1,0 +1,239 @@
+//! The stiffness factorisation every solve uses, and the mechanism check that guards it.
+//!
+//! K is scaled symmetrically by its diagonal (Kₛ = S K S, S = diag(1/√Kᵢᵢ)) so translations
+//! and rotations weigh alike and the eigenvalues of Kₛ are dimensionless with λ_max ≤ g, its
+//! Gershgorin bound. A freedom with no stiffness at all (zero diagonal) is a motion by itself.
+//! The rest is factorised by sparse Cholesky (faer, AMD ordering). A singular K may still
+//! factorise in floating point (a pivot of roundoff size), so every factorisation is probed:
+//! inverse subspace iteration on Kₛ with Rayleigh–Ritz. Ritz values bound eigenvalues from
+//! above, so a Ritz value below τ = [`NULL_TOLERANCE`]·g proves an eigenvalue below it; a null
+//! space of roundoff size is found in two or three iterations because Kₛ⁻¹ amplifies it by
+//! ~1/ε. The block grows until the count of such values is complete.
+
+use crate::assembly::{DofMap, diagonal, matvec};
+use crate::error::{Motion, StructureError};
+use faer::linalg::solvers::SolveCore;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Conj, Mat, Side};
+use nalgebra::DMatrix;
+
+/// Eigenvalues of the diagonally scaled stiffness below this times its Gershgorin bound count
+/// as zero: a mechanism. Roundoff leaves a true null vector near 1e-16; the smallest genuine
+/// eigenvalues of slender frames of thousands of elements stay above 1e-12.
+pub const NULL_TOLERANCE: f64 = 1e-12;
+/// Shift that makes a singular Kₛ factorisable when Cholesky breaks down on it.
+const BREAKDOWN_SHIFT: f64 = 1e-10;
+const PROBE_ITERATIONS: usize = 30;
+
+pub struct Factor {
+    llt: Llt<usize, f64>,
+    scale: Vec<f64>,
+    /// Smallest Ritz value of Kₛ found by the probe, relative to the Gershgorin bound: an
+    /// estimate of 1/cond(Kₛ).
+    pub smallest_relative_eigenvalue: f64,
+}
+
+impl Factor {
+    /// Factor a symmetric positive semi-definite matrix on the free freedoms of `map`; a
+    /// singular one is refused with the motions it leaves.
+    pub fn new(a: &SparseColMat<usize, f64>, map: &DofMap) -> Result<Self, StructureError> {
+        let n = a.ncols();
+        let d = diagonal(a);
+        let zero: Vec<usize> = (0..n).filter(|&i| d[i].is_nan() || d[i] <= 0.0).collect();
+        let scale: Vec<f64> = d
+            .iter()
+            .map(|&x| if x > 0.0 { 1.0 / x.sqrt() } else { 1.0 })
+            .collect();
+        let scaled = scaled_matrix(a, &scale, &zero, 0.0)?;
+        let gershgorin = row_sums(&scaled).into_iter().fold(0.0, f64::max);
+        let tau = NULL_TOLERANCE * gershgorin;
+        let symbolic = SymbolicLlt::try_new(scaled.symbolic(), Side::Lower)
+            .map_err(|e| StructureError::Numerical(format!("symbolic Cholesky: {e:?}")))?;
+        let llt = Llt::try_new_with_symbolic(symbolic.clone(), scaled.as_ref(), Side::Lower);
+        let (null, smallest) = match &llt {
+            Ok(f) => probe(f, &scaled, tau, n),
+            Err(_) => {
+                // Cholesky broke down: a null space of roundoff size with the wrong sign.
+                let shifted = scaled_matrix(a, &scale, &zero, BREAKDOWN_SHIFT)?;
+                let f = Llt::try_new_with_symbolic(symbolic, shifted.as_ref(), Side::Lower)
+                    .map_err(|e| {
+                        StructureError::Numerical(format!(
+                            "sparse Cholesky failed even with a shift of {BREAKDOWN_SHIFT:e}: {e:?}"
+                        ))
+                    })?;
+                let (null, s) = probe(&f, &scaled, tau, n);
+                if null.is_empty() {
+                    return Err(StructureError::Numerical(
+                        "sparse Cholesky broke down on a matrix with no null space found: the stiffness is not positive semi-definite".into(),
+                    ));
+                }
+                (null, s)
+            }
+        };
+        if !zero.is_empty() || !null.is_empty() {
+            let mut motions: Vec<Motion> = zero
+                .iter()
+                .map(|&i| Motion {
+                    freedoms: vec![(map.names[i], 1.0)],
+                })
+                .collect();
+            motions.extend(null.iter().map(|v| name_motion(v, map)));
+            return Err(StructureError::Mechanism {
+                count: motions.len(),
+                motions,
+            });
+        }
+        Ok(Factor {
+            llt: llt.expect("a breakdown returned above"),
+            scale,
+            smallest_relative_eigenvalue: smallest / gershgorin,
+        })
+    }
+
+    /// Solve A X = B for the columns of `b` in place.
+    pub fn solve_in_place(&self, b: &mut DMatrix<f64>) {
+        let (n, k) = b.shape();
+        let mut m = Mat::from_fn(n, k, |i, j| b[(i, j)] * self.scale[i]);
+        self.llt.solve_in_place_with_conj(Conj::No, m.as_mut());
+        for j in 0..k {
+            for i in 0..n {
+                b[(i, j)] = m[(i, j)] * self.scale[i];
+            }
+        }
+    }
+}
+
+/// S A S (+ shift·I), with unit diagonal at the zero-stiffness freedoms (decoupled: their rows
+/// and columns are zero).
+fn scaled_matrix(
+    a: &SparseColMat<usize, f64>,
+    s: &[f64],
+    zero: &[usize],
+    shift: f64,
+) -> Result<SparseColMat<usize, f64>, StructureError> {
+    let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+    let mut t = Vec::with_capacity(v.len() + s.len());
+    for j in 0..a.ncols() {
+        for p in cp[j]..cp[j + 1] {
+            t.push(Triplet::new(ri[p], j, v[p] * s[ri[p]] * s[j]));
+        }
+        t.push(Triplet::new(j, j, shift));
+    }
+    for &i in zero {
+        t.push(Triplet::new(i, i, 1.0));
+    }
+    SparseColMat::try_new_from_triplets(a.nrows(), a.ncols(), &t)
+        .map_err(|e| StructureError::Numerical(format!("sparse assembly: {e:?}")))
+}
+
+fn row_sums(a: &SparseColMat<usize, f64>) -> Vec<f64> {
+    let mut r = vec![0.0; a.nrows()];
+    let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+    for j in 0..a.ncols() {
+        for p in cp[j]..cp[j + 1] {
+            r[ri[p]] += v[p].abs();
+        }
+    }
+    r
+}
+
+/// Deterministic pseudo-random starting vectors (splitmix64), so results do not vary by run.
+pub fn start_vectors(n: usize, b: usize, seed: u64) -> DMatrix<f64> {
+    let mut state = seed;
+    DMatrix::from_fn(n, b, |_, _| {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    })
+}
+
+/// Inverse subspace iteration with the factor `f` of Kₛ (or of Kₛ + shift), Rayleigh–Ritz on
+/// `k`. Returns the Ritz vectors with Ritz value below `tau` and the smallest Ritz value.
+fn probe(
+    f: &Llt<usize, f64>,
+    k: &SparseColMat<usize, f64>,
+    tau: f64,
+    n: usize,
+) -> (Vec<Vec<f64>>, f64) {
+    if n == 0 {
+        return (Vec::new(), f64::INFINITY);
+    }
+    let mut b = n.min(4);
+    let mut x = start_vectors(n, b, 1);
+    let mut previous = (usize::MAX, f64::INFINITY);
+    for _ in 0..PROBE_ITERATIONS {
+        let mut m = Mat::from_fn(n, b, |i, j| x[(i, j)]);
+        f.solve_in_place_with_conj(Conj::No, m.as_mut());
+        let y = DMatrix::from_fn(n, b, |i, j| m[(i, j)]);
+        let q = y.qr().q();
+        let mut kq = DMatrix::zeros(n, q.ncols());
+        for j in 0..q.ncols() {
+            let col: Vec<f64> = q.column(j).iter().copied().collect();
+            kq.set_column(j, &nalgebra::DVector::from_vec(matvec(k, &col)));
+        }
+        let h = q.transpose() * &kq;
+        let h = (&h + h.transpose()) * 0.5;
+        let eig = h.symmetric_eigen();
+        let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
+        order.sort_by(|&a, &c| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[c]));
+        let theta: Vec<f64> = order.iter().map(|&i| eig.eigenvalues[i]).collect();
+        let w = DMatrix::from_fn(b, b, |i, j| eig.eigenvectors[(i, order[j])]);
+        x = &q * w;
+        let count = theta.iter().filter(|&&t| t < tau).count();
+        if count == b && b < n {
+            // All below τ: the null space may be larger than the block.
+            let extra = b.min(n - b);
+            let more = start_vectors(n, extra, b as u64 + 7);
+            x = DMatrix::from_fn(n, b + extra, |i, j| {
+                if j < b { x[(i, j)] } else { more[(i, j - b)] }
+            });
+            b += extra;
+            previous = (usize::MAX, f64::INFINITY);
+            continue;
+        }
+        let settled = count == previous.0
+            && (count > 0 || (previous.1 - theta[0]).abs() <= 1e-2 * theta[0].abs());
+        previous = (count, theta[0]);
+        if settled {
+            break;
+        }
+    }
+    let count = previous.0.min(b);
+    let null = (0..count)
+        .map(|j| x.column(j).iter().copied().collect())
+        .collect();
+    (null, previous.1)
+}
+
+/// The freedoms that move in a null vector (scaled coordinates): the link freedoms (joints)
+/// down to a tenth of the largest of them, then the node freedoms down to a tenth of the
+/// largest of those, each group largest first. Joints come first because locking one is the
+/// usual fix; node translations of a rigid link would otherwise hide them.
+fn name_motion(v: &[f64], map: &DofMap) -> Motion {
+    use crate::error::Freedom;
+    let overall = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut freedoms = Vec::new();
+    for links in [true, false] {
+        let group: Vec<(Freedom, f64)> = v
+            .iter()
+            .enumerate()
+            .map(|(i, x)| (map.names[i], *x))
+            .filter(|(f, _)| matches!(f, Freedom::Link { .. }) == links)
+            .collect();
+        let big = group.iter().fold(0.0f64, |m, (_, x)| m.max(x.abs()));
+        if big <= 1e-6 * overall {
+            continue;
+        }
+        let mut kept: Vec<(Freedom, f64)> = group
+            .into_iter()
+            .filter(|(_, x)| x.abs() >= 0.1 * big)
+            .collect();
+        kept.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+        freedoms.extend(kept);
+    }
+    Motion { freedoms }
+}
