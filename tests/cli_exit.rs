@@ -159,6 +159,48 @@ fn a_malformed_graph_file_exits_2_with_file_line_column_and_help() {
     assert!(!Path::new(&out).exists(), "nothing written for a bad input");
 }
 
+/// Bytes that are not UTF-8 are an input error at the first bad one, `file:line:column` with
+/// the column in characters (as for every other error), through every command.
+#[test]
+fn a_graph_file_that_is_not_utf8_exits_2_at_the_bad_byte() {
+    let dir = TempDir::new("encoding");
+    let out = dir.path("report");
+    let good = std::fs::read(root().join(FOUR_BAR)).unwrap();
+    // Line 2 is "# Grübler–Kutzbach, Gr" (22 characters, 25 bytes) and then ü in Latin-1.
+    let latin1 = [
+        b"# four-bar\n# Gr\xC3\xBCbler\xE2\x80\x93Kutzbach, Gr\xFCbler\n",
+        &good[..],
+    ]
+    .concat();
+    let mut utf16 = vec![0xFF, 0xFE];
+    let text = String::from_utf8(good).unwrap();
+    utf16.extend(text.encode_utf16().flat_map(u16::to_le_bytes));
+    for (name, bytes, line_col, help) in [
+        ("latin1", latin1, "2:23", "save the file as UTF-8"),
+        ("utf16", utf16, "1:1", "UTF-16 byte-order mark"),
+    ] {
+        let file = dir.write_bytes(&format!("{name}.toml"), &bytes);
+        let location = format!("{file}:{line_col}");
+        let mut runs = invocations(&file, &out);
+        runs.push((
+            "sweep",
+            ["sweep", &file, "--vary", "a=0.03..0.04:2"]
+                .map(String::from)
+                .to_vec(),
+        ));
+        for (command, args) in runs {
+            let r = run(&args);
+            r.input_error(&[&format!("{location}: the file is not UTF-8 text"), help]);
+            assert!(
+                r.stderr.contains(&format!("[{location}]")),
+                "{command}: the line is shown\n{}",
+                r.describe()
+            );
+        }
+    }
+    assert!(!Path::new(&out).exists(), "nothing written for a bad input");
+}
+
 #[test]
 fn a_bad_flag_value_exits_2_naming_the_flag() {
     let solve = |extra: &[&str]| -> Vec<String> {

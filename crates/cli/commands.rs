@@ -26,15 +26,16 @@ pub fn load(args: &GraphArgs) -> Result<(Source, Mechanism), CliError> {
     Ok((source, mechanism))
 }
 
-/// Read a graph file's text.
+/// Read a graph file's text; bytes that are not UTF-8 are an error at the first bad one.
 pub fn read_source(file: &std::path::Path) -> Result<Source, CliError> {
-    let text = std::fs::read_to_string(file).map_err(|e| {
+    let bytes = std::fs::read(file).map_err(|e| {
         CliError::input(
             format!("cannot read `{}`: {e}", file.display()),
             "give the path of a graph file (TOML), e.g. graphs/four-bar.toml",
         )
     })?;
-    Ok(Source::new(file.display().to_string(), text))
+    Source::from_bytes(file.display().to_string(), bytes)
+        .map_err(|e| CliError::graph(e.error, Some(&e.source)))
 }
 
 /// The `--param NAME=VALUE` overrides.

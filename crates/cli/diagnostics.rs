@@ -1,7 +1,10 @@
 //! Errors at the edge: each failure is printed once, as a miette diagnostic with the source
 //! line underlined where there is one, and mapped to the exit status.
 
-use miette::{LabeledSpan, MietteDiagnostic, NamedSource};
+use miette::{
+    LabeledSpan, MietteDiagnostic, MietteError, MietteSpanContents, SourceCode, SourceSpan,
+    SpanContents,
+};
 use screwkit_graph::{GraphError, Source};
 use std::process::ExitCode;
 
@@ -44,11 +47,38 @@ impl CliError {
         }
         let report = miette::Report::new(d);
         CliError::Input(match source {
-            Some(src) => {
-                report.with_source_code(NamedSource::new(src.name.clone(), src.text.clone()))
-            }
+            Some(src) => report.with_source_code(CharColumns(src.clone())),
             None => report,
         })
+    }
+}
+
+/// A graph file as miette's source code, named, with columns counted in characters: miette
+/// counts bytes, and the `[file:line:column]` over the shown line must be the message's
+/// (`Source::line_col`) even after an `ü` or a `–` on the same line.
+struct CharColumns(Source);
+
+impl SourceCode for CharColumns {
+    fn read_span<'a>(
+        &'a self,
+        span: &SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
+        let text = &self.0.text;
+        let c = text.read_span(span, context_lines_before, context_lines_after)?;
+        let column = text.get(..c.span().offset()).map_or(c.column(), |before| {
+            let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+            before[line_start..].chars().count()
+        });
+        Ok(Box::new(MietteSpanContents::new_named(
+            self.0.name.clone(),
+            c.data(),
+            *c.span(),
+            c.line(),
+            column,
+            c.line_count(),
+        )))
     }
 }
 

@@ -12,6 +12,8 @@ pub type Span = Range<usize>;
 /// for people.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ErrorKind {
+    /// Not UTF-8 text: the span is on the first bad byte, in the text `NotUtf8` carries.
+    Encoding,
     /// Not valid TOML.
     Syntax,
     /// A field the format does not have.

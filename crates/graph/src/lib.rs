@@ -21,5 +21,5 @@ pub use build::{ParamOverride, load};
 pub use equations::LoopClosure;
 pub use error::{ErrorKind, GraphError, Span};
 pub use model::{Joint, JointKind, Mechanism, Param, Point};
-pub use source::Source;
+pub use source::{NotUtf8, Source};
 pub use topology::{Loop, LoopTerm, Topology};
