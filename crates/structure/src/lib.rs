@@ -21,7 +21,7 @@ pub mod material;
 pub mod model;
 pub mod section;
 
-pub use analysis::{StaticSolution, solve_static};
+pub use analysis::{ModalOptions, ModalSolution, Mode, StaticSolution, modal, solve_static};
 pub use element::BeamTheory;
 pub use error::{Freedom, Motion, StructureError};
 pub use material::Material;

@@ -135,3 +135,90 @@ fn euler_bernoulli_stiffness_is_the_textbook_matrix() {
         12.0 * e * i / (l.powi(3) * (1.0 + phi))
     ));
 }
+
+#[test]
+fn timoshenko_matrices_are_the_integrals_of_their_shape_functions() {
+    // Second method: Gauss quadrature of the interdependent (exact static) shape functions of
+    // Friedman & Kosmatka (1993, Computers & Structures 47, 473, eqs. 13–14), ξ = x/L:
+    //   N_w = [2ξ³−3ξ²−Φξ+1+Φ, L(ξ³−(2+Φ/2)ξ²+(1+Φ/2)ξ), −(2ξ³−3ξ²−Φξ), L(ξ³−(1−Φ/2)ξ²−(Φ/2)ξ)]/(1+Φ)
+    //   N_ψ = [6(ξ²−ξ)/L, 3ξ²−(4+Φ)ξ+1+Φ, −6(ξ²−ξ)/L, 3ξ²−(2−Φ)ξ]/(1+Φ)
+    // M = ∫ρA N_wᵀN_w + ρI N_ψᵀN_ψ dx and K = ∫EI N_ψ'ᵀN_ψ' + κGA (N_w'−N_ψ)ᵀ(N_w'−N_ψ) dx,
+    // compared with the x–y bending block (v1, θz1, v2, θz2) of the element's local matrices.
+    let f = frame(BeamTheory::Timoshenko);
+    let (l, p) = (f.length, f.phi_y);
+    assert!(p > 0.1, "a stubby element, Φ = {p}");
+    let (e, g) = (f.material.e, f.material.shear_modulus());
+    let (a, iz, rho) = (f.section.area(), f.section.iz(), f.material.rho);
+    let kappa = f.section.shear_coefficient(f.material.nu).unwrap();
+    let c = 1.0 / (1.0 + p);
+    let nw = |x: f64| {
+        [
+            c * (2.0 * x.powi(3) - 3.0 * x * x - p * x + 1.0 + p),
+            c * l * (x.powi(3) - (2.0 + p / 2.0) * x * x + (1.0 + p / 2.0) * x),
+            -c * (2.0 * x.powi(3) - 3.0 * x * x - p * x),
+            c * l * (x.powi(3) - (1.0 - p / 2.0) * x * x - (p / 2.0) * x),
+        ]
+    };
+    let dnw = |x: f64| {
+        [
+            c * (6.0 * x * x - 6.0 * x - p) / l,
+            c * (3.0 * x * x - 2.0 * (2.0 + p / 2.0) * x + 1.0 + p / 2.0),
+            -c * (6.0 * x * x - 6.0 * x - p) / l,
+            c * (3.0 * x * x - 2.0 * (1.0 - p / 2.0) * x - p / 2.0),
+        ]
+    };
+    let npsi = |x: f64| {
+        [
+            c * 6.0 * (x * x - x) / l,
+            c * (3.0 * x * x - (4.0 + p) * x + 1.0 + p),
+            -c * 6.0 * (x * x - x) / l,
+            c * (3.0 * x * x - (2.0 - p) * x),
+        ]
+    };
+    let dnpsi = |x: f64| {
+        [
+            c * 6.0 * (2.0 * x - 1.0) / (l * l),
+            c * (6.0 * x - (4.0 + p)) / l,
+            -c * 6.0 * (2.0 * x - 1.0) / (l * l),
+            c * (6.0 * x - (2.0 - p)) / l,
+        ]
+    };
+    // 4-point Gauss–Legendre on [0, 1]: exact for degree 7 (the integrands are degree ≤ 6).
+    let (gx, gw) = (
+        [0.3399810435848563, 0.8611363115940526],
+        [0.6521451548625461, 0.3478548451374538],
+    );
+    let mut m = [[0.0; 4]; 4];
+    let mut k = [[0.0; 4]; 4];
+    for (xi, wi) in gx.iter().zip(gw) {
+        for x in [0.5 - xi / 2.0, 0.5 + xi / 2.0] {
+            let w = wi / 2.0 * l;
+            let (a1, b1, c1, d1) = (nw(x), npsi(x), dnw(x), dnpsi(x));
+            for i in 0..4 {
+                for j in 0..4 {
+                    m[i][j] += w * (rho * a * a1[i] * a1[j] + rho * iz * b1[i] * b1[j]);
+                    k[i][j] += w
+                        * (e * iz * d1[i] * d1[j]
+                            + kappa * g * a * (c1[i] - b1[i]) * (c1[j] - b1[j]));
+                }
+            }
+        }
+    }
+    let (lm, lk) = (f.local_mass(), f.local_stiffness());
+    let idx = [1, 5, 7, 11];
+    for i in 0..4 {
+        for j in 0..4 {
+            let (mi, ki) = (lm[(idx[i], idx[j])], lk[(idx[i], idx[j])]);
+            assert!(
+                (mi - m[i][j]).abs() < 1e-12 * lm.amax(),
+                "M[{i}][{j}]: {mi} vs {}",
+                m[i][j]
+            );
+            assert!(
+                (ki - k[i][j]).abs() < 1e-10 * lk.amax(),
+                "K[{i}][{j}]: {ki} vs {}",
+                k[i][j]
+            );
+        }
+    }
+}

@@ -4,8 +4,8 @@
 use nalgebra::Vector3;
 use screwkit_structure::model::{ALL, PINNED, rotation_about};
 use screwkit_structure::{
-    BeamTheory, Element, Freedom, LoadCase, Material, Model, NodeId, Section,
-    StructureError, solve_static,
+    BeamTheory, Element, Freedom, LoadCase, Material, ModalOptions, Model, NodeId, Section,
+    StructureError, modal, solve_static,
 };
 
 fn el() -> Element {
@@ -74,6 +74,9 @@ fn a_beam_pinned_at_both_ends_spins_about_its_axis() {
         "{text}"
     );
     assert_eq!(motions[0].len(), 5, "all five nodes spin: {text}");
+    // The same refusal from the modal analysis at zero shift.
+    let (count, _, _) = mechanism(modal(&m, &ModalOptions::default()));
+    assert_eq!(count, 1);
     // Holding the spin at one end makes it a structure.
     m.support(a, [false, false, false, true, false, false])
         .unwrap();

@@ -1,7 +1,9 @@
-//! Analyses of an assembled model: linear static ([`statics`])
-//! on one guarded sparse Cholesky factorisation ([`factor`]).
+//! Analyses of an assembled model: linear static ([`statics`]) and modal ([`modal`]), both on
+//! one guarded sparse Cholesky factorisation ([`factor`]).
 
 pub mod factor;
+pub mod modal;
 pub mod statics;
 
+pub use modal::{ModalOptions, ModalSolution, Mode, modal};
 pub use statics::{ElementStress, StaticSolution, solve_static};
