@@ -6,18 +6,20 @@
 //! Acceleration, two independent ways:
 //! (a) Lie brackets (the paper's eqs. 25–29): per loop J q̈ = −Σ_{i<j} [q̇_i S_i, q̇_j S_j] over
 //!     the loop's factors in product order;
-//! (b) num-dual: the second derivative of the loop residual log P(q + t q̇) at t = 0, computed
-//!     with `Dual2_64`, gives the same bias term without any bracket.
+//! (b) num-dual ([`dual_motion`]): the loop residual log P differentiated along the motion with
+//!     dual numbers, once for the Jacobian that gives the passive rates and twice
+//!     (`Dual2_64`, log P(q + t q̇) at t = 0) for the bias, without world screws or brackets;
+//!     it solves its own rates, so it checks (a)'s velocity as well as its acceleration.
 //! Body twists and accelerations come from the tree; point velocities and accelerations are the
 //! time derivatives of ground-frame positions.
 
-use crate::closure::{condition, loop_residuals, residual_and_jacobian};
+use crate::closure::{condition, loop_residuals};
 use crate::error::KinematicsError;
 use crate::lsq::{LeastSquares, relative_residual};
 use crate::model::{Geometry, KinematicModel, body_poses, world_screws};
 use faer::Mat;
 use nalgebra::Vector3;
-use num_dual::Dual2_64;
+use num_dual::{Dual2_64, Dual64};
 use screwkit_screw::{Transform, Twist};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -472,48 +474,118 @@ pub fn dual_point_motion(
         .collect()
 }
 
-/// Loop-local Jacobian of the residual for the dual acceleration method, split like the
-/// velocity problem.
-pub fn local_problem(
+/// The loop residual's Jacobian with respect to the freedoms in `columns`, by num-dual:
+/// column c is d/dt log P(q + t e_f) at t = 0 for f = `columns[c]`, conditioned. Forward
+/// differentiation of the closure itself, so neither the world screws of method (a) nor the
+/// dexp⁻¹ formula of [`crate::closure::residual_and_jacobian`] enter.
+pub fn dual_jacobian(
+    model: &KinematicModel,
+    geo: &Geometry<f64>,
+    q: &[f64],
+    columns: &[usize],
+) -> Mat<f64> {
+    let geo1 = Geometry::<Dual64> {
+        screws: geo.screws.iter().map(|s| s.map(Dual64::from)).collect(),
+        points: geo.points.iter().map(|p| p.map(Dual64::from)).collect(),
+    };
+    let mut jac = Mat::<f64>::zeros(6 * model.loops.len(), columns.len());
+    for (c, &f) in columns.iter().enumerate() {
+        let seeded: Vec<Dual64> = (q.iter().enumerate())
+            .map(|(i, &x)| Dual64::new(x, if i == f { 1.0 } else { 0.0 }))
+            .collect();
+        for (l, r) in loop_residuals(model, &geo1, &seeded).iter().enumerate() {
+            let e = condition(&r.map(|x| x.eps), &model.center, model.length_scale);
+            for (i, x) in e.into_iter().enumerate() {
+                jac[(6 * l + i, c)] = x;
+            }
+        }
+    }
+    jac
+}
+
+/// Joint rates and accelerations by the num-dual method (b).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DualMotion {
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+}
+
+/// Joint rates and accelerations by the num-dual method (b), from the input rates and
+/// accelerations alone: along a motion the loop residual stays zero, so its first derivative
+/// J q̇ = 0 (J by [`dual_jacobian`]) gives the passive rates, and its second,
+/// J q̈ + d²/dt² log P(q + t q̇) = 0 (the bias by [`dual_bias`] at those rates), the passive
+/// accelerations. Nothing is taken from the Lie-bracket method (a): a wrong q̇ there shows up
+/// as a disagreement here instead of being differentiated consistently.
+pub fn dual_motion(
     model: &KinematicModel,
     geo: &Geometry<f64>,
     q: &[f64],
     inputs: &[usize],
-) -> Result<(LeastSquares, Mat<f64>, Vec<usize>), KinematicsError> {
+    input_rates: &[f64],
+    input_accels: &[f64],
+) -> Result<DualMotion, KinematicsError> {
     crate::constraint::check_dense_size(6 * model.loops.len(), model.freedom_count())?;
     let passive: Vec<usize> = (0..model.freedom_count())
         .filter(|f| !inputs.contains(f))
         .collect();
-    let (_, jp) = residual_and_jacobian(model, geo, q, &passive);
-    let (_, ji) = residual_and_jacobian(model, geo, q, inputs);
-    Ok((LeastSquares::new(&jp, JACOBIAN_TOLERANCE)?, ji, passive))
-}
-
-/// Joint accelerations by the num-dual method (b): solve J_local q̈ = −d²/dt² log P(q + t q̇)
-/// with the loop-local Jacobian, independently of the Lie-bracket bias.
-pub fn dual_acceleration(
-    model: &KinematicModel,
-    geo: &Geometry<f64>,
-    q: &[f64],
-    qd: &[f64],
-    inputs: &[usize],
-    input_accels: &[f64],
-) -> Result<Vec<f64>, KinematicsError> {
-    let (factor, j_inputs, passive) = local_problem(model, geo, q, inputs)?;
-    let bias = dual_bias(model, geo, q, qd);
-    let mut rhs: Vec<f64> = bias.iter().map(|b| -b).collect();
-    for (c, a) in input_accels.iter().enumerate() {
-        for (r, x) in rhs.iter_mut().enumerate() {
-            *x -= j_inputs[(r, c)] * a;
+    let jp = dual_jacobian(model, geo, q, &passive);
+    let ji = dual_jacobian(model, geo, q, inputs);
+    let factor = LeastSquares::new(&jp, JACOBIAN_TOLERANCE)?;
+    // b = extra − J_I x_I; the passive part solves J_P x_P = b (minimum norm, as method (a)).
+    let solve = |x_inputs: &[f64], extra: &[f64], floor: f64| {
+        let mut b = extra.to_vec();
+        for (c, xi) in x_inputs.iter().enumerate() {
+            for (r, br) in b.iter_mut().enumerate() {
+                *br -= ji[(r, c)] * xi;
+            }
         }
+        let xp = factor.solve(&b);
+        let rel = relative_residual(&jp, &xp, &b, floor.max(1e-300));
+        let inconsistent = rel > CONSISTENCY_TOLERANCE && b.iter().any(|v| v.abs() > 0.0);
+        let mut x = vec![0.0; model.freedom_count()];
+        for (k, &f) in passive.iter().enumerate() {
+            x[f] = xp[k];
+        }
+        for (k, &f) in inputs.iter().enumerate() {
+            x[f] = x_inputs[k];
+        }
+        (x, rel, inconsistent)
+    };
+    let largest = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let rows = jp.nrows();
+    let (qd, residual, inconsistent) = solve(input_rates, &vec![0.0; rows], largest(input_rates));
+    if inconsistent {
+        return Err(KinematicsError::InconsistentInputs {
+            what: "the input rates".to_string(),
+            residual,
+        });
     }
-    let xp = factor.solve(&rhs);
-    let mut out = vec![0.0; model.freedom_count()];
-    for (k, &f) in passive.iter().enumerate() {
-        out[f] = xp[k];
+    let minus_bias: Vec<f64> = dual_bias(model, geo, q, &qd).iter().map(|b| -b).collect();
+    // The bias is second order in the rates and may cancel to its roundoff (a linkage at a
+    // symmetric pose): its terms' size (Σ_f |J_f| |q̇_f|)² is the floor of the test.
+    let column = |m: &Mat<f64>, c: usize| (0..m.nrows()).map(|r| m[(r, c)].powi(2)).sum::<f64>();
+    let size: f64 = (passive.iter().enumerate())
+        .map(|(c, &f)| column(&jp, c).sqrt() * qd[f].abs())
+        .chain((inputs.iter().enumerate()).map(|(c, &f)| column(&ji, c).sqrt() * qd[f].abs()))
+        .sum();
+    let floor = largest(input_accels).max(size * size);
+    let (qdd, residual, inconsistent) = solve(input_accels, &minus_bias, floor);
+    if inconsistent {
+        // Without the bias the input accelerations alone are consistent exactly when the
+        // inputs are independent; then it is the second-order terms that leave the range.
+        let (_, _, inputs_inconsistent) = solve(input_accels, &vec![0.0; rows], floor);
+        return Err(if inputs_inconsistent {
+            KinematicsError::InconsistentInputs {
+                what: "the input accelerations".to_string(),
+                residual,
+            }
+        } else {
+            KinematicsError::SecondOrderSingular {
+                rank: factor.rank,
+                sigma: factor.smallest_kept().unwrap_or(0.0),
+                residual,
+            }
+        });
     }
-    for (k, &f) in inputs.iter().enumerate() {
-        out[f] = input_accels[k];
-    }
-    Ok(out)
+    Ok(DualMotion { qd, qdd })
 }
