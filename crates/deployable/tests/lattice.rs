@@ -5,10 +5,30 @@
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
+use proptest::test_runner::{FileFailurePersistence, RngAlgorithm, RngSeed};
 use screwkit_deployable::lattice::{
     PAPER_CHORD_DEG, PAPER_HEIGHT, PAPER_SCISSOR_DEG, PAPER_STOWED_SCISSOR_DEG,
 };
 use screwkit_deployable::{BARS, Node, TsdamDimensions};
+
+/// The RNG seed of every property here: CI runs are deterministic. `PROPTEST_RNG_SEED=<u64>`
+/// explores other cases; a failing case is persisted next to this file
+/// (`lattice.proptest-regressions`, committed) and replayed first on every run.
+const SEED: u64 = 0x5c12_e0d3;
+
+fn config(cases: u32) -> ProptestConfig {
+    let mut c = ProptestConfig::with_cases(cases);
+    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
+        c.rng_seed = RngSeed::Fixed(SEED);
+    }
+    // The seed means these cases only with this generator.
+    c.rng_algorithm = RngAlgorithm::ChaCha;
+    c.failure_persistence = Some(Box::new(FileFailurePersistence::WithSource(
+        "proptest-regressions",
+    )));
+    c.source_file = Some(file!());
+    c
+}
 
 fn deg(x: f64) -> f64 {
     x.to_radians()
@@ -172,6 +192,8 @@ fn ring_polygon_closes() {
 }
 
 proptest! {
+    #![proptest_config(config(256))]
+
     /// For every generic phi the bars keep their lengths, the nodes along a bar stay on it at
     /// their quarter points, and the chords span the corners: the lattice really is the
     /// linkage it claims to be.

@@ -2,7 +2,27 @@
 //! orientation as signed, over hand-made and random multigraphs.
 
 use proptest::prelude::*;
+use proptest::test_runner::{FileFailurePersistence, RngAlgorithm, RngSeed};
 use screwkit_graph::{Mechanism, Source, Topology, load};
+
+/// The RNG seed of every property here: CI runs are deterministic. `PROPTEST_RNG_SEED=<u64>`
+/// explores other cases; a failing case is persisted next to this file
+/// (`topology.proptest-regressions`, committed) and replayed first on every run.
+const SEED: u64 = 0x5c12_e0a1;
+
+fn config(cases: u32) -> ProptestConfig {
+    let mut c = ProptestConfig::with_cases(cases);
+    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
+        c.rng_seed = RngSeed::Fixed(SEED);
+    }
+    // The seed means these cases only with this generator.
+    c.rng_algorithm = RngAlgorithm::ChaCha;
+    c.failure_persistence = Some(Box::new(FileFailurePersistence::WithSource(
+        "proptest-regressions",
+    )));
+    c.source_file = Some(file!());
+    c
+}
 
 fn mechanism(edges: &[(usize, usize)]) -> Mechanism {
     let mut text = String::from("name = \"random\"\nground = \"b0\"\n");
@@ -105,7 +125,7 @@ fn reversed_joints_get_negative_signs() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(config(200))]
     #[test]
     fn random_connected_multigraphs(n in 2usize..12, extra in proptest::collection::vec((0usize..12, 0usize..12, any::<bool>()), 0..20), flips in proptest::collection::vec(any::<bool>(), 11)) {
         // A random spanning tree (each body joined to an earlier one) plus random extra joints,

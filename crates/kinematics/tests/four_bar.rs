@@ -87,26 +87,56 @@ fn newton_returns_at_every_iteration_budget() {
     // fall through to `unreachable!`. Loose tolerances make the first residual within tolerance
     // a large one (above the 1e-15 that ends the polish early), so for some budget it is
     // reached exactly on the last iteration.
-    use screwkit_kinematics::SolverOptions;
     use screwkit_kinematics::position::newton;
+    use screwkit_kinematics::{Failure, SolverOptions};
     let k = four_bar();
     let passive: Vec<usize> = (1..k.model.freedom_count()).collect();
     let mut start = k.reference();
     start[0] = 0.3;
+    let budgets = 0..8;
     let mut converged_on_last = 0;
+    let mut converged = 0;
     for tolerance in [1e-2, 1e-3, 1e-4, 1e-6, 1e-8] {
-        for max_iterations in 0..8 {
+        let mut first_converged = None;
+        for max_iterations in budgets.clone() {
             let opts = SolverOptions {
                 tolerance,
                 max_iterations,
                 ..SolverOptions::default()
             };
-            // Either converged or a named failure: never a panic.
-            if let Ok((_, its)) = newton(&k.model, &k.geometry, start.clone(), &passive, &opts) {
-                converged_on_last += usize::from(its == max_iterations);
+            // Converged, or out of budget (the one failure a regular start can have): never a
+            // panic, and never another failure.
+            match newton(&k.model, &k.geometry, start.clone(), &passive, &opts) {
+                Ok((_, its)) => {
+                    assert!(its <= max_iterations, "{its} > {max_iterations}");
+                    converged_on_last += usize::from(its == max_iterations);
+                    converged += 1;
+                    first_converged.get_or_insert(max_iterations);
+                }
+                Err((_, Failure::IterationLimit { iterations, .. })) => {
+                    assert_eq!(iterations, max_iterations, "tolerance {tolerance:e}");
+                    // A larger budget never loses convergence.
+                    assert!(
+                        first_converged.is_none(),
+                        "tolerance {tolerance:e}: converged with {first_converged:?} \
+                         iterations but not with {max_iterations}"
+                    );
+                }
+                Err((_, other)) => panic!("tolerance {tolerance:e}, {max_iterations}: {other}"),
             }
         }
+        // Newton converges quadratically from 0.3 rad off: 7 iterations reach every one of
+        // these tolerances, so each sweep must converge at least at its largest budget.
+        assert!(
+            first_converged.is_some(),
+            "tolerance {tolerance:e}: no budget up to {} converged",
+            budgets.end - 1
+        );
     }
+    // The floor: every tolerance converges within the largest budget and monotonically after
+    // its first success, so at least one case per tolerance; the last-iteration case must be
+    // among them.
+    assert!(converged >= 5, "only {converged} converged cases");
     assert!(
         converged_on_last > 0,
         "the sweep must exercise the last-iteration case"

@@ -19,13 +19,18 @@
 //!
 //! Rank decisions are numerical: the invariance properties are checked only where the
 //! original decision is trusted (no [`Mobility::rank_warning`] and a gap above 1e6), which
-//! random geometry gives with overwhelming probability.
+//! random geometry gives with overwhelming probability. Every property counts the cases it
+//! could judge and fails below a stated floor (see [`check`]), so none can pass empty.
 
 use nalgebra::{Rotation3, Unit, Vector3};
 use proptest::prelude::*;
 use proptest::sample::select;
+use proptest::test_runner::{
+    FileFailurePersistence, RngAlgorithm, RngSeed, TestCaseError, TestRunner,
+};
 use screwkit_graph::{Source, Topology, load};
 use screwkit_kinematics::{DEFAULT_RANK_TOLERANCE, Kinematics, Mobility};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 const KINDS: [&str; 6] = [
     "revolute",
@@ -311,112 +316,247 @@ fn same_mobility(a: &Mobility, b: &Mobility, what: &str, spec: &Spec) -> Result<
     Ok(())
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+/// The RNG seed of every property here: CI runs are deterministic. `PROPTEST_RNG_SEED=<u64>`
+/// explores other cases; a failing case is persisted next to this file
+/// (`properties.proptest-regressions`, committed) and replayed first on every run.
+const SEED: u64 = 0x5c12_e0c1;
 
-    /// Load → topology → mobility → finite mobility → a small solve never panics.
-    #[test]
-    fn random_mechanisms_never_panic(
-        spec in mechanism(6, 3, &KINDS),
-        target in -0.3..0.3f64,
-        input in any::<prop::sample::Index>(),
-    ) {
-        let text = spec.toml();
-        let m = load(&Source::new("random.toml", text), &[]).expect("generated files are valid");
-        let t = Topology::new(&m);
-        let mob = Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE);
-        prop_assert!(mob.is_ok());
-        let mob = mob.unwrap();
-        prop_assert_eq!(mob.freedoms, spec.freedoms());
-        prop_assert_eq!(mob.mobility + mob.rank, mob.freedoms);
-        let _ = mob.rank_warning();
-        let _ = screwkit_kinematics::singular::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE);
-        if let Ok(mut k) = Kinematics::new(&m, &t) {
-            let label = k.model.freedoms[input.index(k.model.freedom_count())].label.clone();
-            if k.set_inputs(&[label]).is_ok()
-                && let Ok(c) = k.position(&k.reference(), &[target])
-            {
+fn config(cases: u32) -> ProptestConfig {
+    let mut c = ProptestConfig::with_cases(cases);
+    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
+        c.rng_seed = RngSeed::Fixed(SEED);
+    }
+    // The seed means these cases only with this generator.
+    c.rng_algorithm = RngAlgorithm::ChaCha;
+    c.failure_persistence = Some(Box::new(FileFailurePersistence::WithSource(
+        "proptest-regressions",
+    )));
+    c.source_file = Some(file!());
+    c
+}
+
+/// Runs `property` on `cases` generated cases. It returns whether the case exercised the
+/// property (`Ok(false)`: a case it legitimately cannot judge, such as an untrusted rank
+/// decision or a named solver failure). Fails on a failing case, and when fewer than `floor`
+/// of the cases were exercised: a property judged on no case at all would pass empty.
+fn check<S>(
+    what: &str,
+    cases: u32,
+    floor: f64,
+    strategy: S,
+    property: impl Fn(S::Value) -> Result<bool, TestCaseError>,
+) where
+    S: Strategy,
+    S::Value: std::fmt::Debug,
+{
+    let (run, exercised) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let mut runner = TestRunner::new(config(cases));
+    let result = runner.run(&strategy, |value| {
+        run.fetch_add(1, Ordering::Relaxed);
+        if property(value)? {
+            exercised.fetch_add(1, Ordering::Relaxed);
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{what}: {e}");
+    }
+    let (run, exercised) = (run.into_inner(), exercised.into_inner());
+    assert!(
+        exercised as f64 >= floor * run as f64,
+        "{what}: exercised on {exercised} of {run} cases, below the floor {floor}"
+    );
+}
+
+/// Load → topology → mobility → finite mobility → a small solve never panics. Errors are
+/// fine; but at least 35% of the cases must get as far as a solved configuration and its
+/// motion, or the solve half of the property is not being tested. About 45% of random 2–6-body
+/// graphs with chords are rigid (mobility 0: nothing to drive) and nearly every mobile one
+/// solves: measured 52 of 96 with this seed, 43–58 with five others (mean 0.54, σ ≈ 0.05), so
+/// 0.35 is about four σ below the mean.
+#[test]
+fn random_mechanisms_never_panic() {
+    let strategy = (
+        mechanism(6, 3, &KINDS),
+        -0.3..0.3f64,
+        any::<prop::sample::Index>(),
+    );
+    check(
+        "never panic",
+        96,
+        0.35,
+        strategy,
+        |(spec, target, input)| {
+            let text = spec.toml();
+            let m =
+                load(&Source::new("random.toml", text), &[]).expect("generated files are valid");
+            let t = Topology::new(&m);
+            let mob = Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE);
+            prop_assert!(mob.is_ok());
+            let mob = mob.unwrap();
+            prop_assert_eq!(mob.freedoms, spec.freedoms());
+            prop_assert_eq!(mob.mobility + mob.rank, mob.freedoms);
+            let _ = mob.rank_warning();
+            let _ = screwkit_kinematics::singular::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE);
+            let Ok(mut k) = Kinematics::new(&m, &t) else {
+                return Ok(false);
+            };
+            // Drive the freedoms in turn from a random one until one moves the mechanism:
+            // a random single freedom is often locked (a rigid part of the graph), and each
+            // refusal is one more error path that must not panic.
+            let n = k.model.freedom_count();
+            let first = input.index(n);
+            for f in (0..n).map(|i| (first + i) % n) {
+                let label = k.model.freedoms[f].label.clone();
+                if k.set_inputs(&[label]).is_err() {
+                    continue;
+                }
+                let Ok(c) = k.position(&k.reference(), &[target]) else {
+                    continue;
+                };
                 prop_assert!(c.q.iter().all(|x| x.is_finite()));
                 let _ = k.motion(&c.q, &[1.0], &[0.0]);
+                return Ok(true);
             }
+            Ok(false)
+        },
+    );
+}
+
+/// Invariance properties are judged where the original rank decision is trusted; random
+/// geometry gives that with overwhelming probability (96 of 96 with this seed and with five
+/// others), so at least 90% of the cases must be judged.
+const TRUSTED_FLOOR: f64 = 0.9;
+
+/// A rigid motion of the whole file (every `at`, axis) leaves the mobility unchanged.
+#[test]
+fn mobility_is_invariant_under_rigid_motion() {
+    let strategy = (
+        mechanism(6, 3, &KINDS),
+        rotation(),
+        (-10.0..10.0f64, -10.0..10.0f64, -10.0..10.0f64),
+    );
+    check(
+        "rigid motion",
+        96,
+        TRUSTED_FLOOR,
+        strategy,
+        |(spec, r, t)| {
+            let before = mobility_of(&spec);
+            if !trusted(&before) {
+                return Ok(false);
+            }
+            let moved = spec.moved(&r, &Vector3::new(t.0, t.1, t.2));
+            same_mobility(&before, &mobility_of(&moved), "a rigid motion", &spec)?;
+            Ok(true)
+        },
+    );
+}
+
+/// Renaming and reordering joints and bodies leaves the mobility unchanged.
+#[test]
+fn mobility_is_invariant_under_renaming_and_reordering() {
+    let strategy = (
+        mechanism(6, 3, &KINDS),
+        proptest::collection::vec(any::<u32>(), 16),
+    );
+    check("renaming", 96, TRUSTED_FLOOR, strategy, |(spec, seed)| {
+        let before = mobility_of(&spec);
+        if !trusted(&before) {
+            return Ok(false);
         }
-    }
-
-    /// A rigid motion of the whole file (every `at`, axis) leaves the mobility unchanged.
-    #[test]
-    fn mobility_is_invariant_under_rigid_motion(
-        spec in mechanism(6, 3, &KINDS),
-        r in rotation(),
-        t in (-10.0..10.0f64, -10.0..10.0f64, -10.0..10.0f64),
-    ) {
-        let before = mobility_of(&spec);
-        prop_assume!(trusted(&before));
-        let moved = spec.moved(&r, &Vector3::new(t.0, t.1, t.2));
-        same_mobility(&before, &mobility_of(&moved), "a rigid motion", &spec)?;
-    }
-
-    /// Renaming and reordering joints and bodies leaves the mobility unchanged.
-    #[test]
-    fn mobility_is_invariant_under_renaming_and_reordering(
-        spec in mechanism(6, 3, &KINDS),
-        seed in proptest::collection::vec(any::<u32>(), 16),
-    ) {
-        let before = mobility_of(&spec);
-        prop_assume!(trusted(&before));
         let mut perm: Vec<usize> = (0..spec.joints.len()).collect();
         perm.sort_by_key(|&i| seed[i % seed.len()].wrapping_mul(i as u32 + 1));
         let other = spec.renamed_and_reordered(&perm);
-        same_mobility(&before, &mobility_of(&other), "renaming and reordering", &spec)?;
-    }
+        same_mobility(
+            &before,
+            &mobility_of(&other),
+            "renaming and reordering",
+            &spec,
+        )?;
+        Ok(true)
+    });
+}
 
-    /// Swapping a joint's two bodies with its axis reversed (pitch kept) leaves the mobility
-    /// unchanged.
-    #[test]
-    fn mobility_is_invariant_under_swapped_bodies(
-        spec in mechanism(6, 3, &KINDS),
-        which in any::<prop::sample::Index>(),
-    ) {
-        let before = mobility_of(&spec);
-        prop_assume!(trusted(&before));
-        let swapped = spec.swapped(which.index(spec.joints.len()));
-        same_mobility(&before, &mobility_of(&swapped), "swapping a joint's bodies", &spec)?;
-    }
+/// Swapping a joint's two bodies with its axis reversed (pitch kept) leaves the mobility
+/// unchanged.
+#[test]
+fn mobility_is_invariant_under_swapped_bodies() {
+    let strategy = (mechanism(6, 3, &KINDS), any::<prop::sample::Index>());
+    check(
+        "swapped bodies",
+        96,
+        TRUSTED_FLOOR,
+        strategy,
+        |(spec, which)| {
+            let before = mobility_of(&spec);
+            if !trusted(&before) {
+                return Ok(false);
+            }
+            let swapped = spec.swapped(which.index(spec.joints.len()));
+            same_mobility(
+                &before,
+                &mobility_of(&swapped),
+                "swapping a joint's bodies",
+                &spec,
+            )?;
+            Ok(true)
+        },
+    );
+}
 
-    /// Any body may be the ground: the cycle space, and so the rank, is the same.
-    #[test]
-    fn mobility_is_invariant_under_a_change_of_ground(
-        spec in mechanism(6, 3, &KINDS),
-        ground in any::<prop::sample::Index>(),
-    ) {
-        let before = mobility_of(&spec);
-        prop_assume!(trusted(&before));
-        let other = spec.with_ground(ground.index(spec.bodies.len()));
-        same_mobility(&before, &mobility_of(&other), "changing the ground", &spec)?;
-    }
+/// Any body may be the ground: the cycle space, and so the rank, is the same.
+#[test]
+fn mobility_is_invariant_under_a_change_of_ground() {
+    let strategy = (mechanism(6, 3, &KINDS), any::<prop::sample::Index>());
+    check(
+        "change of ground",
+        96,
+        TRUSTED_FLOOR,
+        strategy,
+        |(spec, ground)| {
+            let before = mobility_of(&spec);
+            if !trusted(&before) {
+                return Ok(false);
+            }
+            let other = spec.with_ground(ground.index(spec.bodies.len()));
+            same_mobility(&before, &mobility_of(&other), "changing the ground", &spec)?;
+            Ok(true)
+        },
+    );
+}
 
-    /// Solving, then solving again from the result to the same targets, returns the same
-    /// configuration.
-    #[test]
-    fn re_solving_from_a_solution_returns_it(
-        spec in seven_freedom_loop(),
-        target in -0.25..0.25f64,
-    ) {
+/// Solving, then solving again from the result to the same targets, returns the same
+/// configuration. Random geometry may put a singularity or the workspace boundary within 0.25
+/// of the reference (the loop's input near a turning point: "workspace boundary"): a named
+/// solver failure is not a property violation, but at least 60% of the loops must solve, or
+/// the property would be judged on too few. Measured 77 of 96 with this seed and 73–80 with
+/// five others (mean 0.8, σ ≈ 0.04): 0.6 is about four σ below.
+#[test]
+fn re_solving_from_a_solution_returns_it() {
+    let strategy = (seven_freedom_loop(), -0.25..0.25f64);
+    check("re-solve", 96, 0.6, strategy, |(spec, target)| {
         let text = spec.toml();
         let m = load(&Source::new("loop.toml", text.clone()), &[]).expect("valid");
         let t = Topology::new(&m);
         let mut k = Kinematics::new(&m, &t).expect("model");
         let first = k.model.freedoms[0].label.clone();
         k.set_inputs(&[first]).expect("an input");
-        // Random geometry may put a singularity or the workspace boundary in the way: a
-        // failed solve is a named error, not a property violation.
-        if let Ok(c) = k.position(&k.reference(), &[target]) {
-            prop_assert!(c.residual < 1e-9, "residual {} of\n{}", c.residual, text);
-            prop_assert!((c.q[0] - target).abs() < 1e-12);
-            let again = k.position(&c.q, &[target]).expect("re-solve from a solution");
-            let d = c.q.iter().zip(&again.q).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
-            prop_assert!(d <= 1e-10, "re-solve moved by {d:e}\n{text}");
-        }
-    }
+        let Ok(c) = k.position(&k.reference(), &[target]) else {
+            return Ok(false);
+        };
+        prop_assert!(c.residual < 1e-9, "residual {} of\n{}", c.residual, text);
+        prop_assert!((c.q[0] - target).abs() < 1e-12);
+        let again = k
+            .position(&c.q, &[target])
+            .expect("re-solve from a solution");
+        let d =
+            c.q.iter()
+                .zip(&again.q)
+                .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+        prop_assert!(d <= 1e-10, "re-solve moved by {d:e}\n{text}");
+        Ok(true)
+    });
 }
 
 /// The helical pitch stays with the screw: reversing the axis with the pitch kept gives the

@@ -14,11 +14,30 @@
 use nalgebra::{Matrix4, Matrix6, Vector3, Vector6};
 use num_dual::{Dual2_64, Dual64, HyperDual64};
 use proptest::prelude::*;
-use proptest::test_runner::TestCaseError;
+use proptest::test_runner::{FileFailurePersistence, RngAlgorithm, RngSeed, TestCaseError};
 use screwkit_screw::{Scalar, ScrewAxis, Twist, Wrench, dexp, dexp_inv};
 
 const RE_TOL: f64 = 1e-10;
 const EPS_TOL: f64 = 1e-9;
+
+/// The RNG seed of every property here: CI runs are deterministic. `PROPTEST_RNG_SEED=<u64>`
+/// explores other cases; a failing case is persisted next to this file
+/// (`laws.proptest-regressions`, committed) and replayed first on every run.
+const SEED: u64 = 0x5c12_e0b2;
+
+fn config(cases: u32) -> ProptestConfig {
+    let mut c = ProptestConfig::with_cases(cases);
+    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
+        c.rng_seed = RngSeed::Fixed(SEED);
+    }
+    // The seed means these cases only with this generator.
+    c.rng_algorithm = RngAlgorithm::ChaCha;
+    c.failure_persistence = Some(Box::new(FileFailurePersistence::WithSource(
+        "proptest-regressions",
+    )));
+    c.source_file = Some(file!());
+    c
+}
 
 /// A scalar the laws run in: how to build one from a real part and a tangent, and its parts.
 trait TestScalar: Scalar {
@@ -329,7 +348,7 @@ macro_rules! laws_for {
             use super::*;
 
             proptest! {
-                #![proptest_config(ProptestConfig::with_cases(256))]
+                #![proptest_config(config(256))]
 
                 #[test]
                 fn exp_log_round_trip(s in twist_seed()) {
@@ -448,7 +467,7 @@ fn law_second_derivative(xi: &Twist<f64>, t: f64) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(config(256))]
 
     #[test]
     fn dexp_is_the_derivative_of_exp(a in twist_seed(), b in twist_seed()) {

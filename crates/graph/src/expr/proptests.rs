@@ -1,7 +1,13 @@
 //! Property tests: printing round-trips, simplification preserves values, parsing never panics.
+//! A fixed seed makes every run the same cases ([`config`]); properties that can only judge
+//! some cases count them and fail below a stated floor ([`check`]).
 
 use proptest::prelude::*;
 use proptest::sample::select;
+use proptest::test_runner::{
+    FileFailurePersistence, RngAlgorithm, RngSeed, TestCaseError, TestRunner,
+};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::{BinOp, Expr, ExprKind, Func, parse};
 
@@ -90,8 +96,60 @@ fn same<E>(a: &Result<f64, E>, b: &Result<f64, E>) -> bool {
     }
 }
 
+/// The RNG seed of every property here: CI runs are deterministic. `PROPTEST_RNG_SEED=<u64>`
+/// explores other cases; a failing case is persisted next to this file
+/// (`proptests.proptest-regressions`, committed) and replayed first on every run.
+const SEED: u64 = 0x5c12_e0e7;
+
+fn config(cases: u32) -> ProptestConfig {
+    let mut c = ProptestConfig::with_cases(cases);
+    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
+        c.rng_seed = RngSeed::Fixed(SEED);
+    }
+    // The seed means these cases only with this generator.
+    c.rng_algorithm = RngAlgorithm::ChaCha;
+    c.failure_persistence = Some(Box::new(FileFailurePersistence::WithSource(
+        "proptest-regressions",
+    )));
+    c.source_file = Some(file!());
+    c
+}
+
+/// Runs `property` on `cases` generated cases. It returns whether the case exercised the
+/// property (`Ok(false)`: an expression without a value, a string that does not parse).
+/// Fails on a failing case, and when fewer than `floor` of the cases were exercised: a
+/// property judged on no case at all would pass empty.
+fn check<S>(
+    what: &str,
+    cases: u32,
+    floor: f64,
+    strategy: S,
+    property: impl Fn(S::Value) -> Result<bool, TestCaseError>,
+) where
+    S: Strategy,
+    S::Value: std::fmt::Debug,
+{
+    let (run, exercised) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let mut runner = TestRunner::new(config(cases));
+    let result = runner.run(&strategy, |value| {
+        run.fetch_add(1, Ordering::Relaxed);
+        if property(value)? {
+            exercised.fetch_add(1, Ordering::Relaxed);
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{what}: {e}");
+    }
+    let (run, exercised) = (run.into_inner(), exercised.into_inner());
+    assert!(
+        exercised as f64 >= floor * run as f64,
+        "{what}: exercised on {exercised} of {run} cases, below the floor {floor}"
+    );
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #![proptest_config(config(2000))]
 
     #[test]
     fn text_round_trips(e in tree()) {
@@ -108,47 +166,119 @@ proptest! {
     }
 
     #[test]
-    fn simplify_preserves_value(e in tree()) {
+    fn parse_never_panics(src in any::<String>()) {
+        let _ = parse(&src);
+    }
+}
+
+/// Simplification keeps the value of every tree that has one ([`VALUED_FLOOR`] of them), and
+/// the simplified tree re-parses to itself and is idempotent for every tree.
+#[test]
+fn simplify_preserves_value() {
+    check("simplify", 2000, VALUED_FLOOR, tree(), |e| {
         let s = e.simplify();
-        let a = e.eval::<f64>(&vars);
-        if a.is_ok() {
-            let b = s.eval::<f64>(&vars);
-            prop_assert!(same(&a, &b), "{} → {}: {:?} vs {:?}", e, s, a, b);
-        }
         // The simplified tree prints and re-parses to itself too.
         let back = parse(&s.to_text()).map_err(|err| TestCaseError::fail(format!("{s}: {err}")))?;
         prop_assert_eq!(normal(&back), normal(&s));
         prop_assert_eq!(normal(&s.simplify()), normal(&s), "not idempotent: {}", s);
-    }
+        let a = e.eval::<f64>(&vars);
+        if a.is_err() {
+            return Ok(false);
+        }
+        let b = s.eval::<f64>(&vars);
+        prop_assert!(same(&a, &b), "{} → {}: {:?} vs {:?}", e, s, a, b);
+        Ok(true)
+    });
+}
 
-    #[test]
-    fn substitute_preserves_value(e in tree()) {
+/// Substituting every variable by its value leaves a tree without variables, and a constant
+/// of the same value wherever the tree has one ([`VALUED_FLOOR`] of them).
+#[test]
+fn substitute_preserves_value() {
+    check("substitute", 2000, VALUED_FLOOR, tree(), |e| {
         let s = e.substitute(&|v| vars(v).map(Expr::number));
         prop_assert!(s.variables().is_empty());
         let a = e.eval::<f64>(&vars);
-        if a.is_ok() {
-            prop_assert!(same(&a, &s.eval::<f64>(&|_| None)), "{} → {}", e, s);
-            prop_assert!(same(&a.clone().map_err(|_| ()), &s.as_number().ok_or(())), "{} → {}", e, s);
+        if a.is_err() {
+            return Ok(false);
         }
-    }
+        prop_assert!(same(&a, &s.eval::<f64>(&|_| None)), "{} → {}", e, s);
+        prop_assert!(
+            same(&a.clone().map_err(|_| ()), &s.as_number().ok_or(())),
+            "{} → {}",
+            e,
+            s
+        );
+        Ok(true)
+    });
+}
 
-    #[test]
-    fn parse_never_panics(src in any::<String>()) {
-        let _ = parse(&src);
-    }
+/// Strings near the grammar: random runs of its characters (which rarely parse), and printed
+/// trees with one character replaced, inserted or deleted (which often still do).
+fn near_expression() -> impl Strategy<Value = String> {
+    let grammar = "0123456789xyk.,+-*/^() deg";
+    let edit = (
+        tree(),
+        any::<prop::sample::Index>(),
+        0..3usize,
+        select(grammar.chars().collect::<Vec<_>>()),
+    )
+        .prop_map(|(e, at, how, c)| {
+            let mut chars: Vec<char> = e.to_text().chars().collect();
+            let i = at.index(chars.len() + 1);
+            match how {
+                0 if i < chars.len() => chars[i] = c,
+                1 if i < chars.len() => {
+                    chars.remove(i);
+                }
+                _ => chars.insert(i, c),
+            }
+            chars.into_iter().collect()
+        });
+    prop_oneof![
+        "[0-9a-z_+*/^(),. eE-]{0,40}",
+        "[0-9xy+*/^()., deg-]{0,60}",
+        edit,
+    ]
+}
 
-    #[test]
-    fn parse_never_panics_on_near_expressions(
-        src in "[0-9a-z_+*/^(),. eE-]{0,40}|[0-9xy+*/^()., deg-]{0,60}"
-    ) {
-        if let Ok(e) = parse(&src) {
-            // Whatever parses prints to text that parses to the same value.
+/// Whatever parses among near-expressions ([`PARSED_FLOOR`] of them) prints to text that
+/// parses to the same value, with every variable's span on its name; nothing panics.
+#[test]
+fn parse_never_panics_on_near_expressions() {
+    check(
+        "near expressions",
+        2000,
+        PARSED_FLOOR,
+        near_expression(),
+        |src: String| {
+            let Ok(e) = parse(&src) else {
+                return Ok(false);
+            };
             let text = e.to_text();
-            let back = parse(&text).map_err(|err| TestCaseError::fail(format!("{src} → {text}: {err}")))?;
-            prop_assert!(same(&e.eval::<f64>(&vars), &back.eval::<f64>(&vars)), "{} → {}", src, text);
+            let back = parse(&text)
+                .map_err(|err| TestCaseError::fail(format!("{src} → {text}: {err}")))?;
+            prop_assert!(
+                same(&e.eval::<f64>(&vars), &back.eval::<f64>(&vars)),
+                "{} → {}",
+                src,
+                text
+            );
             for (name, span) in e.variables() {
                 prop_assert_eq!(&src[span], name.as_str());
             }
-        }
-    }
+            Ok(true)
+        },
+    );
 }
+
+/// Share of random trees that must have a value. The rest fail by domain (a root or logarithm
+/// of a negative, a division by zero, an overflow from the 1e20 leaves): measured 1586 of 2000
+/// with this seed, 1601–1633 with three others (p ≈ 0.8, σ ≈ 0.009), so 0.7 is far below any
+/// run's spread and still judges 1400 trees.
+const VALUED_FLOOR: f64 = 0.7;
+
+/// Share of near-expressions that must parse: the random runs of grammar characters almost
+/// never do, the edited printed trees about half the time. Measured 355 of 2000 with this
+/// seed, 362–380 with three others (p ≈ 0.18, σ ≈ 0.009): 0.12 is about seven σ below.
+const PARSED_FLOOR: f64 = 0.12;
