@@ -3,23 +3,13 @@
 //! params equal the numeric unit screws (`Twist::revolute` etc.) of every example graph.
 
 use screwkit_graph::equations::joint_screws;
-use screwkit_graph::{Source, load};
+use screwkit_test_support::{graph_files, load_graph};
 
 #[test]
 fn symbolic_screws_evaluate_to_the_numeric_ones() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../graphs");
     let mut checked = 0;
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "toml") {
-            continue;
-        }
-        let name = path.file_name().unwrap().to_string_lossy().to_string();
-        let m = load(
-            &Source::new(name.clone(), std::fs::read_to_string(&path).unwrap()),
-            &[],
-        )
-        .unwrap();
+    for name in graph_files() {
+        let m = load_graph(&name, &[]);
         let values = m.param_values_f64();
         let numeric = m.joint_twists::<f64>(&values).unwrap();
         let lookup = |v: &str| m.params.iter().position(|p| p.name == v).map(|i| values[i]);

@@ -2,17 +2,12 @@
 //! named in each file's header (Bennett 1903, Delassus 1922, Bricard 1927 / Baker 1980, Sarrus'
 //! closed form, planar Grübler counts), never from screwkit's output.
 
-use screwkit_graph::{ParamOverride, Source, Topology, load};
+use screwkit_graph::Topology;
 use screwkit_kinematics::{DEFAULT_RANK_TOLERANCE, Mobility};
+use screwkit_test_support::load_graph;
 
 fn mobility_of(file: &str, overrides: &[&str]) -> Mobility {
-    let path = format!("{}/../../graphs/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let overrides: Vec<ParamOverride> = overrides
-        .iter()
-        .map(|o| ParamOverride::parse(o).unwrap())
-        .collect();
-    let m = load(&Source::new(file, text), &overrides).unwrap_or_else(|e| panic!("{file}: {e:?}"));
+    let m = load_graph(file, overrides);
     let t = Topology::new(&m);
     Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).unwrap()
 }
@@ -77,9 +72,7 @@ fn mobility_is_invariant_under_the_tolerance_choice() {
     // The gap is so wide that any tolerance between 1e-12 and 1e-6 decides the same rank.
     for &(file, _, _, mobility, _) in EXPECTED {
         for tol in [1e-12, 1e-6] {
-            let path = format!("{}/../../graphs/{file}", env!("CARGO_MANIFEST_DIR"));
-            let text = std::fs::read_to_string(&path).unwrap();
-            let m = load(&Source::new(file, text), &[]).unwrap();
+            let m = load_graph(file, &[]);
             let t = Topology::new(&m);
             assert_eq!(
                 Mobility::at_reference(&m, &t, tol).unwrap().mobility,

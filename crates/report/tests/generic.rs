@@ -3,15 +3,7 @@
 
 use screwkit_graph::{Mechanism, Source, load};
 use screwkit_report::{GenericOptions, ReportFiles, generic_report};
-use std::path::PathBuf;
-
-fn graph(name: &str) -> Mechanism {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../graphs")
-        .join(name);
-    let text = std::fs::read_to_string(&path).unwrap();
-    load(&Source::new(format!("graphs/{name}"), text), &[]).unwrap()
-}
+use screwkit_test_support::{load_graph, read_graph};
 
 fn from_text(text: &str) -> Mechanism {
     load(&Source::new("test.toml", text), &[]).unwrap()
@@ -97,7 +89,7 @@ fn user_text_is_escaped_everywhere() {
 
 #[test]
 fn regenerating_gives_the_same_bytes() {
-    let m = graph("bennett.toml");
+    let m = load_graph("bennett.toml", &[]);
     let a = generic_report(&m, &GenericOptions::default()).unwrap();
     let b = generic_report(&m, &GenericOptions::default()).unwrap();
     assert_eq!(a, b);
@@ -125,7 +117,7 @@ fn regenerating_gives_the_same_bytes() {
 #[test]
 fn reports_are_offline_and_self_contained() {
     for g in ["four-bar.toml", "bennett.toml", "spatial-4r-generic.toml"] {
-        let files = generic_report(&graph(g), &GenericOptions::default()).unwrap();
+        let files = generic_report(&load_graph(g, &[]), &GenericOptions::default()).unwrap();
         for (name, bytes) in files.iter() {
             let s = String::from_utf8(bytes.to_vec()).unwrap();
             // The SVG namespace is a name, not a link; nothing else may say http.
@@ -166,7 +158,11 @@ fn reports_are_offline_and_self_contained() {
 
 #[test]
 fn every_chart_has_a_title_axis_labels_with_units_and_a_legend() {
-    let files = generic_report(&graph("four-bar.toml"), &GenericOptions::default()).unwrap();
+    let files = generic_report(
+        &load_graph("four-bar.toml", &[]),
+        &GenericOptions::default(),
+    )
+    .unwrap();
     let charts = [
         (
             "mobility.svg",
@@ -214,12 +210,8 @@ fn every_chart_has_a_title_axis_labels_with_units_and_a_legend() {
 #[test]
 fn a_sweep_into_a_dead_centre_stops_and_says_so() {
     // Driving the rocker of a crank-rocker ±60° runs into its extreme positions.
-    let m = graph("four-bar.toml");
-    let text_in = std::fs::read_to_string(
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../graphs/four-bar.toml"),
-    )
-    .unwrap()
-    .replace("joints = [\"O2\"]", "joints = [\"O4\"]");
+    let m = load_graph("four-bar.toml", &[]);
+    let text_in = read_graph("four-bar.toml").replace("joints = [\"O2\"]", "joints = [\"O4\"]");
     assert_ne!(m.inputs, from_text(&text_in).inputs);
     let files = generic_report(&from_text(&text_in), &GenericOptions::default()).unwrap();
     let html = text(&files, "index.html");
@@ -236,7 +228,7 @@ fn a_sweep_into_a_dead_centre_stops_and_says_so() {
 #[test]
 fn a_file_without_inputs_says_why_there_is_no_motion() {
     let files = generic_report(
-        &graph("spatial-4r-generic.toml"),
+        &load_graph("spatial-4r-generic.toml", &[]),
         &GenericOptions::default(),
     )
     .unwrap();
