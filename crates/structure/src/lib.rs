@@ -16,6 +16,7 @@
 pub mod analysis;
 pub mod assembly;
 pub mod element;
+pub mod equilibrium;
 pub mod error;
 pub mod material;
 pub mod model;
@@ -23,6 +24,7 @@ pub mod section;
 
 pub use analysis::{ModalOptions, ModalSolution, Mode, StaticSolution, modal, solve_static};
 pub use element::BeamTheory;
+pub use equilibrium::{EquilibriumAnalysis, EquilibriumOptions, equilibrium};
 pub use error::{Freedom, Motion, StructureError};
 pub use material::Material;
 pub use model::{Element, ElementId, LinkId, LoadCase, Model, NodeId};
