@@ -17,7 +17,7 @@
 //!    B = A + b (cos β, sin β);
 //! 4. the rocker's angle is ψ = atan2(By, Bx − d), and P = A + p (cos(β + δ), sin(β + δ)).
 //!
-//! The steps are written once, generic over the scalar ([`FourBar::pose`]). Evaluated in
+//! The steps are written once, generic over the scalar ([`FourBar::pose`], any `num_dual::DualNum`). Evaluated in
 //! second-order dual numbers θ = θ(t) + θ̇ ε₁ + θ̈ ε₂ ([`FourBar::along`]) they return, by the
 //! chain rule, x(θ) in the real part, ẋ = x′ θ̇ in the first and ẍ = x″ θ̇² + x′ θ̈ in the second:
 //! position, velocity and acceleration, exact to roundoff. With link lengths that are dual
@@ -27,8 +27,7 @@
 //! `graphs/four-bar.toml` keeps it for every θ, and γ ∈ (0, π) away from the extremes of e
 //! (where acos has an infinite derivative) keeps the derivatives finite.
 
-use num_dual::Dual2_64;
-use screwkit_screw::Scalar;
+use num_dual::{Dual2_64, DualNum};
 
 /// Link lengths (m) and the coupler point of a planar four-bar, in any scalar.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,14 +77,14 @@ impl FourBar<f64> {
     pub const THETA0: f64 = 60.0 * std::f64::consts::PI / 180.0;
 
     /// The same lengths as constants of another scalar.
-    pub fn lift<T: Scalar>(&self) -> FourBar<T> {
+    pub fn lift<T: DualNum<Primitive = f64> + Copy>(&self) -> FourBar<T> {
         FourBar {
-            a: T::cst(self.a),
-            b: T::cst(self.b),
-            c: T::cst(self.c),
-            d: T::cst(self.d),
-            p: T::cst(self.p),
-            delta: T::cst(self.delta),
+            a: T::from(self.a),
+            b: T::from(self.b),
+            c: T::from(self.c),
+            d: T::from(self.d),
+            p: T::from(self.p),
+            delta: T::from(self.delta),
         }
     }
 
@@ -98,10 +97,12 @@ impl FourBar<f64> {
     }
 }
 
-impl<T: Scalar> FourBar<T> {
+// num-dual's own trait, not screwkit's `Scalar`: it also covers nested duals (a dual number
+// in time whose parts are dual in a length), which design sensitivities need.
+impl<T: DualNum<Primitive = f64> + Copy> FourBar<T> {
     /// The open assembly at absolute crank angle `theta` (steps 1–4 of the module's derivation).
     pub fn pose(&self, theta: T) -> Pose<T> {
-        let two = T::cst(2.0);
+        let two = T::from(2.0);
         let (ax, ay) = (self.a * theta.cos(), self.a * theta.sin());
         let e = ((self.d - ax) * (self.d - ax) + ay * ay).sqrt();
         let phi = (-ay).atan2(self.d - ax);
@@ -145,6 +146,29 @@ mod tests {
         // above the axis; the crossed assembly, its mirror image, closes the loop as well.
         let s = l.pose(0.0);
         assert!(s.b[1] > 0.05, "{s:?}");
+    }
+
+    /// Lengths as dual numbers too (time outside, a length inside, as for design
+    /// sensitivities): the inner dual part of P is d(P)/d(a), against central differences in a
+    /// (step 1e-6 m: truncation and roundoff both near 1e-10 of the value).
+    #[test]
+    fn nested_duals_give_the_derivative_in_a_length() {
+        use num_dual::{Dual2, Dual64};
+        let l = FourBar::GRAPH;
+        let mut ld = l.lift::<Dual2<Dual64>>();
+        ld.a = Dual2::from_re(Dual64::new(l.a, 1.0));
+        let theta = Dual2::new(Dual64::from(2.0), Dual64::from(1.3), Dual64::from(-0.7));
+        let exact = ld.pose(theta).p;
+        let h = 1e-6;
+        let at = |a: f64| FourBar { a, ..l }.pose(2.0).p;
+        let (plus, minus) = (at(l.a + h), at(l.a - h));
+        for i in 0..2 {
+            let fd = (plus[i] - minus[i]) / (2.0 * h);
+            assert!(
+                (exact[i].re.eps - fd).abs() < 1e-8,
+                "{i}: {exact:?} vs {fd}"
+            );
+        }
     }
 
     /// The dual parts are the time derivatives: central differences of positions along
