@@ -4,8 +4,9 @@ use crate::args::SolveArgs;
 use crate::commands::{kinematics_error, load};
 use crate::diagnostics::CliError;
 use screwkit_graph::Topology;
+use screwkit_kinematics::mobility::DENSE_RANK_ENTRIES;
 use screwkit_kinematics::model::KinematicModel;
-use screwkit_kinematics::{Kinematics, KinematicsError, MotionState, Sensitivity};
+use screwkit_kinematics::{Configuration, Kinematics, KinematicsError, MotionState, Sensitivity};
 use serde_json::{Value, json};
 
 /// Parse `J=V` where V is a number or an expression of numbers (`90deg`, `pi/2`).
@@ -69,13 +70,14 @@ pub fn solve(a: SolveArgs) -> Result<(), CliError> {
         .collect::<Result<Vec<_>, _>>()?;
     if a.json {
         let mut out = state_json(&k, &state, config.residual, config.iterations, config.steps);
-        if !sensitivities.is_empty()
-            && let Value::Object(o) = &mut out
-        {
-            o.insert(
-                "sensitivities".to_string(),
-                sensitivities_json(&k, &sensitivities),
-            );
+        if let Value::Object(o) = &mut out {
+            o.insert("conditioning".to_string(), conditioning_json(&k, &config));
+            if !sensitivities.is_empty() {
+                o.insert(
+                    "sensitivities".to_string(),
+                    sensitivities_json(&k, &sensitivities),
+                );
+            }
         }
         println!("{out}");
     } else {
@@ -85,6 +87,28 @@ pub fn solve(a: SolveArgs) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// How well the passive freedoms are determined where the solve ended (docs/solve-json.md):
+/// the dense solve's own figures, else one dense SVD while that stays cheap (the size up to
+/// which `mobility` decides ranks densely), else null.
+fn conditioning_json(k: &Kinematics, config: &Configuration) -> Value {
+    let rows = 6 * k.model.loops.len();
+    let passive = k.model.freedom_count() - k.inputs.len();
+    let c = config.conditioning.or_else(|| {
+        (rows.saturating_mul(passive) <= DENSE_RANK_ENTRIES)
+            .then(|| k.passive_conditioning(&config.q).ok())
+            .flatten()
+    });
+    match c {
+        Some(c) => json!({
+            "passive_sigma_min": c.sigma_min,
+            "passive_sigma_max": c.sigma_max,
+            "ratio": c.ratio,
+            "passive_rank": c.rank,
+        }),
+        None => Value::Null,
+    }
 }
 
 /// The inputs: the joints named by `--input` if any, else the file's `[input]`, else the joints

@@ -33,7 +33,7 @@ pub use constraint::ConstraintMatrix;
 pub use error::{Failure, KinematicsError};
 pub use mobility::{DEFAULT_RANK_TOLERANCE, Mobility};
 pub use motion::{BodyMotion, MotionState, PointMotion};
-pub use position::{Configuration, SolverOptions};
+pub use position::{CONDITIONING_CUTOFF, Conditioning, Configuration, SolverOptions};
 pub use sensitivity::{PointSensitivity, Sensitivity};
 pub use singular::{Branch, FiniteMobility, SingularOptions};
 pub use solve::{Engine, Kinematics, SPARSE_FROM_FREEDOMS};

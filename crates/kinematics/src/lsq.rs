@@ -56,6 +56,11 @@ impl LeastSquares {
         })
     }
 
+    /// The singular values, largest first.
+    pub fn singular_values(&self) -> &[f64] {
+        &self.s
+    }
+
     /// Singular values relative to the largest.
     pub fn relative_singular_values(&self) -> Vec<f64> {
         let largest = self.s.first().copied().unwrap_or(0.0);
@@ -90,6 +95,55 @@ impl LeastSquares {
             }
         }
         x
+    }
+
+    /// The sign of det(U_rᵀ A V_r) over the kept singular directions (+1, −1, or 0): +1 for
+    /// every matrix A of this shape near the factored one (U_rᵀ A V_r is then near the positive
+    /// diagonal Σ_r); −1 when A maps those directions mirrored, as the passive Jacobian of
+    /// another assembly branch does (the other side of a dead centre or a change point).
+    pub fn orientation_of(&self, a: &Mat<f64>) -> f64 {
+        let r = self.rank;
+        let mut m: Vec<Vec<f64>> = (0..r)
+            .map(|i| {
+                (0..r)
+                    .map(|j| {
+                        let mut x = 0.0;
+                        for row in 0..self.rows {
+                            let av: f64 =
+                                (0..self.cols).map(|c| a[(row, c)] * self.v[(c, j)]).sum();
+                            x += self.u[(row, i)] * av;
+                        }
+                        x
+                    })
+                    .collect()
+            })
+            .collect();
+        // The sign of the determinant by Gaussian elimination with partial pivoting.
+        let mut sign = 1.0;
+        for k in 0..r {
+            let p = (k..r)
+                .max_by(|&x, &y| m[x][k].abs().total_cmp(&m[y][k].abs()))
+                .expect("k < r");
+            if m[p][k] == 0.0 {
+                return 0.0;
+            }
+            if p != k {
+                m.swap(p, k);
+                sign = -sign;
+            }
+            if m[k][k] < 0.0 {
+                sign = -sign;
+            }
+            let (top, below) = m.split_at_mut(k + 1);
+            let pivot = &top[k];
+            for row in below {
+                let f = row[k] / pivot[k];
+                for (x, p) in row[k..].iter_mut().zip(&pivot[k..]) {
+                    *x -= f * p;
+                }
+            }
+        }
+        sign
     }
 
     /// An orthonormal basis of the null space (the columns of V beyond the rank).

@@ -5,8 +5,18 @@
 //! Jacobian at every point, so each Newton step is a truncated-SVD minimum-norm least-squares
 //! step. The path is followed by a predictor (the velocity solution) and a corrector (Newton);
 //! a step is refused — and halved — when the corrector wanders far from the prediction or the
-//! tangent turns back, which is how a jump to another assembly branch shows itself. A step that
-//! cannot be made small enough to pass is a failure with a named cause.
+//! tangent turns back, which is how a jump to another assembly branch shows itself; the dense
+//! solver also refuses a step across which the passive Jacobian changes orientation (the sign of
+//! det(U_rᵀ J V_r) against the start's singular vectors): a long step past a near-change point
+//! can land on the crossed assembly close to its prediction, with a tangent that agrees, and
+//! only the mirrored Jacobian there shows it. A step that cannot be made small enough to pass is
+//! a failure with a named cause.
+//!
+//! A dense solve also reports how well the passive freedoms are determined where it ended
+//! ([`Conditioning`]), and refuses a configuration whose passive Jacobian is so close to losing
+//! rank ([`CONDITIONING_CUTOFF`]) that its rates would be roundoff: near a dead centre the
+//! position is known to about σ_max/σ_min times the closure tolerance, and the rates depend on
+//! it with the same factor again.
 
 use crate::closure::{residual_and_jacobian, residual_norm};
 use crate::error::{Failure, KinematicsError};
@@ -38,6 +48,55 @@ impl Default for SolverOptions {
     }
 }
 
+/// Below this σ_min/σ_max of the passive Jacobian (the value `describe` already names
+/// singular) a converged dense solve is refused as a singular configuration: rates there carry
+/// relative errors of order (σ_max/σ_min)² · 1e-16, 1e-4 and worse.
+pub const CONDITIONING_CUTOFF: f64 = 1e-6;
+
+/// How well the passive freedoms are determined at a configuration: the singular values of the
+/// loop-closure Jacobian with respect to them (rows conditioned as the solver's). Singular values
+/// at or below [`JACOBIAN_TOLERANCE`] of the largest count as lost rank (an idle spin, a
+/// configuration singular by construction) and are not the minimum: `rank` says how many are
+/// kept.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Conditioning {
+    /// Smallest kept singular value (0 when none is kept).
+    pub sigma_min: f64,
+    pub sigma_max: f64,
+    /// σ_min/σ_max: 1 for a perfectly conditioned solve, towards 0 at a dead centre; 1 when
+    /// there are no passive freedoms.
+    pub ratio: f64,
+    /// Kept singular values (the rank of the passive Jacobian).
+    pub rank: usize,
+}
+
+/// The [`Conditioning`] of the passive freedoms (every freedom but `inputs`) at `q`.
+pub fn passive_conditioning(
+    model: &KinematicModel,
+    geo: &Geometry<f64>,
+    q: &[f64],
+    inputs: &[usize],
+) -> Result<Conditioning, KinematicsError> {
+    let passive: Vec<usize> = (0..model.freedom_count())
+        .filter(|f| !inputs.contains(f))
+        .collect();
+    let (_, jac) = residual_and_jacobian(model, geo, q, &passive);
+    let ls = LeastSquares::new(&jac, JACOBIAN_TOLERANCE)?;
+    let s = ls.singular_values();
+    let sigma_max = s.first().copied().unwrap_or(0.0);
+    let sigma_min = ls.rank.checked_sub(1).map_or(0.0, |i| s[i]);
+    Ok(Conditioning {
+        sigma_min,
+        sigma_max,
+        ratio: if sigma_max > 0.0 {
+            sigma_min / sigma_max
+        } else {
+            1.0
+        },
+        rank: ls.rank,
+    })
+}
+
 /// A converged configuration.
 #[derive(Debug, Clone)]
 pub struct Configuration {
@@ -50,6 +109,9 @@ pub struct Configuration {
     pub steps: usize,
     /// Whether the sparse solver found it (else the dense one).
     pub sparse: bool,
+    /// Of the passive freedoms here; computed by the dense solver only (an SVD per solve would
+    /// cost the sparse one its linear scaling: see [`crate::Kinematics::passive_conditioning`]).
+    pub conditioning: Option<Conditioning>,
 }
 
 /// Newton corrector with the inputs held. Returns the configuration and iterations, or why not.
@@ -116,6 +178,11 @@ pub(crate) trait Corrector {
     #[allow(clippy::type_complexity)]
     fn correct(&mut self, q: Vec<f64>) -> Result<(Vec<f64>, usize), (Vec<f64>, Self::Fail)>;
     fn tangent(&mut self, q: &[f64]) -> Result<Vec<f64>, Self::TangentError>;
+    /// Whether the passive Jacobian at `to` has the orientation it has at `from` (see the module
+    /// documentation); a corrector that cannot tell says yes.
+    fn keeps_orientation(&mut self, _from: &[f64], _to: &[f64]) -> bool {
+        true
+    }
 }
 
 /// How path following stopped.
@@ -182,7 +249,11 @@ pub(crate) fn follow<C: Corrector>(
                 let near = correction <= 0.5 * moved + 1e-9;
                 if near {
                     match c.tangent(&q_new) {
-                        Ok(t_new) if dot(&t_new, &tangent) > 0.0 => Some((q_new, its, t_new)),
+                        Ok(t_new)
+                            if dot(&t_new, &tangent) > 0.0 && c.keeps_orientation(&q, &q_new) =>
+                        {
+                            Some((q_new, its, t_new))
+                        }
                         _ => None,
                     }
                 } else {
@@ -223,6 +294,8 @@ struct Dense<'a> {
     passive: Vec<usize>,
     delta: Vec<f64>,
     opts: &'a SolverOptions,
+    /// The passive Jacobian's factorisation at the last `from` of [`Corrector::keeps_orientation`].
+    from: Option<(Vec<f64>, LeastSquares)>,
 }
 
 impl Corrector for Dense<'_> {
@@ -233,6 +306,18 @@ impl Corrector for Dense<'_> {
     }
     fn tangent(&mut self, q: &[f64]) -> Result<Vec<f64>, KinematicsError> {
         VelocityProblem::new(self.model, self.geo, q, self.inputs)?.velocity(&self.delta)
+    }
+    fn keeps_orientation(&mut self, from: &[f64], to: &[f64]) -> bool {
+        if self.from.as_ref().is_none_or(|(q, _)| q != from) {
+            let (_, jac) = residual_and_jacobian(self.model, self.geo, from, &self.passive);
+            match LeastSquares::new(&jac, JACOBIAN_TOLERANCE) {
+                Ok(ls) => self.from = Some((from.to_vec(), ls)),
+                Err(_) => return true,
+            }
+        }
+        let (_, jac) = residual_and_jacobian(self.model, self.geo, to, &self.passive);
+        let (_, ls) = self.from.as_ref().expect("set above");
+        ls.orientation_of(&jac) > 0.0
     }
 }
 
@@ -262,9 +347,24 @@ pub fn continue_to(
         passive,
         delta,
         opts,
+        from: None,
     };
     match follow(&mut dense, start, inputs, targets, opts) {
         Ok((q, iterations, steps)) => {
+            let conditioning = passive_conditioning(model, geo, &q, inputs)?;
+            if conditioning.ratio < CONDITIONING_CUTOFF {
+                return Err(describe(
+                    model,
+                    geo,
+                    &q,
+                    inputs,
+                    Failure::Singular {
+                        rank: conditioning.rank,
+                        generic_rank: conditioning.rank,
+                        sigma: conditioning.ratio,
+                    },
+                ));
+            }
             let residual = residual_norm(model, geo, &q);
             Ok(Configuration {
                 q,
@@ -272,6 +372,7 @@ pub fn continue_to(
                 iterations,
                 steps,
                 sparse: false,
+                conditioning: Some(conditioning),
             })
         }
         Err(Stopped::Start(q, failure)) => Err(describe(model, geo, &q, inputs, failure)),

@@ -5,7 +5,10 @@ use crate::engine::{self, Converged, SparseStop};
 use crate::error::{Failure, KinematicsError};
 use crate::model::{Geometry, KinematicModel, body_poses, world_screws};
 use crate::motion::{MotionState, VelocityInfo, VelocityProblem, lie_bias, motion_from, motion_of};
-use crate::position::{Configuration, Corrector, SolverOptions, Stopped, continue_to, follow};
+use crate::position::{
+    Conditioning, Configuration, Corrector, SolverOptions, Stopped, continue_to, follow,
+    passive_conditioning,
+};
 use crate::sparse::{SparseFailure, SparseStructure};
 use screwkit_graph::{Mechanism, Topology};
 use std::sync::{Arc, Mutex};
@@ -254,6 +257,7 @@ impl Kinematics {
                         iterations,
                         steps,
                         sparse: true,
+                        conditioning: None,
                     },
                     end,
                 ))
@@ -319,6 +323,17 @@ impl Kinematics {
                 idle: 0,
             },
         ))
+    }
+
+    /// The conditioning of the passive freedoms at an assembled configuration `q` by a dense
+    /// SVD, for a solve that did not compute it (the sparse one); `TooLarge` beyond the dense
+    /// limit.
+    pub fn passive_conditioning(&self, q: &[f64]) -> Result<Conditioning, KinematicsError> {
+        crate::constraint::check_dense_size(
+            6 * self.model.loops.len(),
+            self.model.freedom_count(),
+        )?;
+        passive_conditioning(&self.model, &self.geometry, q, &self.inputs)
     }
 
     /// Velocities and accelerations at an assembled configuration `q` (Lie-bracket method).
