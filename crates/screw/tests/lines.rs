@@ -1,9 +1,12 @@
 //! Lines in Plücker coordinates against elementary geometry (each expected value is worked
-//! out by hand in the comment beside it), and the real part of the dual scalars.
+//! out by hand in the comment beside it), rigid transforms of points, scaled wrenches, and the
+//! real part of the dual scalars: each test here kills mutants that survived the rest of the
+//! suite (docs/testing.md).
 
+use nalgebra::Matrix3;
 use nalgebra::Vector3;
 use num_dual::{Dual2_64, HyperDual64};
-use screwkit_screw::{Line, Scalar};
+use screwkit_screw::{Line, Scalar, Transform, Wrench};
 
 fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {
     Vector3::new(x, y, z)
@@ -73,4 +76,27 @@ fn the_value_of_a_dual_scalar_is_its_real_part() {
     assert_eq!(Dual2_64::new(1.25, 3.0, 7.0).value(), 1.25);
     assert_eq!(HyperDual64::new(-0.5, 2.0, 3.0, 4.0).value(), -0.5);
     assert_eq!(2.5f64.value(), 2.5);
+}
+
+#[test]
+fn a_transform_rotates_then_translates_a_point() {
+    // Rz(90°) maps (1, 0, 0) to (0, 1, 0); then + (10, 20, 30).
+    let rz = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+    let g = Transform::new(rz, v(10.0, 20.0, 30.0));
+    assert!(close(
+        &g.transform_point(&v(1.0, 0.0, 0.0)),
+        &v(10.0, 21.0, 30.0)
+    ));
+    // A free vector is only rotated.
+    assert!(close(
+        &g.transform_vector(&v(1.0, 0.0, 0.0)),
+        &v(0.0, 1.0, 0.0)
+    ));
+}
+
+#[test]
+fn scaling_a_wrench_scales_force_and_moment() {
+    let w = Wrench::new(v(1.0, -2.0, 4.0), v(0.5, 0.0, -3.0)).scale(2.0);
+    assert!(close(&w.f, &v(2.0, -4.0, 8.0)));
+    assert!(close(&w.m, &v(1.0, 0.0, -6.0)));
 }
