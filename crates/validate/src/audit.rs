@@ -1,0 +1,311 @@
+//! The audit: one row per claim in file order, `audit.csv` exactly as the contract writes it,
+//! and the report model the report crate renders (plain serializable structs, all text
+//! already formatted: the renderer decides nothing).
+
+use crate::paper::Paper;
+use crate::study::Task;
+use crate::tree::{Node, Value};
+use crate::verdict::{CheckMember, ClaimInput, Verdict, check, judge, sig};
+use serde::Serialize;
+use std::path::Path;
+
+/// The header of `audit.csv` (the contract's, in its order).
+pub const AUDIT_CSV_HEADER: &str = "id,source,quantity,paper,ours,unit,verdict,reason";
+
+/// One claim's row of the audit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Row {
+    pub id: String,
+    pub source: String,
+    pub quantity: String,
+    pub paper: String,
+    pub ours: String,
+    pub unit: String,
+    pub verdict: Verdict,
+    pub reason: String,
+    /// What answers it: the `ours` expression, or `needs: …`.
+    pub answer: String,
+    /// The tolerance, described.
+    pub tolerance: String,
+}
+
+/// One `[[check]]` and its outcome.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckRow {
+    pub id: String,
+    pub claims: Vec<String>,
+    pub agree: bool,
+    pub detail: String,
+    pub note: String,
+}
+
+/// One study, summarised.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StudyRow {
+    pub id: String,
+    pub task: String,
+    pub graph: String,
+    pub settings: String,
+    pub summary: String,
+    pub note: String,
+}
+
+/// How many claims got each verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct Counts {
+    pub claims: usize,
+    pub reproduced: usize,
+    pub inconsistent: usize,
+    pub not_reproducible: usize,
+}
+
+/// The report model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    pub title: String,
+    pub citation: String,
+    pub note: String,
+    /// The paper file as given.
+    pub file: String,
+    pub counts: Counts,
+    pub studies: Vec<StudyRow>,
+    pub rows: Vec<Row>,
+    pub checks: Vec<CheckRow>,
+}
+
+/// Judge every claim (`ours` in SI, one per claim) and every check into the report model.
+pub fn report(file: &Path, paper: &Paper, ours: &[Option<f64>], results: &[Node]) -> Report {
+    let mut failed: Vec<Vec<String>> = vec![Vec::new(); paper.claims.len()];
+    let mut checks = Vec::new();
+    for ch in &paper.checks {
+        let members: Vec<CheckMember> = ch
+            .claims
+            .iter()
+            .map(|&i| {
+                let c = &paper.claims[i];
+                CheckMember {
+                    id: &c.id,
+                    paper: &c.paper,
+                    unit: c.unit,
+                    tolerance: c.tolerance,
+                }
+            })
+            .collect();
+        let out = check(&members);
+        if !out.agree {
+            for &i in &ch.claims {
+                failed[i].push(format!("check `{}` failed: {}", ch.id, out.detail));
+            }
+        }
+        checks.push(CheckRow {
+            id: ch.id.clone(),
+            claims: ch
+                .claims
+                .iter()
+                .map(|&i| paper.claims[i].id.clone())
+                .collect(),
+            agree: out.agree,
+            detail: out.detail,
+            note: ch.note.clone().unwrap_or_default(),
+        });
+    }
+    let mut counts = Counts::default();
+    let rows: Vec<Row> = paper
+        .claims
+        .iter()
+        .zip(ours)
+        .zip(failed)
+        .map(|((c, o), failed_checks)| {
+            let j = judge(&ClaimInput {
+                paper: &c.paper,
+                unit: c.unit,
+                tolerance: c.tolerance,
+                ours: *o,
+                needs: c.needs.as_deref(),
+                note: c.note.as_deref(),
+                failed_checks,
+            });
+            counts.claims += 1;
+            match j.verdict {
+                Verdict::Reproduced => counts.reproduced += 1,
+                Verdict::Inconsistent => counts.inconsistent += 1,
+                Verdict::NotReproducible => counts.not_reproducible += 1,
+            }
+            let answer = match (&c.ours, &c.needs) {
+                (Some(o), Some(n)) => format!("{} (needs {n})", o.text),
+                (Some(o), None) => o.text.clone(),
+                (None, Some(n)) => format!("needs {n}"),
+                (None, None) => String::new(),
+            };
+            Row {
+                id: c.id.clone(),
+                source: c.source.clone(),
+                quantity: c.quantity.clone(),
+                paper: c.paper.text.clone(),
+                ours: j.ours,
+                unit: c.unit.name.to_string(),
+                verdict: j.verdict,
+                reason: j.reason,
+                answer,
+                tolerance: c.tolerance.describe(&c.paper, c.unit),
+            }
+        })
+        .collect();
+    let studies = paper
+        .studies
+        .iter()
+        .zip(results)
+        .map(|(s, r)| StudyRow {
+            id: s.id.clone(),
+            task: s.task.name().to_string(),
+            graph: s.graph_text.clone(),
+            settings: settings(s),
+            summary: summary(&s.task, r),
+            note: s.note.clone().unwrap_or_default(),
+        })
+        .collect();
+    Report {
+        title: paper.title.clone(),
+        citation: paper.citation.clone(),
+        note: paper.note.clone().unwrap_or_default(),
+        file: file.display().to_string(),
+        counts,
+        studies,
+        rows,
+        checks,
+    }
+}
+
+fn settings(s: &crate::study::Study) -> String {
+    let mut parts: Vec<String> = s
+        .params
+        .iter()
+        .map(|o| format!("{} = {}", o.name, o.value))
+        .collect();
+    match &s.task {
+        Task::Mobility { rank_tolerance } => {
+            parts.push(format!("rank tolerance {rank_tolerance:e}"))
+        }
+        Task::Solve {
+            set, rate, accel, ..
+        } => {
+            for (what, list) in [("set", set), ("rate", rate), ("accel", accel)] {
+                for a in list {
+                    parts.push(format!("{what} {} = {}", a.joint, sig(a.value, 6)));
+                }
+            }
+        }
+        Task::Simulate {
+            input,
+            from,
+            to,
+            duration,
+            steps,
+            profile,
+            ..
+        } => parts.push(format!(
+            "{input} from {} to {} in {} s, {steps} steps, {profile}",
+            sig(*from, 6),
+            sig(*to, 6),
+            sig(*duration, 6)
+        )),
+    }
+    parts.join("; ")
+}
+
+fn num(r: &Node, key: &str) -> Option<f64> {
+    match r {
+        Node::Map(m) => m.iter().find(|(k, _)| k == key).and_then(|(_, n)| match n {
+            Node::Leaf(Value::Num(x)) => Some(*x),
+            _ => None,
+        }),
+        _ => None,
+    }
+}
+
+fn summary(task: &Task, r: &Node) -> String {
+    let n = |k: &str| num(r, k).map_or("-".to_string(), |x| sig(x, 4));
+    match task {
+        Task::Mobility { .. } => format!(
+            "mobility {}, rank {}, finite mobility {}, Grübler–Kutzbach {}",
+            n("mobility"),
+            n("rank"),
+            n("finite_mobility"),
+            n("gruebler_kutzbach")
+        ),
+        Task::Solve { .. } => format!(
+            "converged in {} continuation steps, closure residual {}",
+            n("steps"),
+            num(r, "residual").map_or("-".to_string(), |x| format!("{x:.1e}"))
+        ),
+        Task::Simulate {
+            steps, duration, ..
+        } => {
+            format!("{} samples over {} s", steps + 1, sig(*duration, 6))
+        }
+    }
+}
+
+/// A CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break, quotes
+/// doubled.
+pub fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// `audit.csv`: the header, then one line per claim in file order (lines end in `\n`, as
+/// every CSV screwkit writes).
+pub fn audit_csv(rows: &[Row]) -> String {
+    let mut out = format!("{AUDIT_CSV_HEADER}\n");
+    for r in rows {
+        let fields = [
+            &r.id,
+            &r.source,
+            &r.quantity,
+            &r.paper,
+            &r.ours,
+            &r.unit,
+            r.verdict.word(),
+            &r.reason,
+        ];
+        let line: Vec<String> = fields.iter().map(|f| csv_field(f)).collect();
+        out.push_str(&line.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fields_are_quoted_as_rfc_4180_says() {
+        assert_eq!(csv_field("plain"), "plain");
+        assert_eq!(csv_field("a, b"), "\"a, b\"");
+        assert_eq!(
+            csv_field("the \"skew isogram\""),
+            "\"the \"\"skew isogram\"\"\""
+        );
+        assert_eq!(csv_field("two\nlines"), "\"two\nlines\"");
+        let row = Row {
+            id: "x".into(),
+            source: "Bennett, 1903".into(),
+            quantity: "q".into(),
+            paper: "1".into(),
+            ours: "1".into(),
+            unit: "-".into(),
+            verdict: Verdict::NotReproducible,
+            reason: "r".into(),
+            answer: String::new(),
+            tolerance: String::new(),
+        };
+        assert_eq!(
+            audit_csv(&[row]),
+            "id,source,quantity,paper,ours,unit,verdict,reason\nx,\"Bennett, 1903\",q,1,1,-,not-reproducible,r\n"
+        );
+    }
+}

@@ -1,0 +1,279 @@
+//! Papers as data: a paper's printed numbers, the computations that answer them and their
+//! tolerances are one TOML file (`papers/NAME/paper.toml`, the contract in
+//! `shared/design/claims.md`); the verdicts follow by rule.
+//!
+//! Owns: the paper format and its errors with spans ([`paper`]); studies — mobility, solve and
+//! simulate run through the kinematics library — and their results as trees addressed by
+//! paths ([`study`], [`tree`]); the `ours` expressions ([`expr`]); printed units ([`units`]);
+//! the one [`Verdict`] type and the rule with tolerances, checks and generated reasons
+//! ([`verdict`]); `audit.csv` and the report model ([`audit`]); the run that ties them
+//! together ([`validate`]).
+//!
+//! Does not own: the kinematics (the kinematics crate; nothing here solves), graph files (the
+//! graph crate), HTML (the report crate renders [`audit::Report`]), printing or exit codes
+//! (the CLI), nor the structure task (`task = "structure"` is refused until the structure crate
+//! can answer it) or any paper-specific measurement.
+
+pub mod audit;
+pub mod error;
+pub mod expr;
+pub mod paper;
+pub mod study;
+pub mod tree;
+pub mod units;
+pub mod verdict;
+
+pub use audit::{AUDIT_CSV_HEADER, Report, audit_csv};
+pub use error::{PaperError, PaperErrorKind, ValidateError};
+pub use paper::{Paper, name_of, paper_file};
+pub use verdict::Verdict;
+
+use crate::error::Span;
+use crate::paper::Claim;
+use crate::study::{Prepared, RunError};
+use crate::tree::{Node, Shape, Type};
+use screwkit_graph::{ErrorKind, Source};
+use std::path::Path;
+
+/// A finished validation: the report model (its rows are the audit, in file order).
+pub struct Outcome {
+    pub report: Report,
+}
+
+fn paper_error(source: &Source, error: PaperError) -> ValidateError {
+    ValidateError::Paper {
+        file: Box::new(source.clone()),
+        error: Box::new(error),
+    }
+}
+
+/// Read `paper.toml` into its text.
+pub fn read(file: &Path) -> Result<Source, ValidateError> {
+    let bytes = std::fs::read(file).map_err(|e| ValidateError::Read {
+        path: file.display().to_string(),
+        message: e.to_string(),
+    })?;
+    Source::from_bytes(file.display().to_string(), bytes).map_err(|e| ValidateError::Paper {
+        error: Box::new(
+            PaperError::new(PaperErrorKind::Syntax, e.error.message.clone())
+                .at(e.error.span.clone().unwrap_or(0..0), "not UTF-8")
+                .help(e.error.help.clone()),
+        ),
+        file: Box::new(e.source),
+    })
+}
+
+/// Validate the paper in `file` (see the crate docs): parse, load and check every study and
+/// claim against the result shapes, run the studies, evaluate, judge.
+pub fn validate(file: &Path) -> Result<Outcome, ValidateError> {
+    let source = read(file)?;
+    let dir = file.parent().unwrap_or(Path::new("."));
+    let paper = paper::parse(&source.text, dir).map_err(|e| paper_error(&source, e))?;
+
+    let mut prepared = Vec::new();
+    let mut shapes = Vec::new();
+    for s in &paper.studies {
+        let p = load(s, &source)?;
+        shapes.push(study::shape(s, &p));
+        prepared.push(p);
+    }
+    for c in &paper.claims {
+        resolve(c, &paper, &shapes).map_err(|e| paper_error(&source, e))?;
+    }
+
+    let mut results = Vec::new();
+    for (s, p) in paper.studies.iter().zip(&prepared) {
+        let node = study::run(s, p).map_err(|e| match e {
+            RunError::Input(message) => paper_error(
+                &source,
+                PaperError::new(
+                    PaperErrorKind::BadValue,
+                    format!("study `{}`: {message}", s.id),
+                )
+                .at(s.id_span.clone(), "this study")
+                .help("change the study's inputs or settings so that they drive the mechanism"),
+            ),
+            RunError::Compute(message) => ValidateError::Study {
+                study: s.id.clone(),
+                message,
+            },
+        })?;
+        results.push(node);
+    }
+
+    let mut ours = Vec::new();
+    for c in &paper.claims {
+        ours.push(evaluate(c, &paper, &shapes, &results, &source)?);
+    }
+    let report = audit::report(file, &paper, &ours, &results);
+    Ok(Outcome { report })
+}
+
+/// Read and load a study's graph file; a graph error is located in the graph file, a bad
+/// `params` override at the study's entry.
+fn load(s: &study::Study, paper: &Source) -> Result<Prepared, ValidateError> {
+    let bytes = std::fs::read(&s.graph).map_err(|e| {
+        paper_error(
+            paper,
+            PaperError::new(PaperErrorKind::BadValue, format!("study `{}`: cannot read the graph file `{}`: {e}", s.id, s.graph.display()))
+                .at(s.graph_span.clone(), "no such graph file")
+                .help("graph paths are relative to paper.toml, e.g. graph = \"../../graphs/four-bar.toml\""),
+        )
+    })?;
+    let src = Source::from_bytes(s.graph.display().to_string(), bytes).map_err(|e| {
+        ValidateError::Graph {
+            study: s.id.clone(),
+            file: Box::new(e.source.clone()),
+            error: Box::new(e.error.clone()),
+        }
+    })?;
+    let mechanism = screwkit_graph::load(&src, &study::overrides(s)).map_err(|e| {
+        if e.kind == ErrorKind::BadOverride || e.span.is_none() {
+            let at = s
+                .params
+                .iter()
+                .find(|o| {
+                    e.message.contains(&format!("`{}", o.name)) || e.message.contains(&o.name)
+                })
+                .map_or(s.id_span.clone(), |o| o.span.clone());
+            paper_error(
+                paper,
+                PaperError::new(
+                    PaperErrorKind::BadValue,
+                    format!("study `{}`: params: {}", s.id, e.message),
+                )
+                .at(at, "this param")
+                .help(if e.help.is_empty() {
+                    "params override the graph file's [params] entries".to_string()
+                } else {
+                    e.help.clone()
+                }),
+            )
+        } else {
+            ValidateError::Graph {
+                study: s.id.clone(),
+                file: Box::new(src.clone()),
+                error: Box::new(e),
+            }
+        }
+    })?;
+    study::prepare(s, src, mechanism).map_err(|e| paper_error(paper, e))
+}
+
+/// Split `STUDY.PATH`; the study must be declared.
+fn split<'a>(name: &'a str, at: Span, paper: &Paper) -> Result<(usize, Vec<&'a str>), PaperError> {
+    let mut parts = name.split('.');
+    let head = parts.next().unwrap_or_default();
+    let ids: Vec<&str> = paper.studies.iter().map(|s| s.id.as_str()).collect();
+    let Some(i) = paper.studies.iter().position(|s| s.id == head) else {
+        return Err(PaperError::new(
+            PaperErrorKind::UnknownStudy,
+            format!("unknown study `{head}` in `{name}`"),
+        )
+        .at(at, "unknown study")
+        .help(if ids.is_empty() {
+            "declare the study with [[study]] id = \"…\"; names are STUDY.PATH".to_string()
+        } else {
+            format!("names are STUDY.PATH; the studies are: {}", ids.join(", "))
+        }));
+    };
+    let rest: Vec<&str> = parts.collect();
+    if rest.is_empty() {
+        return Err(PaperError::new(
+            PaperErrorKind::UnknownPath,
+            format!("`{name}` is a whole study, not a value"),
+        )
+        .at(at, "a study")
+        .help(format!(
+            "name a path into its {} result, e.g. `{name}.mobility` or `{name}.joints.J.q`",
+            paper.studies[i].task.name()
+        )));
+    }
+    Ok((i, rest))
+}
+
+/// Check a claim's names and type against the shapes: every problem is an error at the name.
+fn resolve(c: &Claim, paper: &Paper, shapes: &[Shape]) -> Result<(), PaperError> {
+    let Some(o) = &c.ours else { return Ok(()) };
+    // The first name that does not resolve, as the paper error it is.
+    let failed = std::cell::RefCell::new(None);
+    let lookup = |name: &str, span: &expr::Span| -> Result<Type, expr::ExprError> {
+        let at = o.file_span(span);
+        let found = split(name, at.clone(), paper).and_then(|(i, rest)| {
+            tree::resolve(&shapes[i], &rest)
+                .map(|(_, t)| t)
+                .map_err(|e| {
+                    let s = &paper.studies[i];
+                    PaperError::new(
+                        PaperErrorKind::UnknownPath,
+                        format!(
+                            "claim `{}`: the {} result of study `{}` has no `{}`: {}",
+                            c.id,
+                            s.task.name(),
+                            s.id,
+                            rest.join("."),
+                            e.message
+                        ),
+                    )
+                    .at(at.clone(), "no such path")
+                    .help(e.help)
+                })
+        });
+        found.map_err(|e| {
+            failed.borrow_mut().get_or_insert(e);
+            expr::ExprError::new("unresolved name", span.clone(), "")
+        })
+    };
+    let t = match expr::check(&o.expr, &lookup) {
+        Ok(t) => t,
+        Err(e) => {
+            return Err(failed.borrow_mut().take().unwrap_or_else(|| {
+                PaperError::new(
+                    PaperErrorKind::Expression,
+                    format!("claim `{}`: `ours`: {}", c.id, e.message),
+                )
+                .at(o.file_span(&e.span), "here")
+                .help(e.help)
+            }));
+        }
+    };
+    if t != Type::Num {
+        return Err(PaperError::new(PaperErrorKind::Expression, format!("claim `{}`: `ours` is {}, not a number", c.id, t.describe()))
+            .at(o.whole.clone(), "not a number")
+            .help("reduce it to a number: norm(v), a component `.0`, or max/min/mean/first/last of a series"));
+    }
+    Ok(())
+}
+
+/// Ours, in SI.
+fn evaluate(
+    c: &Claim,
+    paper: &Paper,
+    shapes: &[Shape],
+    results: &[Node],
+    source: &Source,
+) -> Result<Option<f64>, ValidateError> {
+    let Some(o) = &c.ours else { return Ok(None) };
+    let missing = std::cell::RefCell::new(None);
+    let lookup = |name: &str| {
+        let (i, rest) = split(name, 0..0, paper).ok()?;
+        let (steps, _) = tree::resolve(&shapes[i], &rest).ok()?;
+        match tree::get(&results[i], &steps) {
+            Ok(v) => Some(v),
+            Err(why) => {
+                *missing.borrow_mut() = Some(format!("`{name}` has no value: {why}"));
+                None
+            }
+        }
+    };
+    expr::evaluate(&o.expr, &lookup)
+        .map(Some)
+        .map_err(|e| ValidateError::Evaluation {
+            claim: c.id.clone(),
+            location: source.location(o.file_span(&e.span).start),
+            message: missing
+                .borrow_mut()
+                .take()
+                .unwrap_or_else(|| format!("{} ({})", e.message, e.help).replace(" ()", "")),
+        })
+}

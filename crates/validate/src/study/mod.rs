@@ -1,0 +1,423 @@
+//! Studies: the computations a paper's claims are answered from, run once each through the
+//! kinematics library — the same calls the CLI makes for `mobility --json`, `solve --json` and
+//! `simulate` — and their results as trees ([`Node`]) addressed by the paths of that JSON.
+//!
+//! The CLI builds its JSON itself (crates/cli/commands.rs `mobility_json`, solve.rs
+//! `state_json`, simulate.rs `row`), so the same structure is built here from the same library
+//! results, numbers only (the mechanism's name and the inputs' labels are not values).
+
+use crate::error::{PaperError, PaperErrorKind as K, Span};
+use crate::tree::{Node, Shape, Type};
+use screwkit_graph::{Mechanism, ParamOverride, Source, Topology};
+use screwkit_kinematics::{
+    InvalidTrajectory, Kinematics, KinematicsError, Mobility, MotionState, Profile, Trajectory,
+    TrajectorySpec,
+};
+mod results;
+pub use results::{mobility_tree, simulate_tree, solve_tree};
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// A `[[study]]`.
+#[derive(Debug, Clone)]
+pub struct Study {
+    pub id: String,
+    pub span: Span,
+    pub id_span: Span,
+    /// Resolved against the paper's directory.
+    pub graph: PathBuf,
+    /// As written.
+    pub graph_text: String,
+    pub graph_span: Span,
+    pub params: Vec<Override>,
+    pub task: Task,
+    pub task_span: Span,
+    pub note: Option<String>,
+}
+
+/// A `params` entry: a `--param` override.
+#[derive(Debug, Clone)]
+pub struct Override {
+    pub name: String,
+    pub value: String,
+    pub span: Span,
+}
+
+/// `J = V` in `set`, `rate`, `accel` (SI).
+#[derive(Debug, Clone)]
+pub struct Assign {
+    pub joint: String,
+    pub value: f64,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone)]
+pub enum Task {
+    Mobility {
+        rank_tolerance: f64,
+    },
+    Solve {
+        set: Vec<Assign>,
+        rate: Vec<Assign>,
+        accel: Vec<Assign>,
+        /// `inputs`: the input joints (default: the file's [input], else the `set` joints).
+        inputs: Vec<(String, Span)>,
+    },
+    Simulate {
+        input: String,
+        input_span: Span,
+        from: f64,
+        to: f64,
+        duration: f64,
+        steps: usize,
+        profile: Profile,
+    },
+}
+
+impl Task {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Task::Mobility { .. } => "mobility",
+            Task::Solve { .. } => "solve",
+            Task::Simulate { .. } => "simulate",
+        }
+    }
+}
+
+/// A study with its graph loaded and its inputs checked: ready to give its shape and run.
+pub struct Prepared {
+    pub source: Source,
+    pub mechanism: Mechanism,
+    pub topology: Topology,
+    /// Solve and simulate: the kinematics with the solve's inputs chosen.
+    pub kinematics: Option<Kinematics>,
+    /// Solve: one target, rate and acceleration per input.
+    pub targets: [Vec<f64>; 3],
+}
+
+/// The `params` overrides as the graph crate takes them.
+pub fn overrides(s: &Study) -> Vec<ParamOverride> {
+    s.params
+        .iter()
+        .map(|o| ParamOverride {
+            name: o.name.clone(),
+            value: o.value.clone(),
+        })
+        .collect()
+}
+
+/// Choose and check the inputs (solve) or the driven joint (simulate); every problem is an
+/// error at the study's field.
+pub fn prepare(s: &Study, source: Source, mechanism: Mechanism) -> Result<Prepared, PaperError> {
+    let topology = Topology::new(&mechanism);
+    let mut prepared = Prepared {
+        source,
+        mechanism,
+        topology,
+        kinematics: None,
+        targets: Default::default(),
+    };
+    let bad = |e: KinematicsError, at: &Span, what: &str| {
+        PaperError::new(K::UnknownJoint, format!("study `{}`: {what}: {e}", s.id))
+            .at(at.clone(), "here")
+            .help("name joint freedoms of the graph file (`screwkit loops FILE` lists them)")
+    };
+    match &s.task {
+        Task::Mobility { .. } => {}
+        Task::Solve {
+            set,
+            rate,
+            accel,
+            inputs,
+        } => {
+            let mut k = Kinematics::new(&prepared.mechanism, &prepared.topology)
+                .map_err(|e| bad(e, &s.graph_span, "the graph"))?;
+            if !inputs.is_empty() {
+                let labels: Vec<String> = inputs.iter().map(|i| i.0.clone()).collect();
+                k.set_inputs(&labels)
+                    .map_err(|e| bad(e, &inputs[0].1, "inputs"))?;
+            } else if k.inputs.is_empty() {
+                let labels: Vec<String> = set.iter().map(|a| a.joint.clone()).collect();
+                k.set_inputs(&labels).map_err(|e| bad(e, &s.span, "set"))?;
+            }
+            for (slot, given, field) in [(0, set, "set"), (1, rate, "rate"), (2, accel, "accel")] {
+                let mut out = vec![0.0; k.inputs.len()];
+                for a in given {
+                    let f = k.freedom(&a.joint).map_err(|e| bad(e, &a.span, field))?;
+                    let Some(i) = k.inputs.iter().position(|&x| x == f) else {
+                        let names: Vec<&str> = k
+                            .inputs
+                            .iter()
+                            .map(|&f| k.model.freedoms[f].label.as_str())
+                            .collect();
+                        return Err(PaperError::new(
+                            K::UnknownJoint,
+                            format!(
+                                "study `{}`: `{field}.{}`: `{}` is not an input (inputs: {})",
+                                s.id,
+                                a.joint,
+                                a.joint,
+                                names.join(", ")
+                            ),
+                        )
+                        .at(a.span.clone(), "not an input")
+                        .help("drive it by naming the inputs: inputs = [\"O2\", \"O4\"]"));
+                    };
+                    out[i] = a.value;
+                }
+                prepared.targets[slot] = out;
+            }
+            prepared.kinematics = Some(k);
+        }
+        Task::Simulate {
+            input, input_span, ..
+        } => {
+            let k = Kinematics::new(&prepared.mechanism, &prepared.topology)
+                .map_err(|e| bad(e, &s.graph_span, "the graph"))?;
+            k.freedom(input).map_err(|e| bad(e, input_span, "input"))?;
+            prepared.kinematics = Some(k);
+        }
+    }
+    Ok(prepared)
+}
+
+const MOBILITY_FIELDS: [&str; 14] = [
+    "bodies",
+    "joints",
+    "freedoms",
+    "loops",
+    "rank",
+    "mobility",
+    "redundant_constraints",
+    "gruebler_kutzbach",
+    "singular",
+    "finite_mobility",
+    "idle_freedoms",
+    "tolerance",
+    "smallest_kept_sigma",
+    "largest_dropped_sigma",
+];
+
+/// The shape of the study's result, before it runs.
+pub fn shape(s: &Study, p: &Prepared) -> Shape {
+    let num = || Shape::Leaf(Type::Num);
+    let vector = || Shape::Leaf(Type::Vector);
+    let map = |v: Vec<(&str, Shape)>| {
+        Shape::Map(v.into_iter().map(|(k, s)| (k.to_string(), s)).collect())
+    };
+    match &s.task {
+        Task::Mobility { .. } => {
+            let mut fields: Vec<(&str, Shape)> =
+                MOBILITY_FIELDS.iter().map(|f| (*f, num())).collect();
+            fields.push(("singular_values", Shape::Leaf(Type::List)));
+            fields.extend([
+                ("length_scale", num()),
+                ("branches", num()),
+                ("rank_nearby", num()),
+            ]);
+            map(fields)
+        }
+        Task::Solve { .. } => {
+            let k = p.kinematics.as_ref().expect("prepared");
+            let m = &k.model;
+            let joints = Shape::Map(
+                m.freedoms
+                    .iter()
+                    .map(|f| {
+                        (
+                            f.label.clone(),
+                            map(vec![("q", num()), ("qd", num()), ("qdd", num())]),
+                        )
+                    })
+                    .collect(),
+            );
+            let points = Shape::Map(
+                m.point_ids
+                    .iter()
+                    .map(|id| {
+                        (
+                            id.clone(),
+                            map(vec![
+                                ("position", vector()),
+                                ("velocity", vector()),
+                                ("acceleration", vector()),
+                            ]),
+                        )
+                    })
+                    .collect(),
+            );
+            let rotation = map(vec![("0", vector()), ("1", vector()), ("2", vector())]);
+            let bodies = Shape::Map(
+                m.body_names
+                    .iter()
+                    .map(|b| {
+                        (
+                            b.clone(),
+                            map(vec![
+                                ("rotation", rotation.clone()),
+                                ("translation", vector()),
+                                ("angular_velocity", vector()),
+                                ("angular_acceleration", vector()),
+                            ]),
+                        )
+                    })
+                    .collect(),
+            );
+            map(vec![
+                ("converged", num()),
+                ("residual", num()),
+                ("iterations", num()),
+                ("steps", num()),
+                ("idle_freedoms", num()),
+                ("joints", joints),
+                ("points", points),
+                ("bodies", bodies),
+            ])
+        }
+        Task::Simulate { .. } => {
+            let k = p.kinematics.as_ref().expect("prepared");
+            let m = &k.model;
+            let series = |item: Type| {
+                Shape::Leaf(Type::Series {
+                    study: s.id.clone(),
+                    item: Box::new(item),
+                })
+            };
+            let joints = Shape::Map(
+                m.freedoms
+                    .iter()
+                    .map(|f| {
+                        (
+                            f.label.clone(),
+                            map(vec![
+                                ("q", series(Type::Num)),
+                                ("qd", series(Type::Num)),
+                                ("qdd", series(Type::Num)),
+                            ]),
+                        )
+                    })
+                    .collect(),
+            );
+            let points = Shape::Map(
+                m.point_ids
+                    .iter()
+                    .map(|id| {
+                        (
+                            id.clone(),
+                            map(vec![
+                                ("position", series(Type::Vector)),
+                                ("velocity", series(Type::Vector)),
+                                ("acceleration", series(Type::Vector)),
+                            ]),
+                        )
+                    })
+                    .collect(),
+            );
+            map(vec![
+                ("t", series(Type::Num)),
+                ("joints", joints),
+                ("points", points),
+            ])
+        }
+    }
+}
+
+/// Why a study could not be computed: bad input (the paper's fault: exit 2 at the study) or a
+/// computation that failed (exit 1).
+pub enum RunError {
+    Input(String),
+    Compute(String),
+}
+
+fn kin(e: KinematicsError, source: &Source) -> RunError {
+    if e.is_input_error() {
+        RunError::Input(format!("{}: {e}", source.name))
+    } else {
+        RunError::Compute(format!("{}: {e}", source.name))
+    }
+}
+
+/// Run the study.
+pub fn run(s: &Study, p: &Prepared) -> Result<Node, RunError> {
+    match &s.task {
+        Task::Mobility { rank_tolerance } => {
+            let mob = Mobility::at_reference(&p.mechanism, &p.topology, *rank_tolerance)
+                .map_err(|e| kin(e, &p.source))?;
+            // As `screwkit mobility`: the finite analysis steps the dense solver, so above the
+            // dense size it is not analysed and its fields are null.
+            let finite = if mob.method == "dense SVD" {
+                Some(
+                    screwkit_kinematics::singular::at_reference(
+                        &p.mechanism,
+                        &p.topology,
+                        *rank_tolerance,
+                    )
+                    .map_err(|e| kin(e, &p.source))?,
+                )
+            } else {
+                None
+            };
+            Ok(mobility_tree(&mob, finite.as_ref()))
+        }
+        Task::Solve { .. } => {
+            let k = p.kinematics.as_ref().expect("prepared");
+            let [targets, rates, accels] = &p.targets;
+            let config = k
+                .position(&k.reference(), targets)
+                .map_err(|e| kin(e, &p.source))?;
+            let state = k
+                .motion(&config.q, rates, accels)
+                .map_err(|e| kin(e, &p.source))?;
+            Ok(solve_tree(
+                k,
+                &state,
+                config.residual,
+                config.iterations,
+                config.steps,
+            ))
+        }
+        Task::Simulate {
+            input,
+            from,
+            to,
+            duration,
+            steps,
+            profile,
+            ..
+        } => {
+            let k = p.kinematics.as_ref().expect("prepared");
+            let spec = TrajectorySpec {
+                input: input.clone(),
+                from: *from,
+                to: *to,
+                duration: *duration,
+                steps: *steps,
+                profile: *profile,
+            };
+            let traj = Trajectory::new(k, spec).map_err(|e| match e {
+                InvalidTrajectory::Input(k) => kin(k, &p.source),
+                other => RunError::Input(other.to_string()),
+            })?;
+            let samples = traj.run(|_| {}).map_err(|e| {
+                let what = format!(
+                    "{}: the simulation stopped {} ({} of {} samples computed)",
+                    p.source.name,
+                    e.failure,
+                    e.samples.len(),
+                    traj.len()
+                );
+                if e.samples.is_empty()
+                    && e.kinematics().is_some_and(KinematicsError::is_input_error)
+                {
+                    RunError::Input(what)
+                } else {
+                    RunError::Compute(what)
+                }
+            })?;
+            let t: Arc<[f64]> = samples.iter().map(|s| s.t).collect();
+            let states: Vec<&MotionState> = samples.iter().map(|s| &s.state).collect();
+            Ok(simulate_tree(traj.kinematics(), t, &states))
+        }
+    }
+}
