@@ -31,10 +31,12 @@ pub mod svg;
 pub mod sweep;
 pub mod topology;
 pub mod tsdam;
+pub mod validation;
 
 pub use compare::{Comparison, ComparisonTable, Verdict};
 pub use generic::{GenericOptions, generic_report};
 pub use tsdam::{TsdamError, TsdamOptions, TsdamSummary, build_tsdam, tsdam_report};
+pub use validation::validation_report;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
