@@ -184,6 +184,54 @@ pub enum Command {
         screwkit sweep graphs/four-bar.toml --vary b=0.10..0.14:5 --task solve --set O2=90deg"
     )]
     Sweep(SweepArgs),
+    /// Check a paper's printed numbers against screwkit's computations (papers/NAME/paper.toml).
+    #[command(
+        long_about = "Check a paper's printed numbers against screwkit's computations, by rule.\n\n\
+        A paper is data: DIR/paper.toml (or the FILE given) lists [paper] (title, citation), \
+        [[study]] computations run once each (task mobility, solve or simulate on a graph file, \
+        with optional --param-like params), [[claim]]s (each printed number with its source, \
+        quantity, unit, and `ours`, an expression over the studies' results, or `needs`, what the \
+        paper omits) and [[check]]s (printed numbers that must agree with each other).\n\n\
+        Example:\n  \
+        [paper]\n  \
+        title = \"A new mechanism\"\n  \
+        citation = \"G. T. Bennett, Engineering 76 (1903) 777-778\"\n\n  \
+        [[study]]\n  \
+        id = \"bennett\"\n  \
+        graph = \"../../graphs/bennett.toml\"   # relative to paper.toml\n  \
+        task = \"mobility\"\n\n  \
+        [[claim]]\n  \
+        id = \"bennett.mobility\"\n  \
+        source = \"Bennett 1903\"\n  \
+        quantity = \"degrees of freedom of the skew 4R loop\"\n  \
+        paper = \"1\"                        # exactly as printed: its digits set the tolerance\n  \
+        unit = \"-\"\n  \
+        ours = \"bennett.mobility\"\n  \
+        tolerance = \"exact\"\n\n\
+        Paths follow the tasks' JSON: STUDY.mobility, STUDY.joints.J.q, STUDY.points.P.position.0, \
+        STUDY.bodies.B.angular_velocity; a simulate study gives series (STUDY.t, \
+        STUDY.joints.J.q, STUDY.points.P.velocity) reduced by max, min, mean (time average), first, \
+        last; norm(v) is a vector's length. Expressions are the graph files' (numbers, + - * / ^, \
+        sin cos tan asin acos atan atan2 sqrt abs, pi, deg). Study values take units: \
+        \"90 deg\", \"1 rad\", \"20 mm\".\n\n\
+        Units of claims: - % m cm mm km rad deg s ms min m/s mm/s m/s^2 mm/s^2 rad/s deg/s rpm \
+        rad/s^2 deg/s^2 Hz N kN Pa kPa MPa GPa kg g. Ours is SI and is converted to the printed \
+        unit. Tolerance: \"printed\" (default: half a unit in the last printed digit, so \"15.3\" \
+        allows ±0.05), \"exact\", { rel = 0.05 }, { abs = 0.005 } (in the printed unit).\n\n\
+        Verdicts: reproduced (ours within the tolerance), inconsistent (outside it, or named by a \
+        check whose printed numbers have no value within all their tolerances), not-reproducible \
+        (the claim `needs` what the paper omits). Reasons are generated: ours, printed, deviation, \
+        tolerance, then the note.\n\n\
+        Writes audit.csv (id,source,quantity,paper,ours,unit,verdict,reason; one row per claim \
+        in file order) and index.html into --out (default reports/NAME/, NAME the paper's \
+        directory).\n\n\
+        Exit status: 0 whatever the verdicts (findings are results); 2 for a bad file, at \
+        file:line:column (an unknown field, study, task, unit, a path the task's result does not \
+        have, a claim with neither ours nor needs); 1 when a study cannot be computed (naming \
+        it).\n\n\
+        Example: screwkit validate papers/classic-linkages --out /tmp/classic"
+    )]
+    Validate(ValidateArgs),
 }
 
 /// Arguments every command that reads a graph file takes.
@@ -338,6 +386,17 @@ pub struct ReportArgs {
     pub params: Vec<String>,
     /// The directory to write into (created if missing; files of the same names are replaced).
     /// Default: reports/<file stem>/, or reports/tsdam/ without FILE.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// The paper: a directory holding paper.toml, or a paper file.
+    #[arg(value_name = "DIR_OR_FILE")]
+    pub path: PathBuf,
+    /// The directory to write index.html and audit.csv into (created if missing).
+    /// Default: reports/NAME/.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }

@@ -53,6 +53,37 @@ impl CliError {
     }
 }
 
+impl CliError {
+    /// An input error at `span` of a file that is not a graph file (a paper), located,
+    /// underlined and coded as graph-file errors are.
+    pub fn located(
+        source: &Source,
+        span: Option<std::ops::Range<usize>>,
+        message: &str,
+        label: &str,
+        help: &str,
+        code: &str,
+    ) -> Self {
+        let location = span
+            .as_ref()
+            .map_or_else(|| source.name.clone(), |s| source.location(s.start));
+        let mut d = MietteDiagnostic::new(format!("{location}: {message}"))
+            .with_code(format!("screwkit::{code}"));
+        if !help.is_empty() {
+            d = d.with_help(help.to_string());
+        }
+        match span {
+            Some(span) => {
+                d = d.with_label(LabeledSpan::at(span, label.to_string()));
+                CliError::Input(
+                    miette::Report::new(d).with_source_code(CharColumns(source.clone())),
+                )
+            }
+            None => CliError::Input(miette::Report::new(d)),
+        }
+    }
+}
+
 /// A graph file as miette's source code, named, with columns counted in characters: miette
 /// counts bytes, and the `[file:line:column]` over the shown line must be the message's
 /// (`Source::line_col`) even after an `ü` or a `–` on the same line.

@@ -11,6 +11,7 @@ mod report;
 mod simulate;
 mod solve;
 mod sweep;
+mod validate;
 
 use clap::Parser;
 
