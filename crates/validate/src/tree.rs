@@ -251,3 +251,33 @@ fn list(keys: &[&str]) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn joints() -> Shape {
+        let q = Shape::Map(vec![("q".into(), Shape::Leaf(Type::Num))]);
+        Shape::Map(vec![(
+            "joints".into(),
+            Shape::Map(vec![
+                ("S.1".into(), q.clone()),
+                ("S.2".into(), q.clone()),
+                ("S".into(), q),
+            ]),
+        )])
+    }
+
+    #[test]
+    fn a_key_with_a_dot_is_found_as_one_segment_run() {
+        // `joints.S.2.q`: the freedom `S.2` of a multi-freedom joint, not `S` then `2`.
+        let (steps, t) = resolve(&joints(), &["joints", "S", "2", "q"]).unwrap();
+        assert_eq!(t, Type::Num);
+        assert_eq!(steps[1], Step::Key("S.2".into()));
+        let (steps, _) = resolve(&joints(), &["joints", "S", "q"]).unwrap();
+        assert_eq!(steps[1], Step::Key("S".into()));
+        let e = resolve(&joints(), &["joints", "T", "q"]).unwrap_err();
+        assert_eq!(e.message, "`joints` has no `T`");
+        assert_eq!(e.help, "`joints` has: S.1, S.2, S");
+    }
+}

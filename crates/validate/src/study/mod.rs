@@ -325,6 +325,7 @@ pub fn shape(s: &Study, p: &Prepared) -> Shape {
 
 /// Why a study could not be computed: bad input (the paper's fault: exit 2 at the study) or a
 /// computation that failed (exit 1).
+#[derive(Debug)]
 pub enum RunError {
     Input(String),
     Compute(String),
