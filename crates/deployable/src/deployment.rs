@@ -55,7 +55,7 @@ pub const REFERENCE_SCISSOR_DEG: f64 = 50.0;
 ///   velocities negated, accelerations unchanged), the knees folding outward again (leaving
 ///   the lock is a bifurcation: each knee may fold up or down; the stowed design folds them
 ///   outward). Statistics over the cycle equal those of the deployment. The paper's
-///   "intermediate" state at 26 s is the deployment at t = 26 s (about 45.3° with the
+///   "intermediate" state at 26 s is the deployment at t = 26 s (about 45.08° with the
 ///   quintic).
 /// * **Frames.** Unit frame: origin O#k, X along E#k→Q#k, Z in the unit plane towards A#k.
 ///   Ring frame: origin at the centroid of the shared nodes E#k, E2#k (on the ring axis),

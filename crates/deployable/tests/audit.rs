@@ -251,20 +251,64 @@ fn eq9_engine_screw_is_r_cross_omega() {
 }
 
 #[test]
-fn path_lengths_by_hand() {
-    // Corner A circles O at radius a: path a·Δφ.
+fn path_lengths_and_bar_turns_by_hand() {
+    // stowed φ = 6.27° to the lock φ = 40°. node_path_length sums 20 000 chords, whose relative
+    // shortfall on a smooth path is about Δφ²/(24·20 000²) ≈ 4e-11: checked to 1e-9.
     let a = 5.09 / 50f64.to_radians().sin() / 2.0;
-    let dphi = (40.0f64 - 6.27).to_radians();
-    assert!((node_path_length(Node::A) - a * dphi).abs() < 1e-6);
+    let (p0, p1) = (6.27f64.to_radians(), 40f64.to_radians());
+    let dphi = p1 - p0;
+    let rel = |got: f64, want: f64, what: &str| {
+        assert!((got - want).abs() <= 1e-9 * want, "{what}: {got} vs {want}");
+    };
+    // Corner A circles O at radius a: path a·Δφ.
+    rel(node_path_length(Node::A), a * dphi, "A");
+    // Quarter point M at lattice (0, 1), radius a/2.
+    rel(node_path_length(Node::M), a / 2.0 * dphi, "M");
     assert!(node_path_length(Node::O) < 1e-15);
+    // Edge node E at lattice (−1, 2): (x, z) = (a/2)(−3 sin φ, cos φ), speed
+    // (a/2)√(9 cos²φ + sin²φ) per radian; integrated by Simpson's rule (1000 panels, error
+    // ~1e-14 relative).
+    let speed = |phi: f64| a / 2.0 * (9.0 * phi.cos().powi(2) + phi.sin().powi(2)).sqrt();
+    let n = 1000;
+    let h = dphi / n as f64;
+    let simpson: f64 = (0..=n)
+        .map(|i| {
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            w * speed(p0 + i as f64 * h)
+        })
+        .sum::<f64>()
+        * h
+        / 3.0;
+    rel(node_path_length(Node::E), simpson, "E");
+    // Lattice bars turn by Δφ; the knee half L3 (node B) from its stowed angle above the chord
+    // line, cos β = sin φ / sin 40° (eqs. 1–2), to 0 at the lock.
+    rel(node_bar_rotation(Node::A), dphi, "bar of A");
+    let beta_stowed = (p0.sin() / p1.sin()).acos();
+    rel(node_bar_rotation(Node::B), beta_stowed, "knee L3");
+    rel(node_bar_rotation(Node::H), beta_stowed, "knee L5");
 }
 
-/// `cargo test -p screwkit-deployable --test audit -- --nocapture print`
 #[test]
-fn print_counts() {
-    let (r, i, n) = verdict_counts(rows());
-    println!(
-        "rows {}: reproduced {r}, inconsistent {i}, not-reproducible {n}",
-        rows().len()
+fn verdict_counts_add_up_to_the_rows() {
+    use Verdict::*;
+    let rows = rows();
+    let (r, i, n) = verdict_counts(rows);
+    let count = |v: Verdict| rows.iter().filter(|row| row.verdict == v).count();
+    assert_eq!(
+        (r, i, n),
+        (
+            count(Reproduced),
+            count(Inconsistent),
+            count(NotReproducible)
+        )
     );
+    assert_eq!(r + i + n, rows.len());
+    // Table 4's 18 rows are not reproducible (no FEA here), so at least those.
+    assert!(n >= 18 && r > 0 && i > 0, "{r} {i} {n}");
 }

@@ -1,16 +1,21 @@
 //! The TSDAM deployment against independent truths: the closed-form lattice
 //! (`screwkit_deployable::lattice`, tested against plane trigonometry on its own) evaluated at
-//! φ(t) of the drive profile, differentiated exactly in time with num-dual; the ring's
-//! placement (apothem r(φ)); the knee's closed form; and the ring's symmetry.
+//! φ(t) of the drive profile (written out here, not the library's), differentiated exactly in
+//! time with num-dual; the ring's placement (apothem r(φ)); the knee's closed form; the ring's
+//! symmetry; and the lock, where the exact 80° sample must be refused as singular.
 
-use num_dual::Dual2_64;
+use num_dual::{Dual2_64, DualNum};
 use screwkit_deployable::deployment::{
-    DeploymentSpec, STAT_NODES, adjacent_units, deploy_ring, deploy_unit, joint_from_scissor,
-    knee_closed_form, knee_series, node_stats, scissor_from_joint,
+    Deployment, DeploymentSpec, LOCK_BISECTION_DEG, STAT_NODES, adjacent_units, deploy_ring,
+    deploy_unit, joint_from_scissor, knee_closed_form, knee_series, node_stats, scissor_from_joint,
 };
 use screwkit_deployable::stats::{Frame, NODE_STATS_HEADER, Stat, node_stats_csv};
 use screwkit_deployable::{Node, TsdamDimensions};
-use screwkit_kinematics::trajectory::Profile;
+
+/// Table 3: stowed scissor angle, the lock, and the deployment time.
+const STOWED_DEG: f64 = 12.54;
+const LOCK_DEG: f64 = 80.0;
+const T: f64 = 53.0;
 
 fn spec(steps: usize, profile: &str) -> DeploymentSpec {
     DeploymentSpec {
@@ -29,18 +34,36 @@ fn dual_dims() -> TsdamDimensions<Dual2_64> {
     .unwrap()
 }
 
-/// φ(t) with its time derivatives (rad, rad/s, rad/s²) at sample `i` of `spec`, straight from
-/// the profile's formula.
+/// The profile s(u) of the two drives these tests use, written out from the textbook:
+/// the quintic 10u³ − 15u⁴ + 6u⁵ (rest to rest) and the constant rate u.
+fn s_of(profile: &str, u: Dual2_64) -> Dual2_64 {
+    match profile {
+        "quintic" => u.powi(3) * 10.0 - u.powi(4) * 15.0 + u.powi(5) * 6.0,
+        "constant" => u,
+        other => panic!("no closed form written here for `{other}`"),
+    }
+}
+
+/// Time of sample `i`: the samples are evenly spaced over the duration.
+fn t_of(spec: &DeploymentSpec, i: usize) -> f64 {
+    spec.duration * i as f64 / spec.steps as f64
+}
+
+/// φ(t) (half the scissor angle, rad) with its exact time derivatives at sample `i`: the
+/// scissor angle goes from `from` to `to` along s(t/T) (num-dual in t).
 fn phi_of(spec: &DeploymentSpec, i: usize) -> Dual2_64 {
-    let profile: Profile = spec.profile.parse().unwrap();
-    let tau = i as f64 / spec.steps as f64;
-    let p = profile.eval(tau).over(spec.duration);
-    let travel = (spec.to_scissor_deg - spec.from_scissor_deg).to_radians() / 2.0;
-    Dual2_64::new(
-        spec.from_scissor_deg.to_radians() / 2.0 + travel * p.s,
-        travel * p.ds,
-        travel * p.dds,
-    )
+    let d = spec.duration;
+    let tau = Dual2_64::new(t_of(spec, i) / d, 1.0 / d, 0.0);
+    let s = s_of(&spec.profile, tau);
+    let (from, to) = (spec.from_scissor_deg, spec.to_scissor_deg);
+    (s * (to - from) + from) * 0.5f64.to_radians()
+}
+
+/// How far the drive is from its end at time t, degrees, without cancellation: both profiles
+/// are antisymmetric about τ = ½, 1 − s(τ) = s(1 − τ).
+fn degrees_short_of_the_end(spec: &DeploymentSpec, t: f64) -> f64 {
+    let u = (spec.duration - t) / spec.duration;
+    (spec.to_scissor_deg - spec.from_scissor_deg) * s_of(&spec.profile, Dual2_64::from(u)).re
 }
 
 fn close(got: f64, want: f64, tol: f64, what: &str) {
@@ -51,51 +74,115 @@ fn close(got: f64, want: f64, tol: f64, what: &str) {
     );
 }
 
-#[test]
-fn scissor_joint_map_is_the_reference_offset() {
-    assert_eq!(joint_from_scissor(50.0), 0.0);
-    close(joint_from_scissor(80.0), -30f64.to_radians(), 1e-15, "lock");
+/// The closest solvable instant lies this close to the lock, degrees. The bisection brackets
+/// the edge of what the position solver accepts to [`LOCK_BISECTION_DEG`]; that edge, where
+/// the passive Jacobian's conditioning runs out, is within a few brackets of the dead centre
+/// (measured 2.7e-10° for the 12-unit ring, 1.4e-9° for the unit, 1.6e-9° for the unit under a
+/// constant rate).
+const LOCK_APPROACH_DEG: f64 = 10.0 * LOCK_BISECTION_DEG;
+
+/// What is right at the lock (tsdam-model.md: the chords are straight at φ = 40°, "the fully
+/// deployed configuration is singular"): the passive joints' Jacobian loses rank there (the
+/// two knee flutters replace the deployment freedom, rank 19 of the unit's 20 passive
+/// columns), and the knees' angular acceleration grows without bound (like 1/√(T − t) even
+/// under the quintic, see the knee test). So the exact 80° sample has no finite kinematics: it
+/// must be refused by the position solve, which names the singular passive Jacobian, not
+/// stepped over; every sample before it is kept, and the closest solvable instant is found by
+/// bisection, within [`LOCK_APPROACH_DEG`] of the lock.
+fn assert_refused_at_the_lock(dep: &Deployment) {
+    let spec = &dep.spec;
+    assert_eq!(spec.to_scissor_deg, LOCK_DEG);
+    let why = dep
+        .failure
+        .as_deref()
+        .expect("the exact lock sample must be refused, not solved through");
+    let lock = dep.closest_to_lock.expect("the closest solvable instant");
+    assert_eq!(
+        dep.times.len(),
+        spec.steps,
+        "every sample before the lock: {why}"
+    );
+    let sample = format!(
+        "sample {} at t = {:.6} s (scissor {LOCK_DEG:.6}°) cannot be solved",
+        spec.steps, spec.duration
+    );
+    assert!(why.contains(&sample), "{why}");
+    // The ring's solve stops as a "singular configuration", the unit's as a "workspace
+    // boundary" (the same rank loss, seen as a stall): both name the passive Jacobian.
+    let cause = why
+        .split_once("cannot be solved: ")
+        .map(|(_, c)| c)
+        .unwrap();
+    assert!(
+        cause.starts_with("the position solve stopped at O"),
+        "{why}"
+    );
+    assert!(cause.contains("the passive joints' Jacobian"), "{why}");
+    assert!(cause.contains("singular"), "{why}");
+    assert_eq!(
+        (lock.failed_t, lock.failed_scissor_deg),
+        (spec.duration, LOCK_DEG)
+    );
+    let last = dep.times[spec.steps - 1];
+    assert!(lock.t > last && lock.t < spec.duration, "{lock:?}");
+    assert!(
+        lock.gap_deg > 0.0 && lock.gap_deg < LOCK_APPROACH_DEG,
+        "{lock:?}"
+    );
+    // The reported gap is the drive's distance from the lock at the reported instant (the
+    // angles near 80° carry roundoff ~1e-14°).
     close(
-        scissor_from_joint(joint_from_scissor(12.54)),
-        12.54,
-        1e-12,
-        "round trip",
+        lock.gap_deg,
+        degrees_short_of_the_end(spec, lock.t),
+        1e-13,
+        "gap at the closest instant",
+    );
+    close(
+        lock.scissor_deg + lock.gap_deg,
+        LOCK_DEG,
+        1e-13,
+        "closest angle",
     );
 }
 
-#[test]
-fn unit_nodes_follow_the_closed_form_lattice_along_the_whole_deployment() {
-    let spec = spec(100, "quintic");
-    let dep = deploy_unit(&spec).unwrap();
+/// The bar a node's point is on (`L3`, `L3#7`): its number.
+fn bar_number(bar_name: &str) -> usize {
+    let name = bar_name.split_once('#').map_or(bar_name, |(n, _)| n);
+    name.trim_start_matches('L').parse().unwrap()
+}
+
+/// Every node of every unit, in its unit's frame, at every solved sample, against the
+/// closed-form lattice at φ(t): positions to 1e-9 of a, speeds (~0.1 m/s) and accelerations
+/// (~0.01 m/s²) to 1e-10 absolute; the bars' angular motion (about the unit's Y only) against
+/// ±φ̇ (lattice bars) and the knee's closed form (chord halves). Also the scissor angle the
+/// engine's own node positions make (A–O–C of unit 1) against 2φ.
+fn assert_unit_frame_follows_the_lattice(dep: &Deployment) {
+    let spec = &dep.spec;
     let dims = dual_dims();
-    let a = TsdamDimensions::from_paper().a();
-    // Every sample up to the lock (the lock itself: see the test below).
-    assert!(dep.times.len() >= spec.steps, "{:?}", dep.failure);
+    let paper = TsdamDimensions::from_paper();
+    let a = paper.a();
+    assert_eq!(dep.unit_frame.len(), dep.times.len());
     for (i, sample) in dep.unit_frame.iter().enumerate() {
-        let phi = phi_of(&spec, i);
-        // The joint value of O is the scissor angle's offset from the reference: the angle
-        // between L1 and L2 measured from the engine's own node positions agrees.
+        let phi = phi_of(spec, i);
+        close(dep.times[i], t_of(spec, i), 0.0, "time");
         close(
             dep.measured_scissor_deg[i],
             2.0 * phi.re.to_degrees(),
             1e-9,
             "measured scissor",
         );
-        close(dep.times[i], spec.time(i), 0.0, "time");
         for (n, id) in dep.nodes.iter().enumerate() {
             let node = Node::from_name(&id.node).unwrap();
             let truth = dims.node_position(node, phi).unwrap();
             let got = &sample[n];
             for c in 0..3 {
-                let what = format!("t = {} s, {} [{c}]", dep.times[i], id.node);
+                let what = format!("t = {} s, {}#{} [{c}]", dep.times[i], id.node, id.unit);
                 close(
                     got.position[c],
                     truth[c].re,
                     1e-9 * a,
                     &format!("{what} position"),
                 );
-                // Speeds are ~0.1 m/s, accelerations ~0.01 m/s²: absolute tolerances at 1e-9
-                // of those scales.
                 close(
                     got.velocity[c],
                     truth[c].v1,
@@ -115,14 +202,12 @@ fn unit_nodes_follow_the_closed_form_lattice_along_the_whole_deployment() {
             let w = got.angular_velocity;
             let e = got.angular_acceleration;
             close(w[0].abs() + w[2].abs(), 0.0, 1e-12, "in-plane rotation");
-            let bar: usize = id.bar_name.trim_start_matches('L').parse().unwrap();
+            let bar = bar_number(&id.bar_name);
             let (want_w, want_e) = match bar {
                 1 | 7 | 10 | 11 | 14 => (phi.v1, phi.v2),
                 2 | 8 | 9 | 12 | 13 => (-phi.v1, -phi.v2),
                 3 | 5 => {
-                    let (b1, b2) =
-                        knee_closed_form(&TsdamDimensions::from_paper(), phi.re, phi.v1, phi.v2)
-                            .unwrap();
+                    let (b1, b2) = knee_closed_form(&paper, phi.re, phi.v1, phi.v2).unwrap();
                     // L5 (bottom, H) mirrors L3 (top, B) in Z: the same rate, opposite sense.
                     if bar == 3 { (-b1, -b2) } else { (b1, b2) }
                 }
@@ -135,30 +220,33 @@ fn unit_nodes_follow_the_closed_form_lattice_along_the_whole_deployment() {
 }
 
 #[test]
-fn the_exact_lock_sample_is_reported_not_bent() {
+fn scissor_joint_map_is_the_reference_offset() {
+    assert_eq!(joint_from_scissor(50.0), 0.0);
+    close(joint_from_scissor(80.0), -30f64.to_radians(), 1e-15, "lock");
+    close(
+        scissor_from_joint(joint_from_scissor(12.54)),
+        12.54,
+        1e-12,
+        "round trip",
+    );
+}
+
+#[test]
+fn unit_nodes_follow_the_closed_form_lattice_along_the_whole_deployment() {
+    let spec = spec(100, "quintic");
+    let dep = deploy_unit(&spec).unwrap();
+    // Every sample up to the lock; the lock itself is refused (see the test below).
+    assert_eq!(dep.times.len(), spec.steps, "{:?}", dep.failure);
+    assert_unit_frame_follows_the_lattice(&dep);
+}
+
+#[test]
+fn the_exact_lock_sample_is_refused_as_singular_not_bent() {
+    // The paper's sampling: 106 steps of 0.5 s.
     let spec = spec(106, "quintic");
     let dep = deploy_unit(&spec).unwrap();
-    match (&dep.failure, &dep.closest_to_lock) {
-        (None, None) => {
-            // Solved through: the last sample is the lock.
-            assert_eq!(dep.times.len(), spec.steps + 1);
-            close(*dep.scissor_deg.last().unwrap(), 80.0, 0.0, "end");
-        }
-        (Some(why), Some(close_to)) => {
-            // Every sample but the exact lock solved; the closest solvable instant is within
-            // the bisection's resolution of 80°, and the message says so.
-            assert_eq!(dep.times.len(), spec.steps, "{why}");
-            assert!(why.contains("80.000000°"), "{why}");
-            assert_eq!(close_to.failed_scissor_deg, 80.0);
-            assert!(
-                close_to.gap_deg >= 0.0 && close_to.gap_deg < 1e-6,
-                "{close_to:?}"
-            );
-            assert!(close_to.t > dep.times[dep.times.len() - 1] && close_to.t < 53.0);
-        }
-        other => panic!("inconsistent failure report: {other:?}"),
-    }
-    // No NaN anywhere, every closure residual at roundoff.
+    assert_refused_at_the_lock(&dep);
+    // Every closure residual at roundoff, no NaN in any statistic.
     assert!(
         dep.residuals.iter().all(|r| *r < 1e-12),
         "{:?}",
@@ -169,17 +257,22 @@ fn the_exact_lock_sample_is_reported_not_bent() {
             assert!(s.max.is_finite() && s.min.is_finite() && s.avg.is_finite());
         }
     }
-    // The paper's intermediate state at 26 s is a sample (dt = 0.5 s).
+    // The paper's intermediate state at 26 s is a sample (dt = 0.5 s), and the scissor angle
+    // the engine's node positions make there is the quintic's: 12.54° + 67.46°·s(26/53) =
+    // 45.08° (the report's Table 3 row).
     let i = dep.nearest(26.0).unwrap();
-    assert_eq!(dep.times[i], 26.0);
-    let tau: f64 = 26.0 / 53.0;
+    assert_eq!((i, dep.times[i]), (52, 26.0));
+    let tau: f64 = 26.0 / T;
     let s = 10.0 * tau.powi(3) - 15.0 * tau.powi(4) + 6.0 * tau.powi(5);
+    let want = STOWED_DEG + (LOCK_DEG - STOWED_DEG) * s;
+    close(dep.scissor_deg[i], want, 1e-12, "driven scissor at 26 s");
     close(
-        dep.scissor_deg[i],
-        12.54 + 67.46 * s,
-        1e-12,
-        "scissor at 26 s",
+        dep.measured_scissor_deg[i],
+        want,
+        1e-9,
+        "measured scissor at 26 s",
     );
+    close(want, 45.08, 0.005, "the 45.08° the report quotes");
 }
 
 #[test]
@@ -190,6 +283,8 @@ fn constant_rate_knees_blow_up_like_the_closed_form_and_quintic_knees_do_not() {
     // every solved sample.
     let spec_c = spec(60, "constant");
     let dep = deploy_unit(&spec_c).unwrap();
+    // Arriving at the lock with φ̇ ≠ 0 the knee rate itself is infinite: refused the same way.
+    assert_refused_at_the_lock(&dep);
     let b = dep.node_index(1, Node::B).unwrap();
     let mut last = 0.0;
     for (i, sample) in dep.unit_frame.iter().enumerate() {
@@ -241,20 +336,36 @@ fn constant_rate_knees_blow_up_like_the_closed_form_and_quintic_knees_do_not() {
     for eps in [1e-1, 1e-2, 1e-3] {
         // The quintic is antisymmetric about τ = ½: 1 − s(1 − u) = s(u), ṡ(1 − u) = ṡ(u),
         // s̈(1 − u) = −s̈(u); evaluated at u it keeps 1 − s free of cancellation.
-        let p = Profile::Quintic.eval(eps / t_end).over(t_end);
-        let phi_q = phid - travel * p.s;
-        let (bq, aq) = knee_closed_form(&dims, phi_q, travel * p.ds, -travel * p.dds).unwrap();
+        let p = s_of("quintic", Dual2_64::new(eps / t_end, 1.0 / t_end, 0.0));
+        let phi_q = phid - travel * p.re;
+        let (bq, aq) = knee_closed_form(&dims, phi_q, travel * p.v1, -travel * p.v2).unwrap();
         if let Some((r0, a0)) = prev_q {
             close(r0 / bq.abs(), 10f64.sqrt(), 3e-2, "quintic rate ~ √ε");
             close(aq.abs() / a0, 10f64.sqrt(), 3e-2, "quintic accel ~ 1/√ε");
         }
         prev_q = Some((bq.abs(), aq.abs()));
     }
-    // The plotting series: constant ends at the lock with no finite rate, quintic ends at rest.
+    // The plotting series (closed form) against the engine's knee, sample by sample; neither
+    // has a value at the lock itself.
     let c = knee_series(&spec(53, "constant")).unwrap();
     let q = knee_series(&spec(53, "quintic")).unwrap();
-    assert_eq!(c.angular_speed.last(), Some(&None));
-    assert_eq!(q.angular_speed.last(), Some(&None));
+    for (series, profile) in [(&c, "constant"), (&q, "quintic")] {
+        let dep = deploy_unit(&spec(53, profile)).unwrap();
+        assert_refused_at_the_lock(&dep);
+        assert_eq!(series.angular_speed.len(), 54);
+        assert_eq!(series.angular_speed.last(), Some(&None));
+        let b = dep.node_index(1, Node::B).unwrap();
+        for (i, sample) in dep.unit_frame.iter().enumerate() {
+            let want = sample[b].angular_speed();
+            let got = series.angular_speed[i].unwrap();
+            close(
+                got,
+                want,
+                1e-9 * want.max(1e-3),
+                &format!("{profile} knee series"),
+            );
+        }
+    }
     let c_pen = c.angular_speed[52].unwrap();
     let q_pen = q.angular_speed[52].unwrap();
     // One second before the lock: 0.082 rad/s (constant) vs 0.014 rad/s (quintic).
@@ -366,29 +477,91 @@ fn stats_csv_and_cycle() {
     }
 }
 
-/// The full 12-unit ring at the paper's sampling (106 steps, every 0.5 s): slow (about a second
-/// per sample), so not in the default run. `cargo test -p screwkit-deployable --test deployment
-/// -- --ignored --nocapture` prints run time, the lock report, the adjacent-unit MSE/RMSE and
-/// the unit-1/unit-2 statistics as CSV.
+/// The paper's ring: 12 units at the paper's sampling (106 steps, every 0.5 s), the deployment
+/// the report is built from (about 5 s in the test profile). Every node of every unit against
+/// the closed-form lattice, every unit's O in the ring frame against the apothem, the lock
+/// refused as for the single unit, the units identical, and the scissor angle at 26 s.
 #[test]
-#[ignore]
-fn full_ring_report() {
+fn twelve_unit_ring_at_the_papers_sampling_follows_the_closed_form() {
+    let units = 12;
     let spec = DeploymentSpec::default();
-    let dep = deploy_ring(12, &spec).unwrap();
-    println!(
-        "ring 12: {} samples in {:.1} s; failure: {:?}",
-        dep.times.len(),
-        dep.solve_seconds,
-        dep.failure
+    assert_eq!(
+        (
+            spec.from_scissor_deg,
+            spec.to_scissor_deg,
+            spec.duration,
+            spec.steps,
+            spec.profile.as_str()
+        ),
+        (STOWED_DEG, LOCK_DEG, T, 106, "quintic"),
+        "the paper's deployment (Table 3) at 0.5 s"
     );
+    let dep = deploy_ring(units, &spec).unwrap();
+    assert_eq!(dep.nodes.len(), 17 * units);
+    assert_refused_at_the_lock(&dep);
+    assert!(
+        dep.residuals.iter().all(|r| *r < 1e-12),
+        "{:?}",
+        dep.residuals
+    );
+    // (a) Each unit in its own frame: the lattice.
+    assert_unit_frame_follows_the_lattice(&dep);
+    // (b) Ring frame: unit k's O sits at the apothem r(φ) in the direction (k − 1)·2π/N from
+    // X (towards O#1), at the hubs' height, and moves radially at ṙ, r̈.
+    let dims = dual_dims();
+    for i in 0..dep.times.len() {
+        let r = dims.ring_radius(units, phi_of(&spec, i)).unwrap();
+        for k in 1..=units {
+            let o = &dep.ring_frame[i][dep.node_index(k, Node::O).unwrap()];
+            let turn = (k - 1) as f64 * std::f64::consts::TAU / units as f64;
+            let dir = [turn.cos(), turn.sin(), 0.0];
+            for (c, d) in dir.iter().enumerate() {
+                let what = format!("O#{k} [{c}] at t = {} s", dep.times[i]);
+                close(o.position[c], r.re * d, 1e-9, &format!("{what}: r"));
+                close(o.velocity[c], r.v1 * d, 1e-10, &format!("{what}: ṙ"));
+                close(o.acceleration[c], r.v2 * d, 1e-10, &format!("{what}: r̈"));
+            }
+        }
+    }
+    // (c) Identical units: the Sec. 8.2 comparison of units 1 and 2 vanishes to roundoff in
+    // both frames (measured ~2e-14 m/s and ~1e-13 m/s², against peaks of 0.37 m/s and
+    // 0.023 m/s²), and every unit's statistics are unit 1's to the tolerance of the lattice
+    // check above (1e-10 absolute: half a second from the lock the knees' accelerations carry
+    // ~1e-12 of the solve's conditioning).
     for frame in [Frame::Unit, Frame::Ring] {
         let adj = adjacent_units(&dep, frame);
-        println!(
-            "{frame}: MSE v {:e} RMSE v {:e} MSE a {:e} RMSE a {:e}",
-            adj.mse_velocity, adj.rmse_velocity, adj.mse_acceleration, adj.rmse_acceleration
-        );
-        print!("{}", node_stats_csv(&node_stats(&dep, frame, &[1, 2])));
+        assert!(adj.rmse_velocity < 1e-12, "{frame}: {adj:?}");
+        assert!(adj.rmse_acceleration < 1e-12, "{frame}: {adj:?}");
+        let all: Vec<usize> = (1..=units).collect();
+        let st = node_stats(&dep, frame, &all);
+        assert_eq!(st.len(), units * STAT_NODES.len());
+        let (first, rest) = st.split_at(STAT_NODES.len());
+        for (n, other) in rest.iter().enumerate() {
+            let one = &first[n % STAT_NODES.len()];
+            assert_eq!(one.node, other.node);
+            for (x, y, what) in [
+                (one.v, other.v, "v"),
+                (one.w, other.w, "ω"),
+                (one.a, other.a, "a"),
+                (one.e, other.e, "α"),
+            ] {
+                let what = format!("{frame} {}#{} {what}", other.node, other.unit);
+                close(y.max, x.max, 1e-10, &format!("{what} max"));
+                close(y.avg, x.avg, 1e-10, &format!("{what} avg"));
+                close(y.min, x.min, 1e-10, &format!("{what} min"));
+            }
+        }
     }
+    // (d) The paper's intermediate state at 26 s: the quintic's 45.3°, measured from unit 1's
+    // solved nodes.
     let i = dep.nearest(26.0).unwrap();
-    println!("t = {} s: scissor {}°", dep.times[i], dep.scissor_deg[i]);
+    assert_eq!(dep.times[i], 26.0);
+    let tau: f64 = 26.0 / T;
+    let s = 10.0 * tau.powi(3) - 15.0 * tau.powi(4) + 6.0 * tau.powi(5);
+    close(
+        dep.measured_scissor_deg[i],
+        STOWED_DEG + (LOCK_DEG - STOWED_DEG) * s,
+        1e-9,
+        "scissor at 26 s",
+    );
 }

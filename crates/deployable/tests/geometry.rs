@@ -84,23 +84,32 @@ fn closed_form_ring_by_plane_trigonometry() {
 }
 
 #[test]
-fn solved_stowed_ring_matches_closed_form_12() {
-    // The ring file, driven by the kinematics engine from φ = 25° to the stowed 6.27°.
+fn solved_stowed_ring_matches_closed_form_12_18_24() {
+    // The ring file, driven by the kinematics engine from φ = 25° to the stowed 6.27° (the 24-unit
+    // ring, 600 freedoms, solves in well under a second with the sparse solver, test profile).
     let dir = geometry::default_graphs_dir();
-    let solved = solve_ring(&dir, 12, stowed_phi()).unwrap();
-    assert!(solved.residual < 1e-9, "residual {}", solved.residual);
-    let ours = measure_points(&solved.points, 12).unwrap();
-    let closed = measure_closed_form(12, stowed_phi()).unwrap();
-    assert!(
-        ours.max_relative_difference(&closed) < 1e-9,
-        "{ours:?} vs {closed:?}"
-    );
+    let a = 5.09 / 50f64.to_radians().sin() / 2.0;
+    for n in [12usize, 18, 24] {
+        let solved = solve_ring(&dir, n, stowed_phi()).unwrap();
+        assert!(solved.residual < 1e-9, "{n}: residual {}", solved.residual);
+        let ours = measure_points(&solved.points, n).unwrap();
+        let closed = measure_closed_form(n, stowed_phi()).unwrap();
+        assert!(
+            ours.max_relative_difference(&closed) < 1e-9,
+            "{n}: {ours:?} vs {closed:?}"
+        );
+        // Plane trigonometry: across the hubs W/sin(π/N), W = 3a sin 6.27°.
+        let d = 3.0 * a * stowed_phi().sin() / (PI / n as f64).sin();
+        assert!(
+            close(ours.hub_diameter, d, 1e-9 * d),
+            "{n}: {}",
+            ours.hub_diameter
+        );
+    }
     // The stowed diameter across the hubs, 4.206 m for 12 Table-1 units.
-    assert!(
-        close(ours.hub_diameter, 4.206, 0.001),
-        "{}",
-        ours.hub_diameter
-    );
+    let twelve = solve_ring(&dir, 12, stowed_phi()).unwrap();
+    let d12 = measure_points(&twelve.points, 12).unwrap().hub_diameter;
+    assert!(close(d12, 4.206, 0.001), "{d12}");
 }
 
 #[test]
@@ -113,20 +122,6 @@ fn ring_file_at_the_lock_closes_and_matches_closed_form() {
     let ours = measure_points(&points, 12).unwrap();
     let closed = measure_closed_form(12, deployed_phi()).unwrap();
     assert!(ours.max_relative_difference(&closed) < 1e-9);
-}
-
-/// Solving the 18- and 24-unit rings takes ~2 and ~12 s in release builds; run with
-/// `cargo test --release -p screwkit-deployable -- --ignored`.
-#[test]
-#[ignore]
-fn solved_stowed_ring_matches_closed_form_18_24() {
-    let dir = geometry::default_graphs_dir();
-    for n in [18, 24] {
-        let solved = solve_ring(&dir, n, stowed_phi()).unwrap();
-        let ours = measure_points(&solved.points, n).unwrap();
-        let closed = measure_closed_form(n, stowed_phi()).unwrap();
-        assert!(ours.max_relative_difference(&closed) < 1e-9, "{n}");
-    }
 }
 
 #[test]
@@ -169,37 +164,68 @@ fn table2_formulas_regenerate_what_they_claim() {
     assert_eq!(table2_formulas().len(), 30);
 }
 
-/// Prints Table 2 both ways (`cargo test -p screwkit-deployable --test geometry -- --nocapture print`).
 #[test]
-fn print_table2() {
-    for scaling in [Scaling::Table1, Scaling::Aperture25] {
-        println!("Table 2 (a), {scaling}:");
-        for n in [12, 18, 24] {
+fn table2_columns_by_plane_trigonometry() {
+    // Table 2 (a) both ways from the unit's shape alone: a = L1/2 with L1 = 5.09/sin 50°,
+    // L3 = 2.545 tan 40°. Deployed (φ = 40°, chords straight): knee to knee 2a cos 40° = 5.09.
+    // Stowed (φ = 6.27°, knees folded outward): B = a cos φ + √(L3² − a² sin² φ) above O, H
+    // below. Across the hubs (outermost) W/sin(π/N), W = 3a sin φ; volumes those of the
+    // bounding cylinder π (D/2)² h; ratios deployed over stowed.
+    let a = 5.09 / 50f64.to_radians().sin() / 2.0;
+    let l3 = 2.545 * 40f64.to_radians().tan();
+    let (pd, ps) = (40f64.to_radians(), 6.27f64.to_radians());
+    let h_dep = 2.0 * a * pd.cos();
+    assert!(close(h_dep, 5.09, 1e-12));
+    let h_sto = 2.0 * (a * ps.cos() + (l3 * l3 - (a * ps.sin()).powi(2)).sqrt());
+    let rel = |got: f64, want: f64| (got - want).abs() <= 1e-12 * want.abs();
+    for n in [12usize, 18, 24] {
+        let across = |phi: f64| 3.0 * a * phi.sin() / (PI / n as f64).sin();
+        let (d_dep, d_sto) = (across(pd), across(ps));
+        for scaling in [Scaling::Table1, Scaling::Aperture25] {
             let c = table2_column(n, scaling).unwrap();
-            println!(
-                "  N={n} scale={:.5} W={:.4} h_dep={:.4} h_sto(knees)={:.4} h_sto(chords)={:.4} D_dep={:.4} D_sto={:.4} 2r_dep={:.4} V_dep={:.3} V_sto={:.3} SRd={:.4} SRh={:.4} SRh(chords)={:.4} SRv={:.4}",
-                c.scale,
-                c.deployed.stretched_length,
-                c.deployed.overall_height,
-                c.stowed.overall_height,
-                c.stowed.height_between_chords,
-                c.deployed.bounding_diameter,
-                c.stowed.bounding_diameter,
-                c.deployed.hub_diameter * (PI / n as f64).cos(),
-                c.deployed_volume(),
-                c.stowed_volume(),
-                c.storage_ratio_diameter(),
-                c.storage_ratio_height(),
-                c.storage_ratio_height_between_chords(),
-                c.storage_ratio_volume()
-            );
+            let k = match scaling {
+                Scaling::Table1 => 1.0,
+                Scaling::Aperture25 => 25.0 / d_dep,
+            };
+            let what = format!("N = {n}, {scaling}");
+            assert!(rel(c.scale, k), "{what}: scale {}", c.scale);
+            let volume = |d: f64, h: f64| PI * (k * d / 2.0).powi(2) * k * h;
+            for (got, want, q) in [
+                (
+                    c.deployed.stretched_length,
+                    k * 3.0 * a * pd.sin(),
+                    "stretched length",
+                ),
+                (c.deployed.overall_height, k * h_dep, "deployed height"),
+                (c.stowed.overall_height, k * h_sto, "stowed height"),
+                (
+                    c.stowed.height_between_chords,
+                    k * 2.0 * a * ps.cos(),
+                    "stowed chords",
+                ),
+                (c.deployed.bounding_diameter, k * d_dep, "deployed diameter"),
+                (c.stowed.bounding_diameter, k * d_sto, "stowed diameter"),
+                (c.deployed_volume(), volume(d_dep, h_dep), "deployed volume"),
+                (c.stowed_volume(), volume(d_sto, h_sto), "stowed volume"),
+                (
+                    c.storage_ratio_diameter(),
+                    d_dep / d_sto,
+                    "ratio of diameters",
+                ),
+                (c.storage_ratio_height(), h_dep / h_sto, "ratio of heights"),
+                (
+                    c.storage_ratio_height_between_chords(),
+                    pd.cos() / ps.cos(),
+                    "ratio of chord heights",
+                ),
+                (
+                    c.storage_ratio_volume(),
+                    (d_dep / d_sto).powi(2) * h_dep / h_sto,
+                    "ratio of volumes",
+                ),
+            ] {
+                assert!(rel(got, want), "{what}: {q} {got} vs {want}");
+            }
         }
-    }
-    println!("Table 2 (b):");
-    for r in table2_formulas() {
-        println!(
-            "  {}.{} paper {} formula {:?} -> {:?} reproduces={}",
-            r.quantity, r.units, r.paper_text, r.formula, r.value, r.reproduces
-        );
     }
 }
