@@ -233,21 +233,27 @@ fn primary_z_keeps_z_exact_and_degenerate_frames_are_errors() {
     let f = path.frame(&spec).unwrap();
     let abs = f.absolute();
     close(abs.rotation[(2, 2)], 1.0, 1e-15, "Z stays ground z");
-    let pm = &s.points[pt("P")];
-    let r = pm.position - Vector3::new(D, 0.0, 0.0);
-    // Angular rate of the direction O4→P: (r × ṙ)_z / |r|².
-    let want = r.cross(&pm.velocity).z / r.norm_squared();
-    close(abs.angular_velocity.z, want, 1e-10, "ω of O4→P");
-    // P lies on the frame's X axis at distance |r|: ẋ is the radial rate r·ṙ/|r|, ẏ = 0.
+    // The closed form at the reference crank angle θ0 with θ̇ = 0.9, θ̈ = 0.4: P = A +
+    // p (cos(γ + δ), sin(γ + δ)), r = P − O4. The frame turns with the direction of r, at
+    // d/dt atan2(r_y, r_x); P lies on its X axis at |r|, moving along it at d|r|/dt.
+    let (ca, _, gamma, _) = closed_form(Dual2_64::new(THETA0, 0.9, 0.4));
+    let rx = ca[0] + (gamma + DELTA).cos() * P - D;
+    let ry = ca[1] + (gamma + DELTA).sin() * P;
+    let angle = nalgebra::RealField::atan2(ry, rx);
+    let length = (rx * rx + ry * ry).sqrt();
+    close(abs.angular_velocity.z, angle.v1, 1e-10, "ω of O4→P");
+    close(abs.angular_acceleration.z, angle.v2, 1e-10, "α of O4→P");
     let rel = f.point(&path.points[pt("P")]);
-    close(rel.position.x, r.norm(), 1e-12, "P on X");
-    close(
-        rel.velocity.x,
-        r.dot(&pm.velocity) / r.norm(),
-        1e-10,
-        "radial rate",
-    );
+    close(rel.position.x, length.re, 1e-12, "P on X");
+    close(rel.position.y, 0.0, 1e-12, "P on X");
+    close(rel.velocity.x, length.v1, 1e-10, "radial rate");
     close(rel.velocity.y, 0.0, 1e-12, "no transverse rate");
+    close(
+        rel.acceleration.x - length.v2,
+        0.0,
+        1e-10,
+        "radial acceleration",
+    );
     // Errors, not panics.
     let same = FrameSpec::from_points(pt("Ac"), pt("Ac"), pt("Ac"), Direction::Toward(vec![1]));
     assert!(matches!(

@@ -421,17 +421,24 @@ fn breaking_bennetts_condition_is_refused() {
         match k.sensitivity(&m, &state, param) {
             Err(KinematicsError::BadInput(why)) => {
                 assert!(why.contains("cannot follow"), "{why}");
-                assert!(why.contains(param), "{why}");
+                assert!(
+                    why.contains(&format!("sensitivity to `{param}` does not exist")),
+                    "{why}"
+                );
             }
             other => panic!("{param}: expected a refusal, got {other:?}"),
         }
     }
     // At the reference every 4R closes whatever b is, so the position derivative exists
     // there (0 for the joints); at rest so do the others. Moving, the generic 4R cannot.
-    assert!(
-        k.sensitivity(&m, &k.motion(&k.reference(), &[0.8], &[0.0]).unwrap(), "b")
-            .is_err()
-    );
+    let moving = k.motion(&k.reference(), &[0.8], &[0.0]).unwrap();
+    match k.sensitivity(&m, &moving, "b") {
+        Err(KinematicsError::BadInput(why)) => {
+            assert!(why.contains("cannot follow"), "{why}");
+            assert!(why.contains("sensitivity to `b` does not exist"), "{why}");
+        }
+        other => panic!("moving at the reference: expected a refusal, got {other:?}"),
+    }
     let at_ref = k.motion(&k.reference(), &[0.0], &[0.0]).unwrap();
     let s = k.sensitivity(&m, &at_ref, "b").unwrap();
     assert!(s.q.iter().all(|x| x.abs() < 1e-12), "{:?}", s.q);

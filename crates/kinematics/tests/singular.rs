@@ -8,7 +8,7 @@ use screwkit_kinematics::motion::VelocityProblem;
 use screwkit_kinematics::singular::{
     FiniteMobility, Tangent, finite_mobility, second_order_defect,
 };
-use screwkit_kinematics::{Kinematics, SingularOptions};
+use screwkit_kinematics::{Kinematics, KinematicsError, SingularOptions};
 use std::f64::consts::PI;
 
 fn kinematics(file: &str, overrides: &[&str]) -> Kinematics {
@@ -388,8 +388,26 @@ fn an_unassembled_configuration_is_refused() {
     let k = kinematics("four-bar.toml", &[]);
     let mut q = k.reference();
     q[0] = 0.3;
-    assert!(k.finite_mobility(&q).is_err());
-    assert!(k.finite_mobility(&[0.0]).is_err());
+    // Turning the crank alone by 0.3 rad opens the loop: its largest residual component is the
+    // loop's net rotation about z, the crank's 0.3 rad (the translations are centimetres).
+    match k.finite_mobility(&q) {
+        Err(KinematicsError::BadInput(why)) => {
+            assert!(why.contains("not assembled"), "{why}");
+            let residual: f64 = why
+                .split("residual ")
+                .nth(1)
+                .and_then(|r| r.trim_end_matches(')').parse().ok())
+                .unwrap_or_else(|| panic!("no residual in `{why}`"));
+            assert!((residual - 0.3).abs() < 5e-3, "{why}");
+        }
+        other => panic!("expected a refusal of the open loop, got {other:?}"),
+    }
+    match k.finite_mobility(&[0.0]) {
+        Err(KinematicsError::BadInput(why)) => {
+            assert!(why.contains("has 4 joint values, not 1"), "{why}");
+        }
+        other => panic!("expected a refusal of the short configuration, got {other:?}"),
+    }
 }
 
 /// Absolute link rates of five-bar-flat.toml's chain from its joint rates.
@@ -535,7 +553,7 @@ fn locked_dead_centre_is_singular_to_second_order() {
     let q = k.reference();
     let e = k.motion(&q, &[1.0, 0.0], &[0.0, 0.0]).unwrap_err();
     match &e {
-        screwkit_kinematics::KinematicsError::SecondOrderSingular {
+        KinematicsError::SecondOrderSingular {
             rank,
             sigma,
             residual,

@@ -183,6 +183,51 @@ fn mobility(file: &str, params: &[&str], sparse: bool) -> screwkit_kinematics::M
     }
 }
 
+/// The matrix the sparse rank decision iterates on (the loop-frame loop-closure matrix over
+/// the freedoms that are in a loop, [`SparseStructure::loop_apply`]), assembled densely column
+/// by column, and its singular values relative to the largest, decreasing: nalgebra's dense
+/// SVD, independent of the shift-invert iteration, the power iteration for σ_max and the
+/// Rayleigh–Ritz step.
+fn dense_spectrum_of_the_sparse_matrix(file: &str) -> Vec<f64> {
+    let k = kinematics(file, &[]);
+    let model = &k.model;
+    let n = model.freedom_count();
+    let mut in_loop = vec![false; n];
+    for f in model.loops.iter().flatten() {
+        in_loop[f.freedom] = true;
+    }
+    let unknowns: Vec<usize> = (0..n).filter(|&f| in_loop[f]).collect();
+    let st = SparseStructure::new(model, &unknowns).unwrap();
+    let state = screwkit_kinematics::engine::evaluate(model, &k.geometry, &vec![0.0; n]);
+    let mut columns = Vec::new();
+    for &f in &unknowns {
+        let mut v = vec![0.0; n];
+        v[f] = 1.0;
+        let column: Vec<f64> = st
+            .loop_apply(&state.columns, &v)
+            .iter()
+            .flatten()
+            .copied()
+            .collect();
+        columns.push(nalgebra::DVector::from_vec(column));
+    }
+    let a = nalgebra::DMatrix::from_columns(&columns);
+    let mut s: Vec<f64> = a.singular_values().iter().copied().collect();
+    s.sort_by(|x, y| y.total_cmp(x));
+    // A matrix wider than tall maps the extra directions to zero.
+    s.resize(unknowns.len(), 0.0);
+    let largest = s[0];
+    s.iter().map(|x| x / largest).collect()
+}
+
+/// The sparse decision's smallest kept singular value relative to σ_max, against the dense
+/// SVD's σ_rank/σ_max of the same matrix, relative. The smallest kept value converges fast
+/// (shift-invert, by μ/(σ² + μ) per iteration: measured 3e-8 at worst, Bricard and four-bar),
+/// but the ratio also carries σ_max from 30 power iterations, which converge from below at
+/// (σ₂/σ₁)⁶⁰ and give "a few digits" (sparse_rank.rs): 1.3e-3 on the RSSR, whose largest two
+/// singular values are close.
+const SPARSE_SIGMA_TOLERANCE: f64 = 1e-2;
+
 #[test]
 fn sparse_rank_matches_the_dense_svd_on_every_graph() {
     let dir = format!("{}/../../graphs", env!("CARGO_MANIFEST_DIR"));
@@ -195,22 +240,35 @@ fn sparse_rank_matches_the_dense_svd_on_every_graph() {
     assert!(files.len() >= 20);
     for f in &files {
         let (d, s) = (mobility(f, &[], false), mobility(f, &[], true));
+        // The rank of the world-frame matrix (the dense reference) and of the loop-frame one
+        // the sparse solver uses are the same decision.
         assert_eq!((s.rank, s.mobility), (d.rank, d.mobility), "{f}");
         assert_eq!(s.method, "sparse shift-invert");
+        let spectrum = dense_spectrum_of_the_sparse_matrix(f);
+        let constrained = spectrum.len();
+        let rank = spectrum
+            .iter()
+            .filter(|&&x| x > screwkit_kinematics::DEFAULT_RANK_TOLERANCE)
+            .count();
+        assert_eq!(s.rank, rank, "{f}: {spectrum:?}");
         // The dropped values are |J v| of null vectors: roundoff, like the SVD's.
         if let Some(x) = s.largest_dropped_sigma {
             assert!(x < 1e-12, "{f}: largest dropped {x:e}");
+            assert!(rank < constrained, "{f}");
         }
-        // The smallest kept one is an upper bound on σ_(m+1), and close to it.
-        if let (Some(ks), Some(kd)) = (s.smallest_kept_sigma, d.smallest_kept_sigma) {
-            assert!(
-                ks >= kd * (1.0 - 1e-6),
-                "{f}: kept {ks:e} below the SVD's {kd:e}"
-            );
-            assert!(
-                ks <= 10.0 * kd,
-                "{f}: kept {ks:e} far above the SVD's {kd:e}"
-            );
+        match (s.smallest_kept_sigma, rank.checked_sub(1)) {
+            (Some(ks), Some(i)) => {
+                let want = spectrum[i];
+                assert!(
+                    (ks - want).abs() <= SPARSE_SIGMA_TOLERANCE * want,
+                    "{f}: smallest kept {ks:e}, dense SVD of the same matrix {want:e}"
+                );
+                // A Ritz value is an upper bound on the singular value it approximates
+                // (interlacing), and σ_max by power iteration converges from below.
+                assert!(ks >= want * (1.0 - 1e-12), "{f}: {ks:e} below {want:e}");
+            }
+            (None, None) => {}
+            other => panic!("{f}: kept {other:?}"),
         }
     }
 }

@@ -289,6 +289,7 @@ fn four_bar_run_matches_the_closed_form_coupler_point() {
             "progress once per sample"
         );
         assert_finite(&samples);
+        let mut previous = 0.0;
         for (i, s) in samples.iter().enumerate() {
             let t = duration * i as f64 / n as f64;
             assert!((s.t - t).abs() < 1e-15 && s.index == i);
@@ -308,9 +309,20 @@ fn four_bar_run_matches_the_closed_form_coupler_point() {
                 "{profile} qdd at t = {t}"
             );
             assert!(s.residual < 1e-12);
-            // each sample is continued from the previous one: a handful of continuation steps
-            // (from the reference, the last samples would need more than 100)
-            assert!(s.steps <= 12, "{profile}: {} steps to sample {i}", s.steps);
+            // Each sample is continued from the previous one, not from the reference: the
+            // continuation advances the crank by at most `max_step` per accepted step, so
+            // without a rejected predictor (none on this regular path) it takes
+            // ⌈|Δθ|/max_step⌉ steps for the crank's increment since the previous sample (at
+            // most 4 here: 300°·2/60 = 0.17 rad at the triangular profile's peak rate), where
+            // starting from the reference would take ⌈|θ|/max_step⌉, up to 105.
+            let increment = if i == 0 { th } else { th - previous };
+            let bound = (increment.abs() / k.options.max_step).ceil() as usize;
+            assert!(
+                s.steps <= bound,
+                "{profile}: {} continuation steps to sample {i}, Δθ = {increment}",
+                s.steps
+            );
+            previous = th;
             if i % 7 != 0 && i != n {
                 continue;
             }
