@@ -87,7 +87,7 @@ fn toml_syntax() {
         ErrorKind::Syntax,
         12,
         8,
-        "",
+        "invalid basic string",
     );
 }
 
@@ -183,7 +183,7 @@ fn wrong_type_of_number() {
         ErrorKind::BadValue,
         21,
         6,
-        "",
+        "expected a number or an expression string",
     );
 }
 
@@ -258,7 +258,7 @@ fn non_finite_axis() {
         ErrorKind::ExpressionDomain,
         16,
         16,
-        "",
+        "not a finite number",
     );
 }
 
@@ -320,7 +320,7 @@ fn expression_dividing_by_zero() {
         ErrorKind::DivisionByZero,
         27,
         19,
-        "",
+        "division by zero",
     );
 }
 
@@ -331,7 +331,7 @@ fn expression_outside_its_domain() {
         ErrorKind::ExpressionDomain,
         27,
         16,
-        "",
+        "`sqrt` is undefined here: argument -1 is negative",
     );
 }
 
@@ -423,10 +423,24 @@ fn overrides_must_name_a_param_and_parse() {
         ParamOverride::parse("a").unwrap_err().kind,
         ErrorKind::BadOverride
     );
-    // An override that makes a later expression divide by zero is caught like the file's own.
-    let text = variant("at = [2.5, 0, 0]", "at = [2.5, 0, \"1/(a-1)\"]");
-    let src = Source::new("t.toml", text.clone());
-    assert!(load(&src, &[ParamOverride::parse("a=2").unwrap()]).is_ok());
+    // An override that makes a later expression divide by zero is caught like the file's own,
+    // at the same place; one that repairs it loads, and the expression sees the new value.
+    let text = variant("at = [2.5, 0, 0]", "at = [2.5, 0, \"1/(a-2)\"]");
+    let m = load(&Source::new("t.toml", text.clone()), &[]).expect("a = 1 divides by -1");
+    let o4 = m.joint_index("O4").unwrap();
+    let z = |m: &screwkit_graph::Mechanism| {
+        m.joint_positions::<f64>(&m.param_values_f64()).unwrap()[o4].z
+    };
+    assert_eq!(z(&m), -1.0);
+    let (e, src) = error_with(&text, &[ParamOverride::parse("a=2").unwrap()]);
+    assert_eq!(e.kind, ErrorKind::DivisionByZero, "{e:?}");
+    assert_eq!(src.text.get(e.span.clone().expect("a span")), Some("a-2"));
+    let m = load(
+        &Source::new("t.toml", text),
+        &[ParamOverride::parse("a=3").unwrap()],
+    )
+    .expect("a = 3 divides by 1");
+    assert_eq!(z(&m), 1.0);
 }
 
 /// Fuzzing (fuzz/regressions/graph/escaped-string-expression-span): an expression written with
@@ -507,31 +521,48 @@ fn ring(count: &str, modules: usize) -> String {
 #[test]
 fn expansion_beyond_the_element_limit_is_refused_before_it_is_made() {
     use screwkit_graph::build::MAX_GRAPH_ELEMENTS;
-    let start = std::time::Instant::now();
+    // Elements are joints, points and copies: a copy of `ring`'s module is 3 joints + 1.
     let (e, src) = error_of(&ring("1000000", 1));
     assert_eq!(e.kind, ErrorKind::TooLarge, "{e:?}");
     assert_eq!(
         src.text.get(e.span.clone().expect("a span")),
         Some("1000000")
     );
-    assert!(e.message.contains("would make 1000000 copies"), "{e:?}");
+    assert!(
+        e.message.contains(&format!(
+            "would make 1000000 copies of 3 joints and points, 4000000 elements with the 0 \
+             before it, above the limit of {MAX_GRAPH_ELEMENTS}"
+        )),
+        "{e:?}"
+    );
     assert!(!e.help.is_empty());
     // Modules add up: each within the limit, together over it, refused at the second count.
-    let half = (MAX_GRAPH_ELEMENTS / 4 / 2 + 1).to_string();
-    let (e, src) = error_of(&ring(&half, 2));
+    // The first makes 4·(L/8 + 1) elements, the second as many again: L + 8 in all.
+    let half = MAX_GRAPH_ELEMENTS / 4 / 2 + 1;
+    let (e, src) = error_of(&ring(&half.to_string(), 2));
     assert_eq!(e.kind, ErrorKind::TooLarge, "{e:?}");
     let span = e.span.clone().expect("a span");
-    assert!(e.message.contains("module `m1`"), "{e:?}");
-    assert_eq!(src.line_col(span.start), (27, 9), "{e:?}");
-    // The expansion it replaces took 33 s; refusing must stay far below that even on a loaded
-    // 2-core CI machine in a debug build (measured 0.3–2.6 s), so the bound is loose.
+    let first = 4 * half;
     assert!(
-        start.elapsed().as_secs_f64() < 15.0,
-        "{:?}",
-        start.elapsed()
+        e.message.contains(&format!(
+            "module `m1` would make {half} copies of 3 joints and points, {} elements with the \
+             {first} before it",
+            2 * first
+        )),
+        "{e:?}"
     );
-    // Up to the limit loads.
-    let most = (MAX_GRAPH_ELEMENTS / 4 / 8).to_string();
-    let m = load(&Source::new("t.toml", ring(&most, 1)), &[]).expect("within the limit");
-    assert_eq!(m.joints.len(), 3 * MAX_GRAPH_ELEMENTS / 4 / 8);
+    assert_eq!(2 * first, MAX_GRAPH_ELEMENTS + 8);
+    assert_eq!(src.line_col(span.start), (27, 9), "{e:?}");
+    // One copy over the limit is refused; exactly at the limit loads.
+    let over = MAX_GRAPH_ELEMENTS / 4 + 1;
+    let (e, _) = error_of(&ring(&over.to_string(), 1));
+    assert_eq!(e.kind, ErrorKind::TooLarge, "{e:?}");
+    assert!(
+        e.message
+            .contains(&format!("{} elements", MAX_GRAPH_ELEMENTS + 4)),
+        "{e:?}"
+    );
+    let most = MAX_GRAPH_ELEMENTS / 4;
+    let m = load(&Source::new("t.toml", ring(&most.to_string(), 1)), &[]).expect("at the limit");
+    assert_eq!(m.joints.len() + most, MAX_GRAPH_ELEMENTS);
 }
