@@ -260,3 +260,61 @@ fn a_study_that_cannot_be_computed_exits_1_naming_it() {
     );
     assert!(!dir.join("out/audit.csv").exists(), "nothing written");
 }
+
+#[test]
+fn a_bad_graph_file_of_a_study_exits_2_in_that_file() {
+    let dir = TempDir::new("badgraph");
+    // The four-bar with one joint kind misspelt: the error is in the graph file, where it is.
+    let good = std::fs::read_to_string(root().join("graphs/four-bar.toml")).unwrap();
+    let bad = good.replacen("kind = \"revolute\"", "kind = \"revolut\"", 1);
+    let graph = dir.write("broken.toml", &bad);
+    let (l, c) = line_col(&bad, "\"revolut\"");
+    let study = format!("[[study]]\nid = \"broken\"\ngraph = '{graph}'\ntask = \"mobility\"\n");
+    let paper = planted(&dir, &study);
+    let r = run(&["validate", &paper, "--out", &dir.path("out")]);
+    r.input_error(&[
+        &format!("{graph}:{l}:{c}"),
+        "revolut",
+        "the graph of study `broken`",
+    ]);
+    assert!(
+        r.stderr.contains(&format!("[{graph}:{l}:{c}]")),
+        "{}",
+        r.describe()
+    );
+    // A params override the graph file does not declare: at the study's entry.
+    let study =
+        "[[study]]\nid = \"over\"\ngraph = \"G\"\nparams = { nosuch = 2 }\ntask = \"mobility\"\n"
+            .replace(
+                "G",
+                &root().join("graphs/four-bar.toml").display().to_string(),
+            );
+    let paper = planted(&dir, &study);
+    let text = std::fs::read_to_string(&paper).unwrap();
+    let at = text.rfind("nosuch = 2").unwrap() + "nosuch = ".len();
+    let (l, c) = (
+        text[..at].matches('\n').count() + 1,
+        at - text[..at].rfind('\n').unwrap(),
+    );
+    run(&["validate", &paper]).input_error(&[
+        &format!("{paper}:{l}:{c}"),
+        "study `over`: params:",
+        "nosuch",
+    ]);
+}
+
+#[test]
+fn validate_help_teaches_with_an_example_claim() {
+    let r = run(&["validate", "--help"]);
+    r.success();
+    for s in [
+        "[[claim]]",
+        "ours = \"bennett.mobility\"",
+        "tolerance",
+        "not-reproducible",
+        "audit.csv",
+        "Exit status",
+    ] {
+        assert!(r.stdout.contains(s), "help lacks `{s}`\n{}", r.describe());
+    }
+}

@@ -45,3 +45,89 @@ pub fn validation_report(report: &Report) -> Result<ReportFiles, ReportError> {
     files.insert("audit.csv", audit_csv(&report.rows));
     Ok(files)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use screwkit_validate::Verdict;
+    use screwkit_validate::audit::{CheckRow, Counts, Row, StudyRow};
+
+    fn row(id: &str, verdict: Verdict, reason: &str) -> Row {
+        Row {
+            id: id.into(),
+            source: "Table <1>".into(),
+            quantity: "q & r".into(),
+            paper: "1".into(),
+            ours: "1".into(),
+            unit: "-".into(),
+            verdict,
+            reason: reason.into(),
+            answer: "fb.mobility".into(),
+            tolerance: "exact".into(),
+        }
+    }
+
+    #[test]
+    fn the_page_renders_the_model_escaped_and_the_audit_beside_it() {
+        let report = Report {
+            title: "<script>alert(1)</script>".into(),
+            citation: "A & B \"2024\"".into(),
+            note: String::new(),
+            file: "papers/x/paper.toml".into(),
+            counts: Counts {
+                claims: 2,
+                reproduced: 1,
+                inconsistent: 0,
+                not_reproducible: 1,
+            },
+            studies: vec![StudyRow {
+                id: "fb".into(),
+                task: "mobility".into(),
+                graph: "g.toml".into(),
+                settings: String::new(),
+                summary: "mobility 1".into(),
+                note: String::new(),
+            }],
+            rows: vec![
+                row("a.one", Verdict::Reproduced, "ours 1; printed 1"),
+                row("b.two", Verdict::NotReproducible, "needs <x>"),
+            ],
+            checks: vec![CheckRow {
+                id: "k".into(),
+                claims: vec!["a.one".into(), "b.two".into()],
+                agree: true,
+                detail: "agree".into(),
+                note: String::new(),
+            }],
+        };
+        let files = validation_report(&report).unwrap();
+        let html = String::from_utf8(files.get("index.html").unwrap().to_vec()).unwrap();
+        assert!(!html.contains("<script>"), "{html}");
+        assert!(html.contains("&lt;script&gt;"), "{html}");
+        assert!(html.contains("A &amp; B &quot;2024&quot;"), "{html}");
+        assert!(html.contains("needs &lt;x&gt;"), "{html}");
+        assert!(
+            html.contains("<td class=\"not-reproducible\">not-reproducible</td>"),
+            "{html}"
+        );
+        assert!(
+            html.contains("<td class=\"reproduced\">reproduced</td>"),
+            "{html}"
+        );
+        assert!(
+            html.contains("2 claims: 1 reproduced, 0 inconsistent, 1 not reproducible"),
+            "{html}"
+        );
+        assert!(
+            html.find("a.one").unwrap() < html.find("b.two").unwrap(),
+            "rows in order"
+        );
+        let csv = String::from_utf8(files.get("audit.csv").unwrap().to_vec()).unwrap();
+        assert_eq!(csv, audit_csv(&report.rows));
+        assert!(csv.starts_with(
+            "id,source,quantity,paper,ours,unit,verdict,reason\na.one,Table <1>,q & r,"
+        ));
+        // The same model, the same bytes.
+        assert_eq!(validation_report(&report).unwrap(), files);
+    }
+}
