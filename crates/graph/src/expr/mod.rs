@@ -16,11 +16,15 @@
 //! term    := unary (('*' | '/') unary)*         left-associative
 //! unary   := ('-' | '+') unary | power          so `-x^2` is `-(x^2)`
 //! power   := postfix ('^' unary)?               right-associative, `2^-1` allowed
-//! postfix := primary 'deg'?                     `deg` multiplies by pi/180
+//! postfix := primary ('deg' | 'mm' | 'cm' | 'm')?  `deg` multiplies by pi/180; the length
+//!                                               units give metres (`40 mm` is 40 * 0.001)
 //! primary := number | 'pi' | name | func '(' expr (',' expr)* ')' | '(' expr ')'
 //! ```
 //!
 //! Because `deg` binds tightest, `360 deg / N` is `(360°) / N` and `2^3 deg` is `2^(3°)`.
+//! Units bind the same way (`40 mm / 2` is 20 mm). A unit is a unit only right after a value:
+//! a param named `m` stays a name wherever it starts an operand (`2 * m`), so no file that
+//! parsed before parses differently (juxtaposition `2 m` was an error).
 //!
 //! # Depth
 //!

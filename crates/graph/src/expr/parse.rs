@@ -357,14 +357,58 @@ impl<'a> Parser<'a> {
         Ok((t.tok == Tok::Ident && self.text(&t.span) == "deg").then_some(t.span))
     }
 
+    /// A length unit after a value: its factor to metres.
+    fn length_unit(&mut self) -> Result<Option<(Span, f64)>, ParseError> {
+        let t = self.peek()?.clone();
+        if t.tok != Tok::Ident {
+            return Ok(None);
+        }
+        Ok(match self.text(&t.span) {
+            "m" => Some((t.span, 1.0)),
+            "cm" => Some((t.span, 1e-2)),
+            "mm" => Some((t.span, 1e-3)),
+            _ => None,
+        })
+    }
+
     fn postfix(&mut self) -> Result<Parsed, ParseError> {
         let x = self.primary()?;
+        if let Some((unit, factor)) = self.length_unit()? {
+            self.next()?;
+            if self.is_deg()?.is_some() || self.length_unit()?.is_some() {
+                let again = self.next()?.span;
+                return err(
+                    "a second unit after a value",
+                    again,
+                    "write one unit: `40 mm`, `80 deg`",
+                );
+            }
+            // `x mm` is x * 0.001 (metres): a plain product, so every evaluator, printer and
+            // sensitivity treats it like any other; `x m` is x itself.
+            if factor == 1.0 {
+                return Ok(Parsed {
+                    outer: x.outer.start..unit.end,
+                    ..x
+                });
+            }
+            let rhs = Parsed::leaf(Expr::new(ExprKind::Number(factor), unit.clone()));
+            let mut p = binary(BinOp::Mul, x, rhs, unit.clone())?;
+            p.e.span = p.outer.clone();
+            return Ok(p);
+        }
         let Some(deg) = self.is_deg()? else {
             return Ok(x);
         };
         self.next()?;
         if let Some(again) = self.is_deg()? {
             return err("`deg` applied twice", again, "write `deg` once: `80 deg`");
+        }
+        if let Some((again, _)) = self.length_unit()? {
+            return err(
+                "a second unit after a value",
+                again,
+                "write one unit: `40 mm`, `80 deg`",
+            );
         }
         let span = x.outer.start..deg.end;
         node(ExprKind::Deg(Box::new(x.e)), span, x.depth, deg)
