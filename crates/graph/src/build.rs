@@ -11,6 +11,8 @@ use crate::topology;
 use serde_spanned::Spanned;
 use std::collections::{HashMap, HashSet};
 
+mod structure;
+
 /// The most copies a module may have: far beyond any real structure, small enough that a typo
 /// (`count = "1e9"`) is an error rather than an out-of-memory.
 pub const MAX_MODULE_COPIES: usize = 1_000_000;
@@ -327,6 +329,11 @@ impl<'a> Builder<'a> {
         })?;
 
         let inputs = self.resolve_inputs(&raw)?;
+        let structure = raw
+            .structure
+            .as_ref()
+            .map(|s| self.structure(s))
+            .transpose()?;
         let mechanism = Mechanism {
             name: name.get_ref().clone(),
             file: self.src.name.clone(),
@@ -336,6 +343,7 @@ impl<'a> Builder<'a> {
             points: self.points,
             inputs,
             params: self.params,
+            structure,
         };
         if let Some(body) = topology::unreachable_body(&mechanism) {
             let span = self.body_span[body].clone();

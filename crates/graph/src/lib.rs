@@ -14,7 +14,9 @@ pub mod error;
 pub mod expr;
 pub mod model;
 pub mod raw;
+pub mod raw_structure;
 pub mod source;
+pub mod structure;
 pub mod topology;
 
 pub use build::{ParamOverride, load};
@@ -22,4 +24,5 @@ pub use equations::LoopClosure;
 pub use error::{ErrorKind, GraphError, Span};
 pub use model::{Joint, JointKind, Mechanism, Param, Point};
 pub use source::{NotUtf8, Source};
+pub use structure::{Anchor, StructureSpec};
 pub use topology::{Loop, LoopTerm, Topology};

@@ -114,6 +114,8 @@ pub struct Mechanism {
     pub inputs: Vec<usize>,
     /// Params in evaluation order (every param after those it uses).
     pub params: Vec<Param>,
+    /// The `[structure]` table, when the file has one.
+    pub structure: Option<crate::structure::StructureSpec>,
 }
 
 impl Mechanism {

@@ -36,6 +36,7 @@ pub struct RawFile {
     pub input: Option<Spanned<RawInput>>,
     #[serde(default)]
     pub module: Vec<Spanned<RawModule>>,
+    pub structure: Option<Spanned<crate::raw_structure::RawStructure>>,
 }
 
 #[derive(Debug, Deserialize)]
