@@ -12,6 +12,7 @@
 //! Does not own: the file format, topology or symbolic equations (the graph crate), screw
 //! algebra (the screw crate), or any printing (the CLI and report crates).
 
+pub mod bodies;
 pub mod closure;
 pub mod constraint;
 pub mod engine;
