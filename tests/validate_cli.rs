@@ -298,7 +298,7 @@ fn a_bad_graph_file_of_a_study_exits_2_in_that_file() {
     );
     run(&["validate", &paper]).input_error(&[
         &format!("{paper}:{l}:{c}"),
-        "study `over`: params:",
+        "study `over`: params: `nosuch`",
         "nosuch",
     ]);
 }

@@ -140,7 +140,12 @@ fn load(s: &study::Study, paper: &Source) -> Result<Prepared, ValidateError> {
                 paper,
                 PaperError::new(
                     PaperErrorKind::BadValue,
-                    format!("study `{}`: params: {}", s.id, e.message),
+                    format!(
+                        "study `{}`: params: {}",
+                        s.id,
+                        // The graph crate words it for the command line.
+                        e.message.replace("`--param ", "`")
+                    ),
                 )
                 .at(at, "this param")
                 .help(if e.help.is_empty() {
