@@ -17,6 +17,7 @@ pub mod analysis;
 pub mod assembly;
 pub mod element;
 pub mod equilibrium;
+pub mod from_mechanism;
 pub mod error;
 pub mod material;
 pub mod model;
