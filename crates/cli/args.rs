@@ -184,6 +184,43 @@ pub enum Command {
         screwkit sweep graphs/four-bar.toml --vary b=0.10..0.14:5 --task solve --set O2=90deg"
     )]
     Sweep(SweepArgs),
+    /// The mechanism as a latched 3D frame: statics, natural frequencies, self-stress counts.
+    #[command(
+        long_about = "The mechanism as a 3D frame: its bodies become straight beams between their \
+        anchors (the joints' `at` points and the named points), its joints nodes that transmit \
+        every force and moment except along the joint's freedoms, the ground's anchors supports. \
+        Joints named in `latched` transmit everything.\n\n\
+        Prints the static solution of every load case (anchor displacements and rotations, \
+        reactions, largest von Mises stress), the --modes lowest natural frequencies, and the \
+        equilibrium-matrix counts of Pellegrino and Calladine: mechanisms (motions the structure \
+        still has, = the screw mobility with the latched joints locked) and states of \
+        self-stress (= the redundant constraints). A structure that is a mechanism exits 1 and \
+        names the joints that move. It is analysed in the configuration `solve` reaches with the \
+        same --param and --set (the reference without --set). Without a [structure] table: \
+        aluminium 7075-T6, tubes 40 mm x 2 mm, Timoshenko beams, 4 elements a member, no loads.\n\n\
+        A [structure] table (SI; lengths may carry mm, cm, m):\n\n  \
+        [structure]\n  \
+        material = \"al7075-t6\"            # or { E = 71.7e9, nu = 0.33, rho = 2810 }\n  \
+        section = { tube = { outer = \"40 mm\", wall = \"2 mm\" } }   # or solid / generic\n  \
+        beam = \"timoshenko\"               # or \"euler-bernoulli\"\n  \
+        elements = 8                      # elements per member\n  \
+        latched = [\"B\", \"C\"]              # or \"all\"\n\n  \
+        [[structure.member]]              # members of a body (default: from its anchors)\n  \
+        body = \"beam\"\n  \
+        between = [\"B\", \"C\"]\n\n  \
+        [[structure.support]]\n  \
+        at = \"P\"\n  \
+        fix = [\"x\", \"y\", \"z\"]             # any of x y z rx ry rz, or \"all\"\n\n  \
+        [[structure.load]]\n  \
+        case = \"push\"\n  \
+        at = \"B\"                          # an anchor: a joint or point id\n  \
+        force = [1000, 0, 0]              # N, world frame; moment = [..] in N m\n\n  \
+        [[structure.load]]\n  \
+        case = \"1g\"\n  \
+        acceleration = [0, 0, -9.80665]   # self-weight of every member\n\n\
+        Example: screwkit structure graphs/portal-frame.toml --modes 4 --json"
+    )]
+    Structure(StructureArgs),
     /// Check a paper's printed numbers against screwkit's computations (papers/NAME/paper.toml).
     #[command(
         long_about = "Check a paper's printed numbers against screwkit's computations, by rule.\n\n\
@@ -434,4 +471,19 @@ pub struct ExportArgs {
     /// weld per chord, a site per point, a position actuator per input.
     #[arg(long)]
     pub mjcf: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct StructureArgs {
+    #[command(flatten)]
+    pub graph: GraphArgs,
+    /// An input joint's value for the analysed configuration, J=V (as in `solve`).
+    #[arg(long = "set", value_name = "J=V")]
+    pub set: Vec<String>,
+    /// How many of the lowest natural frequencies (0: none).
+    #[arg(long, default_value_t = 6)]
+    pub modes: usize,
+    /// Print one JSON object (fields as in the contract) instead of text.
+    #[arg(long)]
+    pub json: bool,
 }

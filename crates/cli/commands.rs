@@ -14,6 +14,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Simulate(a)) => crate::simulate::simulate(a),
         Some(Command::Report(a)) => crate::report::report(a),
         Some(Command::Sweep(a)) => crate::sweep::sweep(a),
+        Some(Command::Structure(a)) => crate::structure::structure(a),
         Some(Command::Validate(a)) => crate::validate::validate(a),
         None => crate::report::tsdam(None),
     }

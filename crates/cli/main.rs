@@ -10,6 +10,7 @@ mod export;
 mod report;
 mod simulate;
 mod solve;
+mod structure;
 mod sweep;
 mod validate;
 
