@@ -1,5 +1,6 @@
 //! The `ours` expressions: the graph files' expression language (numbers, `+ - * / ^`, the
-//! functions `sin cos tan asin acos atan atan2 sqrt abs`, `pi`, the postfix `deg`) over the
+//! functions `sin cos tan asin acos atan atan2 sqrt abs`, `pi`, the postfix `deg` and length
+//! units `mm cm m`) over the
 //! values of studies, named `STUDY.PATH`, plus `norm(v)` and, over the series of a simulate
 //! study, `max`, `min`, `mean` (the time average, trapezoids over `t`), `first`, `last`.
 //!

@@ -5,12 +5,15 @@
 //! term    := unary (('*' | '/') unary)*
 //! unary   := ('-' | '+') unary | power
 //! power   := postfix ('^' unary)?
-//! postfix := primary 'deg'?
+//! postfix := primary ('deg' | 'mm' | 'cm' | 'm')?
 //! primary := number | 'pi' | name | func '(' expr (',' expr)* ')' | '(' expr ')'
 //! ```
 
 use super::{Expr, ExprError, FUNCTIONS, Function, Kind, Span};
 use screwkit_graph::expr::BinOp;
+
+/// The graph language's length units, postfix like `deg`: metres per unit.
+const LENGTH_UNITS: [(&str, f64); 3] = [("mm", 1e-3), ("cm", 1e-2), ("m", 1.0)];
 
 /// Deeper nesting is refused rather than risking the stack.
 const MAX_NESTING: usize = 200;
@@ -240,6 +243,10 @@ impl Parser<'_> {
 
     fn postfix(&mut self) -> Result<Expr, ExprError> {
         let x = self.primary()?;
+        let unit = match self.peek()? {
+            Tok::Name(n) => LENGTH_UNITS.iter().find(|(u, _)| u == n).map(|(_, f)| *f),
+            _ => None,
+        };
         if matches!(self.peek()?, Tok::Name(n) if n == "deg") {
             let (_, span) = self.next()?;
             let whole = x.span.start..span.end;
@@ -247,6 +254,15 @@ impl Parser<'_> {
                 kind: Kind::Deg(Box::new(x)),
                 span: whole,
             });
+        }
+        if let Some(factor) = unit {
+            // As in the graph language: a plain product, so `40 mm` is 40 * 0.001.
+            let (_, span) = self.next()?;
+            let n = Expr {
+                kind: Kind::Number(factor),
+                span: span.clone(),
+            };
+            return Ok(binary(BinOp::Mul, x, n));
         }
         Ok(x)
     }
@@ -395,6 +411,10 @@ mod tests {
         assert_eq!(v("2^-1"), 0.5);
         assert_eq!(v("1 + 2 * 3"), 7.0);
         assert_eq!(v("max(1, 3, 2) - min(4, 5)"), -1.0);
+        // Length units bind like deg: 40 mm / 2 is 20 mm; 2.5 cm; 3 m.
+        assert!((v("40 mm / 2") - 0.02).abs() < 1e-17);
+        assert!((v("2.5 cm") - 0.025).abs() < 1e-17);
+        assert_eq!(v("3 m + 1"), 4.0);
     }
 
     #[test]
