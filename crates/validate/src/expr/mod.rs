@@ -1,8 +1,8 @@
 //! The `ours` expressions: the graph files' expression language (numbers, `+ - * / ^`, the
 //! functions `sin cos tan asin acos atan atan2 sqrt abs`, `pi`, the postfix `deg` and length
-//! units `mm cm m`) over the
-//! values of studies, named `STUDY.PATH`, plus `norm(v)` and, over the series of a simulate
-//! study, `max`, `min`, `mean` (the time average, trapezoids over `t`), `first`, `last`.
+//! units `mm cm m`) over the values of studies, named `STUDY.PATH`, plus `norm(v)` and, over
+//! the series of a simulate study, `max`, `min`, `mean` (the time average, trapezoids over
+//! `t`), `first`, `last`.
 //!
 //! The graph crate's parser cannot be reused: its names are identifiers without dots and its
 //! functions a closed set, and both are fuzzed and printed back as text, so widening them would
