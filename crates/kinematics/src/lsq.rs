@@ -103,20 +103,11 @@ impl LeastSquares {
     /// another assembly branch does (the other side of a dead centre or a change point).
     pub fn orientation_of(&self, a: &Mat<f64>) -> f64 {
         let r = self.rank;
+        // U_rᵀ (A V_r): two products, O(rows·cols·r), not a sum per entry of the r × r result.
+        let av = a * self.v.as_ref().subcols(0, r);
+        let product = self.u.as_ref().subcols(0, r).transpose() * &av;
         let mut m: Vec<Vec<f64>> = (0..r)
-            .map(|i| {
-                (0..r)
-                    .map(|j| {
-                        let mut x = 0.0;
-                        for row in 0..self.rows {
-                            let av: f64 =
-                                (0..self.cols).map(|c| a[(row, c)] * self.v[(c, j)]).sum();
-                            x += self.u[(row, i)] * av;
-                        }
-                        x
-                    })
-                    .collect()
-            })
+            .map(|i| (0..r).map(|j| product[(i, j)]).collect())
             .collect();
         // The sign of the determinant by Gaussian elimination with partial pivoting.
         let mut sign = 1.0;
