@@ -5,19 +5,8 @@
 //! line in input space (both inputs moving at once for the five-bar). (a) and (b) must agree to
 //! 1e-10; (c) to its truncation and roundoff error, derived from the step below.
 
-use screwkit_graph::{Source, Topology, load};
-use screwkit_kinematics::Kinematics;
 use screwkit_kinematics::motion::{dual_motion, dual_point_motion};
-
-fn kinematics(file: &str) -> Kinematics {
-    let path = format!("{}/../../graphs/{file}", env!("CARGO_MANIFEST_DIR"));
-    let m = load(
-        &Source::new(file, std::fs::read_to_string(&path).unwrap()),
-        &[],
-    )
-    .unwrap();
-    Kinematics::new(&m, &Topology::new(&m)).unwrap()
-}
+use screwkit_test_support::kinematics;
 
 /// (file, input targets) — configurations well away from the reference, on regular branches.
 const CASES: &[(&str, &[f64])] = &[
@@ -40,7 +29,7 @@ fn max_abs(v: &[f64]) -> f64 {
 #[test]
 fn lie_bracket_and_num_dual_accelerations_agree() {
     for &(file, targets) in CASES {
-        let k = kinematics(file);
+        let k = kinematics(file, &[]);
         assert_eq!(k.inputs.len(), targets.len(), "{file}");
         let c = k
             .position(&k.reference(), targets)
@@ -119,7 +108,7 @@ fn rates_and_accelerations_match_finite_differences_of_positions() {
     let tol_a = derivative_bound * h.powi(4) / 1440.0 + 23.0 * eps / (h * h);
     let mut multi_input = 0;
     for &(file, targets) in CASES {
-        let k = kinematics(file);
+        let k = kinematics(file, &[]);
         // A sliding input moves a length-scale per unit t, a turning one a radian: t is then
         // dimensionless and so are the derivative bounds.
         let d: Vec<f64> = (k.inputs.iter().zip(direction(targets.len())))
@@ -168,7 +157,7 @@ fn rates_and_accelerations_match_finite_differences_of_positions() {
 
 #[test]
 fn bennett_keeps_closure_through_a_full_revolution() {
-    let k = kinematics("bennett.toml");
+    let k = kinematics("bennett.toml", &[]);
     let mut q = k.reference();
     let mut worst = 0.0f64;
     for step in 1..=72 {
