@@ -2,23 +2,8 @@
 //! exactly in time with num-dual), far from the reference configuration.
 
 use num_dual::Dual2_64;
-use screwkit_graph::{ParamOverride, Source, Topology, load};
-use screwkit_kinematics::Kinematics;
 use screwkit_screw::Scalar;
-
-fn kinematics(file: &str, overrides: &[&str]) -> Kinematics {
-    let path = format!("{}/../../graphs/{file}", env!("CARGO_MANIFEST_DIR"));
-    let o: Vec<ParamOverride> = overrides
-        .iter()
-        .map(|s| ParamOverride::parse(s).unwrap())
-        .collect();
-    let m = load(
-        &Source::new(file, std::fs::read_to_string(&path).unwrap()),
-        &o,
-    )
-    .unwrap();
-    Kinematics::new(&m, &Topology::new(&m)).unwrap()
-}
+use screwkit_test_support::kinematics;
 
 fn close(got: f64, want: f64, what: &str) {
     let scale = want.abs().max(1e-3);
