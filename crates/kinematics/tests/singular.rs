@@ -3,24 +3,13 @@
 //! the planar loop equation about a flat pose, the polygon inequality, the RSSR's idle spin,
 //! the literature mobilities of the example graphs), never from screwkit's output.
 
-use screwkit_graph::{ParamOverride, Source, Topology, load};
 use screwkit_kinematics::motion::VelocityProblem;
 use screwkit_kinematics::singular::{
     FiniteMobility, Tangent, finite_mobility, second_order_defect,
 };
-use screwkit_kinematics::{Kinematics, KinematicsError, SingularOptions};
+use screwkit_kinematics::{KinematicsError, SingularOptions};
+use screwkit_test_support::kinematics;
 use std::f64::consts::PI;
-
-fn kinematics(file: &str, overrides: &[&str]) -> Kinematics {
-    let path = format!("{}/../../graphs/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let overrides: Vec<ParamOverride> = overrides
-        .iter()
-        .map(|o| ParamOverride::parse(o).unwrap())
-        .collect();
-    let m = load(&Source::new(file, text), &overrides).unwrap_or_else(|e| panic!("{file}: {e:?}"));
-    Kinematics::new(&m, &Topology::new(&m)).unwrap()
-}
 
 /// (first order, finite, singular, idle freedoms, branches)
 fn outcome(r: &FiniteMobility) -> (usize, usize, bool, usize, usize) {
