@@ -5,23 +5,10 @@
 //! running sums), different frames, a different continuation corrector. Both must land on the
 //! same configuration, rates and accelerations to 1e-9 relative.
 
-use screwkit_graph::{ParamOverride, Source, Topology, load};
+use screwkit_graph::Topology;
+use screwkit_kinematics::Engine;
 use screwkit_kinematics::sparse::{SparseFailure, SparseStructure};
-use screwkit_kinematics::{Engine, Kinematics};
-
-fn kinematics(file: &str, params: &[&str]) -> Kinematics {
-    let path = format!("{}/../../graphs/{file}", env!("CARGO_MANIFEST_DIR"));
-    let overrides: Vec<ParamOverride> = params
-        .iter()
-        .map(|p| ParamOverride::parse(p).unwrap())
-        .collect();
-    let m = load(
-        &Source::new(file, std::fs::read_to_string(&path).unwrap()),
-        &overrides,
-    )
-    .unwrap();
-    Kinematics::new(&m, &Topology::new(&m)).unwrap()
-}
+use screwkit_test_support::{graph_files, kinematics, load_graph};
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
@@ -158,16 +145,7 @@ fn the_normal_matrix_grows_linearly() {
 }
 
 fn mobility(file: &str, params: &[&str], sparse: bool) -> screwkit_kinematics::Mobility {
-    let path = format!("{}/../../graphs/{file}", env!("CARGO_MANIFEST_DIR"));
-    let overrides: Vec<ParamOverride> = params
-        .iter()
-        .map(|p| ParamOverride::parse(p).unwrap())
-        .collect();
-    let m = load(
-        &Source::new(file, std::fs::read_to_string(&path).unwrap()),
-        &overrides,
-    )
-    .unwrap();
+    let m = load_graph(file, params);
     let t = Topology::new(&m);
     let tol = screwkit_kinematics::DEFAULT_RANK_TOLERANCE;
     if sparse {
@@ -230,13 +208,7 @@ const SPARSE_SIGMA_TOLERANCE: f64 = 1e-2;
 
 #[test]
 fn sparse_rank_matches_the_dense_svd_on_every_graph() {
-    let dir = format!("{}/../../graphs", env!("CARGO_MANIFEST_DIR"));
-    let mut files: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .filter(|f| f.ends_with(".toml"))
-        .collect();
-    files.sort();
+    let files = graph_files();
     assert!(files.len() >= 20);
     for f in &files {
         let (d, s) = (mobility(f, &[], false), mobility(f, &[], true));
