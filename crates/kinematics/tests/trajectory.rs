@@ -4,13 +4,11 @@
 //! differentiated exactly in time with num-dual along the profile's θ(t)); the samples against
 //! themselves through the trapezoidal rule (∫q̇ = Δq to O(h²)); and runs that cannot proceed.
 
-use num_dual::Dual2_64;
-use screwkit_graph::{Source, Topology, load};
 use screwkit_kinematics::trajectory::{StepFailure, profile_names, short, trapezoidal};
 use screwkit_kinematics::{
     InvalidTrajectory, Kinematics, KinematicsError, Profile, Sample, Trajectory, TrajectorySpec,
 };
-use screwkit_screw::Scalar;
+use screwkit_test_support::{FourBar, kinematics};
 use std::f64::consts::PI;
 
 // ---------------------------------------------------------------------------------------------
@@ -212,34 +210,7 @@ fn profile_names_parse_and_unknown_names_list_the_choices() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// the four-bar against its closed form
-
-const A: f64 = 0.04;
-const B: f64 = 0.12;
-const C: f64 = 0.09;
-const D: f64 = 0.10;
-const P: f64 = 0.08;
-const THETA0: f64 = 60.0 * PI / 180.0;
-const DELTA: f64 = 30.0 * PI / 180.0;
-
-/// Coupler point of the open assembly at crank angle θ (Norton, "Design of Machinery", ch. 4).
-fn coupler_point<T: Scalar>(theta: T) -> [T; 2] {
-    let (a, b, c, d, p) = (T::cst(A), T::cst(B), T::cst(C), T::cst(D), T::cst(P));
-    let ax = a * theta.cos();
-    let ay = a * theta.sin();
-    let e = ((d - ax) * (d - ax) + ay * ay).sqrt();
-    let phi = (-ay).atan2(d - ax);
-    let gamma = ((b * b + e * e - c * c) / (T::cst(2.0) * b * e)).acos();
-    let beta = phi + gamma + T::cst(DELTA);
-    [ax + p * beta.cos(), ay + p * beta.sin()]
-}
-
-fn mechanism(file: &str) -> Kinematics {
-    let path = format!("{}/../../graphs/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let m = load(&Source::new(file, text), &[]).unwrap();
-    Kinematics::new(&m, &Topology::new(&m)).unwrap()
-}
+// the four-bar against its closed form (`screwkit_test_support::FourBar`, the open assembly)
 
 fn spec(
     input: &str,
@@ -274,7 +245,7 @@ fn assert_finite(samples: &[Sample]) {
 
 #[test]
 fn four_bar_run_matches_the_closed_form_coupler_point() {
-    let k = mechanism("four-bar.toml");
+    let k = kinematics("four-bar.toml", &[]);
     let (v1, duration, n) = (300f64.to_radians(), 2.0, 60);
     let p = k.model.point_ids.iter().position(|id| id == "P").unwrap();
     let crank = k.freedom("O2").unwrap();
@@ -326,7 +297,7 @@ fn four_bar_run_matches_the_closed_form_coupler_point() {
             if i % 7 != 0 && i != n {
                 continue;
             }
-            let truth = coupler_point(Dual2_64::new(THETA0 + th, thd, thdd));
+            let truth = FourBar::GRAPH.along(FourBar::THETA0 + th, thd, thdd).p;
             let got = &s.state.points[p];
             for (c, tc) in truth.iter().enumerate() {
                 let tol = |x: f64| 1e-9 * x.abs().max(1e-3);
@@ -356,14 +327,16 @@ fn four_bar_run_matches_the_closed_form_coupler_point() {
 
 #[test]
 fn a_run_that_starts_away_from_the_reference_drives_there_first() {
-    let k = mechanism("four-bar.toml");
+    let k = kinematics("four-bar.toml", &[]);
     let p = k.model.point_ids.iter().position(|id| id == "P").unwrap();
     let (v0, v1) = (-100f64.to_radians(), 150f64.to_radians());
     let traj = Trajectory::new(&k, spec("O2", v0, v1, 1.0, 10, Profile::Cycloidal)).unwrap();
     let samples = traj.run(|_| {}).unwrap();
     for s in [&samples[0], &samples[10]] {
         let th = s.input[0];
-        let truth = coupler_point(Dual2_64::new(THETA0 + th, s.input[1], s.input[2]));
+        let truth = FourBar::GRAPH
+            .along(FourBar::THETA0 + th, s.input[1], s.input[2])
+            .p;
         assert!((s.state.points[p].position[0] - truth[0].re).abs() < 1e-12);
         assert!((s.state.points[p].position[1] - truth[1].re).abs() < 1e-12);
         assert!(
@@ -404,7 +377,7 @@ fn trapezoid_rule_error(k: &Kinematics, profile: Profile, n: usize) -> (f64, f64
 
 #[test]
 fn integrating_the_sampled_rates_reproduces_the_positions_to_second_order() {
-    let k = mechanism("four-bar.toml");
+    let k = kinematics("four-bar.toml", &[]);
     // Constant input rate: the passive joints' accelerations do not vanish at the ends, so the
     // trapezoidal rule's h²/12·[q̈] error term is really there and halving h quarters it.
     let (q1, p1) = trapezoid_rule_error(&k, Profile::Constant, 100);
@@ -435,7 +408,7 @@ fn integrating_the_sampled_rates_reproduces_the_positions_to_second_order() {
 #[test]
 fn an_under_actuated_run_fails_at_the_start_with_the_reason() {
     // The five-bar has mobility 2; driving only O1 leaves the tip free.
-    let k = mechanism("five-bar.toml");
+    let k = kinematics("five-bar.toml", &[]);
     let traj = Trajectory::new(&k, spec("O1", 0.0, 0.5, 1.0, 10, Profile::Quintic)).unwrap();
     assert_eq!(traj.kinematics().inputs, vec![k.freedom("O1").unwrap()]);
     assert_eq!(k.inputs.len(), 2, "the caller's mechanism keeps its inputs");
@@ -465,7 +438,7 @@ fn driving_a_slider_past_its_stroke_fails_at_the_dead_centre() {
     let stroke = ((r + l).powi(2) - e * e).sqrt() - x0;
     assert!((stroke - 0.014430).abs() < 1e-6);
 
-    let k = mechanism("slider-crank.toml");
+    let k = kinematics("slider-crank.toml", &[]);
     let (to, duration, n) = (0.05, 1.0, 50);
     let traj = Trajectory::new(&k, spec("S", 0.0, to, duration, n, Profile::Constant)).unwrap();
     let err = traj.run(|_| {}).unwrap_err();
@@ -505,7 +478,7 @@ fn driving_a_slider_past_its_stroke_fails_at_the_dead_centre() {
 
 #[test]
 fn a_start_value_outside_the_workspace_fails_before_t_0() {
-    let k = mechanism("slider-crank.toml");
+    let k = kinematics("slider-crank.toml", &[]);
     let traj = Trajectory::new(&k, spec("S", 0.03, 0.0, 1.0, 10, Profile::Quintic)).unwrap();
     let err = traj.run(|_| {}).unwrap_err();
     assert!(err.failure.approach && err.samples.is_empty() && err.t() == 0.0);
@@ -515,7 +488,7 @@ fn a_start_value_outside_the_workspace_fails_before_t_0() {
 #[test]
 fn a_non_finite_number_is_an_error_not_a_sample() {
     // Spoil the coupler point's geometry: the joints still solve, the point does not.
-    let mut k = mechanism("four-bar.toml");
+    let mut k = kinematics("four-bar.toml", &[]);
     let p = k.model.point_ids.iter().position(|id| id == "P").unwrap();
     k.geometry.points[p].x = f64::NAN;
     let traj = Trajectory::new(&k, spec("O2", 0.0, 1.0, 1.0, 5, Profile::Quintic)).unwrap();
@@ -533,7 +506,7 @@ fn a_non_finite_number_is_an_error_not_a_sample() {
 
 #[test]
 fn bad_settings_are_refused() {
-    let k = mechanism("four-bar.toml");
+    let k = kinematics("four-bar.toml", &[]);
     let q = Profile::Quintic;
     let bad = |s: TrajectorySpec| Trajectory::new(&k, s).unwrap_err();
     assert!(matches!(
@@ -572,7 +545,7 @@ fn message_numbers_are_short() {
 
 #[test]
 fn the_iterator_yields_the_same_samples_lazily() {
-    let k = mechanism("four-bar.toml");
+    let k = kinematics("four-bar.toml", &[]);
     let traj = Trajectory::new(&k, spec("O2", 0.0, 1.0, 1.0, 4, Profile::Trapezoid)).unwrap();
     let first: Vec<_> = traj.samples().take(2).map(Result::unwrap).collect();
     let all = traj.run(|_| {}).unwrap();
