@@ -1,47 +1,14 @@
 //! The planar four-bar against its closed form: coupler point position from the intersection
 //! of two circles (Norton, "Design of Machinery", ch. 4), differentiated exactly in time with
 //! num-dual along θ(t) — no screws, no loop equations. The solver drives the crank from the
-//! reference (60°) far around, past 180° of travel.
+//! reference (60°) far around, past 180° of travel. The closed form is written once, in
+//! `screwkit_test_support::FourBar`.
 
-use num_dual::Dual2_64;
-use screwkit_graph::{Source, Topology, load};
-use screwkit_kinematics::Kinematics;
-use screwkit_screw::Scalar;
-
-const A: f64 = 0.04;
-const B: f64 = 0.12;
-const C: f64 = 0.09;
-const D: f64 = 0.10;
-const P: f64 = 0.08;
-const THETA0: f64 = 60.0 * std::f64::consts::PI / 180.0;
-const DELTA: f64 = 30.0 * std::f64::consts::PI / 180.0;
-
-/// Coupler point of the open assembly at crank angle θ (closed form).
-fn coupler_point<T: Scalar>(theta: T) -> [T; 2] {
-    let (a, b, c, d, p) = (T::cst(A), T::cst(B), T::cst(C), T::cst(D), T::cst(P));
-    let ax = a * theta.cos();
-    let ay = a * theta.sin();
-    let e = ((d - ax) * (d - ax) + ay * ay).sqrt();
-    let phi = (-ay).atan2(d - ax);
-    let gamma = ((b * b + e * e - c * c) / (T::cst(2.0) * b * e)).acos();
-    let beta = phi + gamma + T::cst(DELTA);
-    [ax + p * beta.cos(), ay + p * beta.sin()]
-}
-
-fn four_bar() -> Kinematics {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../graphs/four-bar.toml");
-    let m = load(
-        &Source::new("four-bar.toml", std::fs::read_to_string(path).unwrap()),
-        &[],
-    )
-    .unwrap();
-    let t = Topology::new(&m);
-    Kinematics::new(&m, &t).unwrap()
-}
+use screwkit_test_support::{FourBar, kinematics};
 
 #[test]
 fn coupler_point_matches_the_closed_form_far_from_the_reference() {
-    let k = four_bar();
+    let k = kinematics("four-bar.toml", &[]);
     let crank = k.freedom("O2").unwrap();
     let p = k.model.point_ids.iter().position(|id| id == "P").unwrap();
     let (rate, accel) = (1.3, -0.7);
@@ -52,7 +19,9 @@ fn coupler_point_matches_the_closed_form_far_from_the_reference() {
         assert!(c.residual < 1e-12, "residual {}", c.residual);
         q = c.q;
         let s = k.motion(&q, &[rate], &[accel]).unwrap();
-        let truth = coupler_point(Dual2_64::new(THETA0 + target, rate, accel));
+        let truth = FourBar::GRAPH
+            .along(FourBar::THETA0 + target, rate, accel)
+            .p;
         assert_eq!(s.q[crank], target, "the input is held exactly");
         assert_eq!((s.qd[crank], s.qdd[crank]), (rate, accel));
         let got = &s.points[p];
@@ -89,7 +58,7 @@ fn newton_returns_at_every_iteration_budget() {
     // reached exactly on the last iteration.
     use screwkit_kinematics::position::newton;
     use screwkit_kinematics::{Failure, SolverOptions};
-    let k = four_bar();
+    let k = kinematics("four-bar.toml", &[]);
     let passive: Vec<usize> = (1..k.model.freedom_count()).collect();
     let mut start = k.reference();
     start[0] = 0.3;
