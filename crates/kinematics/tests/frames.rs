@@ -1,7 +1,8 @@
 //! Frames defined by points, against closed forms: the planar four-bar with the coupler frame
 //! (origin at the coupler's pin A, X along A→B, Z the plane normal). The closed form is the
 //! circle intersection of the open assembly (Norton, "Design of Machinery", ch. 4),
-//! differentiated exactly in time with num-dual along θ(t) — no screws, no loop equations.
+//! differentiated exactly in time with num-dual along θ(t) — no screws, no loop equations
+//! (`screwkit_test_support::FourBar`, whose lengths the inline graph below repeats).
 //!
 //! Truths: a point fixed in the coupler is fixed in the coupler frame (zero relative velocity
 //! and acceleration); the rocker's angular velocity relative to the coupler is ψ̇ − γ̇ about
@@ -9,20 +10,12 @@
 
 use nalgebra::{ComplexField, Vector3};
 use num_dual::Dual2_64;
-use screwkit_graph::{Source, Topology, load};
+use screwkit_graph::{Source, load};
 use screwkit_kinematics::Kinematics;
 use screwkit_kinematics::frames::{
     Direction, FrameError, FrameSpec, PathState, Primary, point_index, relative_motion,
 };
-use screwkit_screw::Scalar;
-
-const A: f64 = 0.04;
-const B: f64 = 0.12;
-const C: f64 = 0.09;
-const D: f64 = 0.10;
-const P: f64 = 0.08;
-const THETA0: f64 = 60.0 * std::f64::consts::PI / 180.0;
-const DELTA: f64 = 30.0 * std::f64::consts::PI / 180.0;
+use screwkit_test_support::{FourBar, kinematics_of};
 
 /// graphs/four-bar.toml with named points on the coupler at A, B, P and on the ground at O4.
 const FOUR_BAR: &str = r#"
@@ -91,24 +84,8 @@ at = ["Bx", "By", 0]
 joints = ["O2"]
 "#;
 
-/// Closed form at crank angle θ: A, B, coupler angle γ (of A→B) and rocker angle ψ (of O4→B).
-fn closed_form<T: Scalar>(theta: T) -> ([T; 2], [T; 2], T, T) {
-    let (a, b, c, d) = (T::cst(A), T::cst(B), T::cst(C), T::cst(D));
-    let ax = a * theta.cos();
-    let ay = a * theta.sin();
-    let e = ((d - ax) * (d - ax) + ay * ay).sqrt();
-    let phi = (-ay).atan2(d - ax);
-    let gamma = ((b * b + e * e - c * c) / (T::cst(2.0) * b * e)).acos();
-    let coupler = phi + gamma;
-    let bx = ax + b * coupler.cos();
-    let by = ay + b * coupler.sin();
-    let rocker = by.atan2(bx - d);
-    ([ax, ay], [bx, by], coupler, rocker)
-}
-
 fn kinematics() -> Kinematics {
-    let m = load(&Source::new("four-bar-frames.toml", FOUR_BAR), &[]).unwrap();
-    Kinematics::new(&m, &Topology::new(&m)).unwrap()
+    kinematics_of(&load(&Source::new("four-bar-frames.toml", FOUR_BAR), &[]).unwrap())
 }
 
 fn close(got: f64, want: f64, tol: f64, what: &str) {
@@ -127,6 +104,7 @@ fn coupler_frame(k: &Kinematics) -> FrameSpec {
 #[test]
 fn coupler_point_is_fixed_and_rocker_rate_is_the_difference_of_angle_rates() {
     let k = kinematics();
+    let l = FourBar::GRAPH;
     let frame = coupler_frame(&k);
     let pt = |n: &str| point_index(&k.model, n).unwrap();
     let body = |n: &str| k.model.body_names.iter().position(|b| b == n).unwrap();
@@ -148,8 +126,8 @@ fn coupler_point_is_fixed_and_rocker_rate_is_the_difference_of_angle_rates() {
         .unwrap();
         // P is fixed in the coupler: constant coordinates (p cos δ, p sin δ, 0).
         let p = &rel.points[0];
-        close(p.position.x, P * DELTA.cos(), 1e-10, "P x");
-        close(p.position.y, P * DELTA.sin(), 1e-10, "P y");
+        close(p.position.x, l.p * l.delta.cos(), 1e-10, "P x");
+        close(p.position.y, l.p * l.delta.sin(), 1e-10, "P y");
         for i in 0..3 {
             close(p.velocity[i], 0.0, 1e-12, "P velocity");
             close(p.acceleration[i], 0.0, 1e-12, "P acceleration");
@@ -161,7 +139,8 @@ fn coupler_point_is_fixed_and_rocker_rate_is_the_difference_of_angle_rates() {
             close(cb.angular_acceleration[i], 0.0, 1e-12, "coupler α_rel");
         }
         // Closed form along θ(t) = θ0 + target + t·rate + t²/2·accel.
-        let (ca, _cb, gamma, psi) = closed_form(Dual2_64::new(THETA0 + target, rate, accel));
+        let pose = l.along(FourBar::THETA0 + target, rate, accel);
+        let (ca, gamma, psi) = (pose.a, pose.coupler, pose.rocker);
         let wr = &rel.bodies[0];
         close(
             wr.angular_velocity.z,
@@ -178,7 +157,7 @@ fn coupler_point_is_fixed_and_rocker_rate_is_the_difference_of_angle_rates() {
         close(wr.angular_velocity.x, 0.0, 1e-12, "ω_rel x");
         close(wr.angular_velocity.y, 0.0, 1e-12, "ω_rel y");
         // O4 (ground) in the coupler frame: Rz(−γ)(O4 − A), differentiated in closed form.
-        let dx = Dual2_64::from(D) - ca[0];
+        let dx = Dual2_64::from(l.d) - ca[0];
         let dy = -ca[1];
         let fx = dx * gamma.cos() + dy * gamma.sin();
         let fy = -dx * gamma.sin() + dy * gamma.cos();
@@ -195,7 +174,7 @@ fn coupler_point_is_fixed_and_rocker_rate_is_the_difference_of_angle_rates() {
         }
         // The rocker's copy of B coincides with the coupler's, so it too is fixed at (b, 0, 0).
         let br = &rel.points[2];
-        close(br.position.x, B, 1e-10, "Br x");
+        close(br.position.x, l.b, 1e-10, "Br x");
         close(br.velocity.norm(), 0.0, 1e-12, "Br velocity");
         close(br.acceleration.norm(), 0.0, 1e-12, "Br acceleration");
         // The frame's own angular motion is the coupler's, by the independent twist method.
@@ -219,6 +198,7 @@ fn coupler_point_is_fixed_and_rocker_rate_is_the_difference_of_angle_rates() {
 #[test]
 fn primary_z_keeps_z_exact_and_degenerate_frames_are_errors() {
     let k = kinematics();
+    let l = FourBar::GRAPH;
     let pt = |n: &str| point_index(&k.model, n).unwrap();
     let s = k.motion(&k.reference(), &[0.9], &[0.4]).unwrap();
     let path = PathState::new(&k.model, &k.geometry, &s.q, &s.qd, &s.qdd);
@@ -236,9 +216,10 @@ fn primary_z_keeps_z_exact_and_degenerate_frames_are_errors() {
     // The closed form at the reference crank angle θ0 with θ̇ = 0.9, θ̈ = 0.4: P = A +
     // p (cos(γ + δ), sin(γ + δ)), r = P − O4. The frame turns with the direction of r, at
     // d/dt atan2(r_y, r_x); P lies on its X axis at |r|, moving along it at d|r|/dt.
-    let (ca, _, gamma, _) = closed_form(Dual2_64::new(THETA0, 0.9, 0.4));
-    let rx = ca[0] + (gamma + DELTA).cos() * P - D;
-    let ry = ca[1] + (gamma + DELTA).sin() * P;
+    let pose = l.along(FourBar::THETA0, 0.9, 0.4);
+    let (ca, gamma) = (pose.a, pose.coupler);
+    let rx = ca[0] + (gamma + l.delta).cos() * l.p - l.d;
+    let ry = ca[1] + (gamma + l.delta).sin() * l.p;
     let angle = nalgebra::RealField::atan2(ry, rx);
     let length = (rx * rx + ry * ry).sqrt();
     close(abs.angular_velocity.z, angle.v1, 1e-10, "ω of O4→P");
