@@ -16,21 +16,16 @@
 //! for quantities that vanish (see `check_against_finite_differences`).
 
 use num_dual::{Dual2, Dual64, DualNum};
-use screwkit_graph::{Mechanism, ParamOverride, Source, Topology, load};
+use screwkit_graph::Mechanism;
 use screwkit_kinematics::{Kinematics, KinematicsError, MotionState, Sensitivity};
+use screwkit_test_support::{FourBar, kinematics_of, load_graph};
 
 const REL_STEP: f64 = 1e-5;
 const TOLERANCE: f64 = 1e-6;
 
-fn load_file(file: &str, overrides: &[String]) -> (Mechanism, Kinematics) {
-    let path = format!("{}/../../graphs/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let overrides: Vec<ParamOverride> = overrides
-        .iter()
-        .map(|o| ParamOverride::parse(o).unwrap())
-        .collect();
-    let m = load(&Source::new(file, text), &overrides).unwrap_or_else(|e| panic!("{file}: {e:?}"));
-    let mut k = Kinematics::new(&m, &Topology::new(&m)).unwrap();
+fn load_file(file: &str, overrides: &[&str]) -> (Mechanism, Kinematics) {
+    let m = load_graph(file, overrides);
+    let mut k = kinematics_of(&m);
     // Close every configuration to roundoff, so that differences of re-solves are clean.
     k.options.tolerance = 1e-15;
     (m, k)
@@ -103,7 +98,7 @@ fn finite_difference(file: &str, param: &str, d: Drive) -> [Vec<f64>; 7] {
         REL_STEP * p0.abs()
     };
     let at = |value: f64| {
-        let (m, k) = load_file(file, &[format!("{param}={value:.17e}")]);
+        let (m, k) = load_file(file, &[format!("{param}={value:.17e}").as_str()]);
         assert_eq!(m.param(param).unwrap().value, value);
         groups_of_state(&solve(&k, d))
     };
@@ -273,26 +268,8 @@ fn lazy_tongs_five_loops_against_finite_differences() {
 // ---------------------------------------------------------------------------------------------
 // closed form
 
-/// The four-bar's link lengths and coupler point, in any dual number.
-struct FourBar<T> {
-    a: T,
-    b: T,
-    c: T,
-    d: T,
-    p: T,
-    delta: T,
-}
-
-/// Coupler point of the open assembly at absolute crank angle θ (closed form).
-fn coupler_point<T: DualNum<Primitive = f64> + Copy>(l: &FourBar<T>, theta: T) -> [T; 2] {
-    let ax = l.a * theta.cos();
-    let ay = l.a * theta.sin();
-    let e = ((l.d - ax) * (l.d - ax) + ay * ay).sqrt();
-    let phi = (-ay).atan2(l.d - ax);
-    let gamma = ((l.b * l.b + e * e - l.c * l.c) / (e * l.b * 2.0)).acos();
-    let beta = phi + gamma + l.delta;
-    [ax + l.p * beta.cos(), ay + l.p * beta.sin()]
-}
+// The four-bar's coupler point in closed form: `screwkit_test_support::FourBar`, here with the
+// file's own link lengths as dual numbers.
 
 type TimeAndParam = Dual2<Dual64>;
 
@@ -334,7 +311,7 @@ fn four_bar_coupler_point_against_the_closed_form() {
                 Dual64::from(rate),
                 Dual64::from(accel),
             );
-            let truth = coupler_point(&links, theta);
+            let truth = links.pose(theta).p;
             let sens = k.sensitivity(&m, &state, param).unwrap();
             let got = &sens.points[point];
             let pairs = [
