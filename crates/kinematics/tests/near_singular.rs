@@ -10,26 +10,15 @@
 //!    small steps and in one large step: the branch guard keeps the open assembly (Freudenstein's
 //!    closed form) wherever it exists, and names the dead centre where it does not.
 
-use screwkit_graph::{ParamOverride, Source, Topology, load};
+use screwkit_graph::{Source, load};
 use screwkit_kinematics::{
     CONDITIONING_CUTOFF, Configuration, Failure, Kinematics, KinematicsError,
 };
+use screwkit_test_support::{kinematics_of, overrides, read_graph};
 
-fn kinematics(name: &str, text: &str, overrides: &[&str]) -> Kinematics {
-    let o: Vec<ParamOverride> = overrides
-        .iter()
-        .map(|s| ParamOverride::parse(s).unwrap())
-        .collect();
-    let m = load(&Source::new(name, text.to_string()), &o).unwrap();
-    Kinematics::new(&m, &Topology::new(&m)).unwrap()
-}
-
-fn graph(file: &str) -> String {
-    std::fs::read_to_string(format!(
-        "{}/../../graphs/{file}",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
+/// A graph given as text (an example file's, or one written here), loaded.
+fn kinematics(name: &str, text: &str, params: &[&str]) -> Kinematics {
+    kinematics_of(&load(&Source::new(name, text.to_string()), &overrides(params)).unwrap())
 }
 
 fn largest(v: &[f64]) -> f64 {
@@ -134,7 +123,7 @@ fn slider_crank(d: f64, xd: f64, xdd: f64, center: [f64; 2], length_scale: f64) 
 }
 
 fn slider_driven() -> Kinematics {
-    let mut k = kinematics("slider-crank.toml", &graph("slider-crank.toml"), &[]);
+    let mut k = kinematics("slider-crank.toml", &read_graph("slider-crank.toml"), &[]);
     k.set_inputs(&["S".to_string()]).unwrap();
     let labels: Vec<&str> = k.model.freedoms.iter().map(|f| f.label.as_str()).collect();
     assert_eq!(
