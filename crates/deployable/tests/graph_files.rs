@@ -9,21 +9,12 @@
 
 use nalgebra::{DMatrix, Rotation3, Vector3};
 use screwkit_deployable::{BARS, Node, TsdamDimensions};
-use screwkit_graph::{Mechanism, ParamOverride, Source, Topology, load};
+use screwkit_graph::{Mechanism, Topology};
 use screwkit_kinematics::{ConstraintMatrix, DEFAULT_RANK_TOLERANCE, Mobility};
+use screwkit_test_support::load_graph;
 use std::collections::{BTreeMap, BTreeSet};
 
 const REF_PHI_DEG: f64 = 25.0;
-
-fn graph(name: &str, overrides: &[&str]) -> Mechanism {
-    let path = format!("{}/../../graphs/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let overrides: Vec<ParamOverride> = overrides
-        .iter()
-        .map(|o| ParamOverride::parse(o).unwrap())
-        .collect();
-    load(&Source::new(name, text), &overrides).unwrap_or_else(|e| panic!("{name}: {e:?}"))
-}
 
 fn mobility(m: &Mechanism) -> Mobility {
     Mobility::at_reference(m, &Topology::new(m), DEFAULT_RANK_TOLERANCE).unwrap()
@@ -161,7 +152,7 @@ fn null_space(m: &Mechanism) -> (Vec<Vec<f64>>, Vec<usize>) {
 
 #[test]
 fn unit_lengths_and_nodes() {
-    let m = graph("tsdam-unit.toml", &[]);
+    let m = load_graph("tsdam-unit.toml", &[]);
     assert_eq!(check_geometry(&m, 0), 14);
     assert_eq!(m.bodies[m.ground], "L1");
     assert_eq!(m.inputs, vec![m.joint_index("O").unwrap()]);
@@ -176,7 +167,7 @@ fn ring_lengths_and_nodes() {
             "tsdam-ring-spherical.toml",
             "tsdam-ring-post.toml",
         ] {
-            let m = graph(file, &[&units]);
+            let m = load_graph(file, &[&units]);
             assert_eq!(check_geometry(&m, n), 14 * n, "{file}");
         }
     }
@@ -187,7 +178,7 @@ fn ring_hubs_join_the_shared_nodes() {
     // Every hub joint of hubT#k is at Q#k = E#(k+1) and of hubB#k at Q2#k = E2#(k+1); each hub
     // carries two joints about unit k's normal and two about unit k+1's.
     let n = 12;
-    let m = graph("tsdam-ring.toml", &[]);
+    let m = load_graph("tsdam-ring.toml", &[]);
     let params = m.param_values_f64();
     let dims = TsdamDimensions::from_paper();
     let phi = REF_PHI_DEG.to_radians();
@@ -234,7 +225,7 @@ fn unit_mobility_is_one_with_the_papers_eight_loops() {
     // each kneed chord is a dyad (planar count 0). 21 revolutes - 14 bars + 1 = 8 loops (the
     // paper's I-VIII), all screws planar: rank 21 - 1 = 20, redundant 6*8 - 20 = 28,
     // Gruebler-Kutzbach 6(14 - 1 - 21) + 21 = -27.
-    let m = graph("tsdam-unit.toml", &[]);
+    let m = load_graph("tsdam-unit.toml", &[]);
     let mob = mobility(&m);
     assert_eq!((mob.bodies, mob.joints, mob.freedoms), (14, 21, 21));
     assert_eq!(mob.loops, 8);
@@ -256,7 +247,7 @@ fn unit_locks_at_full_deployment() {
     // phi = 40°: both chords straight. A straight dyad admits no first-order change of its
     // span, so the lattice (and the input O) is locked, while each knee gains a transverse
     // flutter: two freedoms, neither of them moving O.
-    let m = graph("tsdam-unit.toml", &["phi=40deg"]);
+    let m = load_graph("tsdam-unit.toml", &["phi=40deg"]);
     let mob = mobility(&m);
     assert_eq!((mob.rank, mob.mobility), (19, 2));
     let (null, offsets) = null_space(&m);
@@ -281,7 +272,7 @@ fn ring_mobility_is_one_for_12_18_24_units() {
     // bodies 16N, joints = freedoms 25N, loops 9N + 1, rank 25N - 1, mobility 1,
     // redundant 6(9N + 1) - (25N - 1) = 29N + 7, Gruebler-Kutzbach -29N - 6.
     for n in [12usize, 18, 24] {
-        let m = graph("tsdam-ring.toml", &[&format!("units={n}")]);
+        let m = load_graph("tsdam-ring.toml", &[&format!("units={n}")]);
         let mob = mobility(&m);
         assert_eq!((mob.bodies, mob.freedoms), (16 * n, 25 * n), "N = {n}");
         assert_eq!(mob.loops, 9 * n + 1, "N = {n}");
@@ -298,7 +289,7 @@ fn ring_freedom_is_the_symmetric_deployment() {
     // The one freedom moves every unit's scissor O#k at the same rate (every unit has the same
     // phi, and the units are congruent): it is the deployment, not a hub spin.
     let n = 12;
-    let m = graph("tsdam-ring.toml", &[]);
+    let m = load_graph("tsdam-ring.toml", &[]);
     let (null, offsets) = null_space(&m);
     assert_eq!(null.len(), 1);
     let v = &null[0];
@@ -319,7 +310,7 @@ fn ring_freedom_is_the_symmetric_deployment() {
 #[test]
 fn ring_locks_at_full_deployment() {
     // At phi = 40° every unit locks as the single unit does: 2N knee flutters, no deployment.
-    let m = graph("tsdam-ring.toml", &["phi=40deg"]);
+    let m = load_graph("tsdam-ring.toml", &["phi=40deg"]);
     let mob = mobility(&m);
     assert_eq!((mob.rank, mob.mobility), (23 * 12, 24));
 }
@@ -335,7 +326,7 @@ fn spherical_nodes_let_the_ring_polygon_flex() {
     // revolutes already hold). bodies 14N, joints 23N, freedoms 27N, loops 9N + 1,
     // rank 26N + 2, redundant 28N + 4.
     for n in [12usize, 18, 24] {
-        let m = graph("tsdam-ring-spherical.toml", &[&format!("units={n}")]);
+        let m = load_graph("tsdam-ring-spherical.toml", &[&format!("units={n}")]);
         let mob = mobility(&m);
         assert_eq!(
             (mob.bodies, mob.joints, mob.freedoms),
@@ -356,7 +347,7 @@ fn rigid_posts_lock_the_ring() {
     // to it at two points on parallel axes. Rigid: rank = freedoms = 25N, loops 10N + 1,
     // redundant 6(10N + 1) - 25N = 35N + 6.
     for n in [12usize, 18, 24] {
-        let m = graph("tsdam-ring-post.toml", &[&format!("units={n}")]);
+        let m = load_graph("tsdam-ring-post.toml", &[&format!("units={n}")]);
         let mob = mobility(&m);
         assert_eq!((mob.bodies, mob.freedoms), (15 * n, 25 * n));
         assert_eq!(mob.loops, 10 * n + 1);
