@@ -4,8 +4,7 @@
 
 mod common;
 
-use common::{field, graph, json_of, run};
-use serde_json::Value;
+use common::{field, graph, json_of, num, run};
 
 const R: f64 = 0.05;
 const L: f64 = 0.15;
@@ -32,12 +31,6 @@ fn slider_crank(delta: f64, center: [f64; 2], scale: f64) -> (f64, f64) {
     });
     let sv = m.singular_values();
     (x - reference, sv.min() / sv.max())
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    field(v, key)
-        .as_f64()
-        .unwrap_or_else(|| panic!("`{key}` is not a number in {v}"))
 }
 
 #[test]
