@@ -1,0 +1,78 @@
+//! The consistency decisions of the dense motion solve: when a right-hand side has no
+//! solution, which error names it. Expected outcomes come from the geometry of each case (a
+//! triangle cannot move, a locked dead centre has no second-order motion at any speed), never
+//! from screwkit's output.
+
+use screwkit_kinematics::KinematicsError;
+use screwkit_test_support::kinematics;
+
+/// The locked dead centre (`four-bar-dead-centre.toml`: its second-order loop equation
+/// −(a u² + b v² + c w²) = 0 has no real solution but 0) is singular to second order whatever
+/// the speed: rates λ·(1, 0) scale the bias by λ², and the decision is about the geometry, so it
+/// must not change over eight decades of λ. A scale of the residual that is not quadratic in the
+/// rates (a floor that is linear in them, or fixed) lets slow or fast motions through.
+#[test]
+fn second_order_singularity_is_found_at_any_speed() {
+    let mut k = kinematics("four-bar-dead-centre.toml", &[]);
+    k.set_inputs(&["O2".to_string(), "A".to_string()]).unwrap();
+    let q = k.reference();
+    for lambda in [1e-4, 1e-2, 1.0, 1e2, 1e4] {
+        match k.motion(&q, &[lambda, 0.0], &[0.0, 0.0]) {
+            Err(KinematicsError::SecondOrderSingular { residual, .. }) => {
+                // The relative residual is a property of the geometry: the same at every speed.
+                assert!(residual > 1e-3, "λ = {lambda}: residual {residual}");
+            }
+            other => panic!("λ = {lambda}: expected a second-order singularity, got {other:?}"),
+        }
+    }
+}
+
+/// The relative residual reported at the dead centre is speed-independent to roundoff (the
+/// bias and its scale are both quadratic in the rates).
+#[test]
+fn second_order_residual_does_not_depend_on_the_speed() {
+    let mut k = kinematics("four-bar-dead-centre.toml", &[]);
+    k.set_inputs(&["O2".to_string(), "A".to_string()]).unwrap();
+    let q = k.reference();
+    let residual = |lambda: f64| match k.motion(&q, &[lambda, 0.0], &[0.0, 0.0]) {
+        Err(KinematicsError::SecondOrderSingular { residual, .. }) => residual,
+        other => panic!("λ = {lambda}: expected a second-order singularity, got {other:?}"),
+    };
+    let r1 = residual(1.0);
+    for lambda in [1e-3, 1e3] {
+        let r = residual(lambda);
+        assert!(
+            (r - r1).abs() <= 1e-9 * r1,
+            "λ = {lambda}: residual {r}, at λ = 1: {r1}"
+        );
+    }
+}
+
+/// Driving both grounded pivots of a crank-rocker (`four-bar.toml`, mobility 1) over-specifies
+/// it: with the other two joints passive the rest is a triangle O2–A–B on the fixed rocker,
+/// which cannot move. At rest the zero rates are consistent; an input acceleration of the crank
+/// alone is not, and the error must blame the inputs, not a singularity.
+#[test]
+fn dependent_input_accelerations_are_named_as_such() {
+    let mut k = kinematics("four-bar.toml", &[]);
+    k.set_inputs(&["O2".to_string(), "O4".to_string()]).unwrap();
+    let q = k.reference();
+    let at_rest = k.motion(&q, &[0.0, 0.0], &[0.0, 0.0]).unwrap();
+    assert!(at_rest.qd.iter().chain(&at_rest.qdd).all(|x| *x == 0.0));
+    let e = k.motion(&q, &[0.0, 0.0], &[1.0, 0.0]).unwrap_err();
+    match &e {
+        KinematicsError::InconsistentInputs { what, residual } => {
+            assert_eq!(what, "the input accelerations", "{e}");
+            assert!(*residual > 1e-3, "{e}");
+        }
+        other => panic!("expected inconsistent inputs, got {other:?}"),
+    }
+    // The same over-specification at the rate level.
+    let e = k.motion(&q, &[1.0, 0.0], &[0.0, 0.0]).unwrap_err();
+    match &e {
+        KinematicsError::InconsistentInputs { what, .. } => {
+            assert_eq!(what, "the input rates", "{e}")
+        }
+        other => panic!("expected inconsistent inputs, got {other:?}"),
+    }
+}
