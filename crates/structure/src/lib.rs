@@ -9,7 +9,8 @@
 //!
 //! **Does not own**: graph files, bodies, anchors and joint kinds (the graph integration turns
 //! those into nodes, elements and links), configurations (the kinematics solves them), the CLI,
-//! exports and reports. Nothing here reads a file or prints.
+//! reports, and exports other than the text of an OpenSeesPy script of a model ([`opensees`]).
+//! Nothing here reads a file or prints.
 //!
 //! Units are SI throughout; freedoms are six per node in world axes, ux uy uz rx ry rz.
 
@@ -21,6 +22,7 @@ pub mod error;
 pub mod from_mechanism;
 pub mod material;
 pub mod model;
+pub mod opensees;
 pub mod section;
 
 pub use analysis::{ModalOptions, ModalSolution, Mode, StaticSolution, modal, solve_static};
