@@ -66,13 +66,15 @@ pub enum Command {
         Example: screwkit solve graphs/four-bar.toml --set O2=90deg --rate O2=1 --json"
     )]
     Solve(SolveArgs),
-    /// Export the numeric model (screws, loops, tree, points) for other tools.
+    /// Export the numeric model (screws, loops, tree, points), an MJCF or an OpenSees script.
     #[command(
         long_about = "Export the numeric model of a mechanism for other tools and peer \
         implementations: every freedom's unit screw (ω; v) in the world frame at the reference \
         configuration, every independent loop as its ordered list of signed factors (the product \
         of exp(sign · q · screw) in that order is the identity when the loop is closed), the \
-        spanning tree that places each body, the named points and the inputs. All SI.\n\n\
+        spanning tree that places each body, the named points and the inputs. All SI. Or the \
+        mechanism as a MuJoCo model (--mjcf), or its structure as an OpenSeesPy script \
+        (--opensees).\n\n\
         Example: screwkit export graphs/tsdam-ring.toml --param units=24 --json > ring24.json"
     )]
     Export(ExportArgs),
@@ -440,7 +442,7 @@ pub struct ValidateArgs {
 
 #[derive(Debug, Args)]
 #[command(
-    group(clap::ArgGroup::new("format").args(["json", "mjcf"]).required(true).multiple(false)),
+    group(clap::ArgGroup::new("format").args(["json", "mjcf", "opensees"]).required(true).multiple(false)),
     after_long_help = "Formats (give exactly one):\n  \
         --json  the numeric model, for peer implementations: each freedom's label, joint, kind \
         and unit screw [wx, wy, wz, vx, vy, vz]; each loop as its signed factors in product order; \
@@ -455,11 +457,26 @@ pub struct ValidateArgs {
         chord) on a small body ID~closure of its first body, held to its second body by a <weld> \
         named ID at their reference relative pose; a <site> per point; a <position> actuator per \
         input (ctrl = the target value). No gravity, no contacts, thin display capsules, 1 ms step, \
-        uniform small masses: a kinematic model to start from, not a dynamic one.\n\n\
+        uniform small masses: a kinematic model to start from, not a dynamic one.\n  \
+        --opensees  an OpenSeesPy script of the structure `screwkit structure FILE` analyses \
+        (same --param and --set, the file's [structure] table), to check a result in a well-known \
+        FE code: the nodes at the analysed configuration; every element an ElasticTimoshenkoBeam \
+        with -cMass (the OpenSees element whose consistent mass has rotary inertia, as \
+        screwkit's; Euler-Bernoulli members get infinite shear areas) and its own geomTransf \
+        Linear whose vecxz is screwkit's local z; joints as equalDOF on the world freedoms they \
+        hold (a revolute about y: 1 2 3 4 6; latched: all six), rigid bodies as rigidLink beam; \
+        supports as fix; each load case a Plain pattern of nodal loads and self-weight as \
+        -beamUniform element loads; --modes K modes by eigen. `python3 OUT.py` prints one JSON \
+        object (per case the displacements of every anchor and node; eigenvalues and \
+        frequencies; timings) to compare with `screwkit structure FILE --json`. OpenSees ties \
+        world freedoms only: a joint that releases a rotation about an axis not along x, y or z \
+        (or a helical joint) cannot be written exactly and exits 1 naming it; latch it, or \
+        orient the model so that its axes are world axes.\n\n\
         Examples:\n  \
         screwkit export graphs/tsdam-ring.toml --param units=24 --json > ring24.json\n  \
         screwkit export graphs/four-bar.toml --mjcf > four-bar.xml   # python -m mujoco.viewer \
-        --mjcf four-bar.xml"
+        --mjcf four-bar.xml\n  \
+        screwkit export graphs/portal-frame.toml --opensees --out portal.py && python3 portal.py"
 )]
 pub struct ExportArgs {
     #[command(flatten)]
@@ -471,6 +488,21 @@ pub struct ExportArgs {
     /// weld per chord, a site per point, a position actuator per input.
     #[arg(long)]
     pub mjcf: bool,
+    /// Write an OpenSeesPy script of the structure that `screwkit structure` analyses (nodes,
+    /// elements, releases, supports, loads, modes); it prints its results as JSON.
+    #[arg(long)]
+    pub opensees: bool,
+    /// With --opensees: an input joint's value for the analysed configuration, J=V (as in
+    /// `structure` and `solve`).
+    #[arg(long = "set", value_name = "J=V")]
+    pub set: Vec<String>,
+    /// With --opensees: how many of the lowest modes the script computes (0: none) [default: 6,
+    /// as `structure`].
+    #[arg(long, value_name = "K")]
+    pub modes: Option<usize>,
+    /// Write into this file instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

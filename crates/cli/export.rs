@@ -7,30 +7,85 @@ use crate::diagnostics::CliError;
 use nalgebra::Vector3;
 use screwkit_graph::{JointKind, Topology};
 use screwkit_kinematics::Kinematics;
+use screwkit_structure::from_mechanism::LinkRole;
+use screwkit_structure::opensees::{self, Labels, OpenSeesError};
 use serde_json::{Value, json};
 use std::collections::HashSet;
 use std::fmt::Write as _;
 
 pub fn export(a: ExportArgs) -> Result<(), CliError> {
+    if a.opensees {
+        return emit(&opensees(&a)?, a.out.as_deref());
+    }
+    if !a.set.is_empty() || a.modes.is_some() {
+        return Err(CliError::input(
+            "--set and --modes describe the structure that --opensees writes",
+            "add --opensees, or drop them: --json and --mjcf export the reference configuration",
+        ));
+    }
     let (source, m) = load(&a.graph)?;
     let topology = Topology::new(&m);
     let k = Kinematics::new(&m, &topology).map_err(|e| kinematics_error(e, &source))?;
-    if a.mjcf {
+    let text = if a.mjcf {
         let anchors = m
             .joint_positions::<f64>(&m.param_values_f64())
             .map_err(|e| CliError::graph(e, Some(&source)))?;
         let kinds: Vec<JointKind> = m.joints.iter().map(|j| j.kind).collect();
-        print!("{}", model_mjcf(&k, &kinds, &anchors));
+        model_mjcf(&k, &kinds, &anchors)
     } else {
-        println!(
-            "{}",
-            model_json(
-                &k,
-                &m.joints.iter().map(|j| j.kind.name()).collect::<Vec<_>>()
+        let kinds: Vec<&str> = m.joints.iter().map(|j| j.kind.name()).collect();
+        format!("{}\n", model_json(&k, &kinds))
+    };
+    emit(&text, a.out.as_deref())
+}
+
+/// The text on stdout, or into `out`.
+fn emit(text: &str, out: Option<&std::path::Path>) -> Result<(), CliError> {
+    match out {
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+        Some(path) => std::fs::write(path, text).map_err(|e| {
+            CliError::input(
+                format!("cannot write `{}`: {e}", path.display()),
+                "give --out a path in a directory that exists and that you may write to",
             )
-        );
+        }),
     }
-    Ok(())
+}
+
+/// The structure `screwkit structure` analyses, as an OpenSeesPy script.
+fn opensees(a: &ExportArgs) -> Result<String, CliError> {
+    let (source, m, s) = crate::structure::analysed_structure(&a.graph, &a.set)?;
+    let links = s
+        .link_role
+        .iter()
+        .map(|r| match *r {
+            LinkRole::Joint(j) => format!("joint {} ({})", s.joint_ids[j], m.joints[j].kind.name()),
+            LinkRole::Rigid(b) => format!("rigid body {}", s.body_names[b]),
+        })
+        .collect();
+    let labels = Labels {
+        title: m.name.clone(),
+        anchors: s
+            .anchors
+            .iter()
+            .map(|(_, id, n)| (id.clone(), *n))
+            .collect(),
+        links,
+    };
+    opensees::script(&s.model, &labels, a.modes.unwrap_or(6)).map_err(|e| match e {
+        OpenSeesError::Unaligned { .. } | OpenSeesError::Offset { .. } => {
+            CliError::compute(format!(
+                "{}: cannot be written for OpenSees exactly: {e}\n  fix it: latch that joint \
+             (`latched = [...]` in [structure]) or orient the model so that the joint's axis is a \
+             world axis x, y or z",
+                source.name
+            ))
+        }
+        OpenSeesError::Structure(e) => CliError::compute(format!("{}: {e}", source.name)),
+    })
 }
 
 /// The model: freedoms with their reference screws, loops as signed factor lists in product

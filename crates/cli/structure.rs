@@ -1,11 +1,11 @@
 //! `screwkit structure`: the latched mechanism as a 3D frame — statics of every load case, the
 //! lowest natural frequencies, and the equilibrium-matrix counts (contract: structure.md).
 
-use crate::args::StructureArgs;
+use crate::args::{GraphArgs, StructureArgs};
 use crate::commands::{kinematics_error, load};
 use crate::diagnostics::CliError;
 use crate::solve::{assignment, choose_inputs, per_input};
-use screwkit_graph::Topology;
+use screwkit_graph::{Mechanism, Source, Topology};
 use screwkit_kinematics::Kinematics;
 use screwkit_structure::equilibrium::EquilibriumAnalysis;
 use screwkit_structure::from_mechanism::{BuildError, LinkRole, MechanismStructure, build};
@@ -15,13 +15,17 @@ use screwkit_structure::{
 };
 use serde_json::{Map, Value, json};
 
-pub fn structure(a: StructureArgs) -> Result<(), CliError> {
-    let (source, m) = load(&a.graph)?;
+/// The structure of a graph file at the configuration `solve` reaches with `set` (shared with
+/// `export --opensees`, which must write the very model analysed here).
+pub fn analysed_structure(
+    graph: &GraphArgs,
+    set: &[String],
+) -> Result<(Source, Mechanism, MechanismStructure), CliError> {
+    let (source, m) = load(graph)?;
     let spec = m.structure.clone().unwrap_or_default();
     let topology = Topology::new(&m);
     let mut k = Kinematics::new(&m, &topology).map_err(|e| kinematics_error(e, &source))?;
-    let sets = a
-        .set
+    let sets = set
         .iter()
         .map(|s| assignment(s, "--set"))
         .collect::<Result<Vec<_>, _>>()?;
@@ -39,6 +43,11 @@ pub fn structure(a: StructureArgs) -> Result<(), CliError> {
         BuildError::Kinematics(e) => kinematics_error(e, &source),
         BuildError::Structure(e) => CliError::compute(format!("{}: {e}", source.name)),
     })?;
+    Ok((source, m, s))
+}
+
+pub fn structure(a: StructureArgs) -> Result<(), CliError> {
+    let (source, m, s) = analysed_structure(&a.graph, &a.set)?;
     let compute = |e: StructureError| CliError::compute(format!("{}: {e}", source.name));
     let eq = match equilibrium(&s.model, &EquilibriumOptions::default()) {
         Ok(eq) => Some(eq),
