@@ -3,7 +3,7 @@
 //! triangle cannot move, a locked dead centre has no second-order motion at any speed), never
 //! from screwkit's output.
 
-use screwkit_kinematics::KinematicsError;
+use screwkit_kinematics::{Failure, KinematicsError};
 use screwkit_test_support::kinematics;
 
 /// The locked dead centre (`four-bar-dead-centre.toml`: its second-order loop equation
@@ -74,5 +74,25 @@ fn dependent_input_accelerations_are_named_as_such() {
             assert_eq!(what, "the input rates", "{e}")
         }
         other => panic!("expected inconsistent inputs, got {other:?}"),
+    }
+}
+
+/// The locked dead centre is an isolated point of its configuration space (the polygon
+/// inequality with equality, `four-bar-dead-centre.toml`), and it is locked at its reference,
+/// so its rank there equals the reference rank: what makes it singular is that the crank no
+/// longer determines the three passive joints (rank 2 of 3). Driving the crank must name that
+/// singular configuration, not report that no assembly was found.
+#[test]
+fn driving_a_linkage_locked_at_its_reference_names_the_singularity() {
+    let k = kinematics("four-bar-dead-centre.toml", &[]);
+    let q = k.reference();
+    match k.position(&q, &[5f64.to_radians()]) {
+        Err(KinematicsError::Solve {
+            failure: Failure::Singular {
+                rank, generic_rank, ..
+            },
+            ..
+        }) => assert_eq!((rank, generic_rank), (2, 3)),
+        other => panic!("expected a singular configuration, got {other:?}"),
     }
 }
