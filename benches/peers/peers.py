@@ -11,6 +11,11 @@ screwkit's times are criterion's mean (target/criterion/<task>/tsdam-ring/<N>/ne
 mean.point_estimate) from `cargo bench --bench solver`, when that bench exists.
 Agreement: the same mobility as `screwkit mobility --json`; point positions within 1e-6 m of
 `screwkit solve FILE --param units=N --set O#1=V --json` after the same motion.
+
+Then the frame models (opensees_peer.py): `screwkit structure FILE --json` against OpenSees
+running `screwkit export FILE --opensees` on the portal frame and the TSDAM unit, displacements
+and frequencies within 1e-6 relative (--structure-only runs just these and rewrites only their
+section of results.md).
 """
 
 from __future__ import annotations
@@ -150,7 +155,7 @@ def one_size(n, a, work, peer_env):
             res["errors"][key] = f"screwkit solve --set {INPUT}={v}: {err}"
             log(f"N={n}: screwkit solve {INPUT}={v}: {err}")
 
-    py = str(HERE / ".venv" / "bin" / "python")
+    py = peer_python(a)
     log(f"N={n}: numpy peer ({', '.join(TASKS)})")
     cmd = [py, str(HERE / "numpy_peer.py"), str(js), "--tasks", ",".join(TASKS)]
     if n <= 50:
@@ -255,6 +260,66 @@ def rows_for(res, sk_times, sk_notes):
     return rows
 
 
+STRUCTURE_HEADING = "## Frame models: `screwkit structure` against OpenSees"
+
+
+def run_structure(a, peer_env):
+    """opensees_peer.py's results, or None and the reason."""
+    exe = str(ROOT / "target" / "release" / "screwkit")
+    log("frame models: screwkit structure and OpenSees (opensees_peer.py)")
+    ok, out, err, dt = sh([peer_python(a), str(HERE / "opensees_peer.py"), "--screwkit", exe],
+                          timeout=a.peer_timeout, env=peer_env)
+    log(f"frame models {'done' if ok else 'FAILED: ' + err} in {dt:.0f} s")
+    return (json.loads(out), None) if ok else (None, err)
+
+
+def structure_section(res, err, started_note):
+    head = ["model", "nodes / elements (dofs)", "cases, modes", "OpenSees (command)",
+            "OpenSees (analysis in-process)", "screwkit structure (command)",
+            "ratio OpenSees/screwkit (command)", "agree: max rel. diff. translations / rotations / frequencies"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] * len(head)) + "|"]
+    notes = []
+    if res is None:
+        notes.append(f"- not run: {err}")
+    else:
+        for r in res["results"]:
+            w = r["worst"]
+            agree = (f"{'yes' if r['agree'] else 'NO'} ({w['displacement']:.1e} / {w['rotation']:.1e} / "
+                     f"{w['frequency']:.1e})")
+            lines.append("| " + " | ".join([
+                r["model"], f"{r['nodes']} / {r['elements']} ({r['dofs']})", f"{r['cases']}, {r['modes']}",
+                fmt_time(r["opensees_s"]), fmt_time(r["opensees_analysis_s"]), fmt_time(r["screwkit_s"]),
+                f"{r['opensees_s'] / r['screwkit_s']:.1f}", agree]) + " |")
+            notes.append(f"- {r['model']}: `{r['file']}`; OpenSees {r['opensees']}; frequencies (Hz) "
+                         + ", ".join(f"{f:.6g}" for f in r["frequencies_hz"])
+                         + f"; largest differences at {', '.join(f'{k}: {v}' for k, v in r['where'].items())}.")
+        for name, e in res["errors"].items():
+            notes.append(f"- {name}: {e}")
+    return f"""{STRUCTURE_HEADING}
+
+{started_note}
+
+{chr(10).join(lines)}
+
+- The same model on both sides: `screwkit export FILE --opensees` writes the structure that
+  `screwkit structure FILE` analyses (every element an `ElasticTimoshenkoBeam` with `-cMass`,
+  whose consistent mass has the rotary inertia screwkit's has; Euler–Bernoulli members with
+  infinite shear areas; joints as `equalDOF`, supports `fix`, self-weight `-beamUniform`).
+- Times: the mean wall time of the whole command over {res['results'][0]['repeat'] if res and res['results'] else '?'} runs after a warm-up
+  (process start, reading and, for screwkit, the configuration solve and the equilibrium-matrix
+  analysis included; Python's start and the OpenSeesPy import for OpenSees), and the script's
+  own time to build the model, solve every case and find the modes. Ratio > 1: screwkit is faster.
+- Agree: per case, every anchor's translation and rotation within 1e-6 of the case's largest
+  (relative), and every frequency within 1e-6 of screwkit's.
+
+{chr(10).join(notes)}
+"""
+
+
+def peer_python(a):
+    return a.python or str(HERE / ".venv" / "bin" / "python")
+
+
 def markdown_table(rows):
     head = ["task", "size: units (joints)", "peer", "peer time", "screwkit time", "ratio peer/screwkit", "agree"]
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] * len(head)) + "|"]
@@ -299,6 +364,11 @@ def main(argv=None):
                          "a step takes about a second, the deep tree makes its constraint Jacobian dense)")
     ap.add_argument("--peer-timeout", type=float, default=900, help="seconds for each peer process (default 900)")
     ap.add_argument("--out", default=str(HERE / "results.md"), help="where to write the table (markdown)")
+    ap.add_argument("--structure-only", action="store_true",
+                    help="only the frame models against OpenSees; rewrites only that section of --out")
+    ap.add_argument("--no-structure", action="store_true", help="skip the frame models against OpenSees")
+    ap.add_argument("--python", default=None,
+                    help="the interpreter with the peers' packages (default benches/peers/.venv/bin/python, made by run)")
     a = ap.parse_args(argv)
     sizes = [20] if a.quick else [int(s) for s in (a.sizes or "20,200").split(",")]
     started = time.time()
@@ -313,6 +383,25 @@ def main(argv=None):
         for k in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
             peer_env[k] = str(a.threads)
         env["RAYON_NUM_THREADS"] = str(a.threads)
+        peer_env["RAYON_NUM_THREADS"] = str(a.threads)  # screwkit run by opensees_peer.py
+
+    def structure_md():
+        res, err = run_structure(a, peer_env)
+        (work / "structure.json").write_text(json.dumps(res if res is not None else {"error": err}))
+        flags = (" --structure-only" if a.structure_only else "") + (f" --python {a.python}" if a.python else "")
+        note = (f"`benches/peers/run{flags}` on "
+                f"{datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}, {machine()}; load average "
+                f"{os.getloadavg()[0]:.2f}; threads: {a.threads or 'default (all cores)'}.")
+        return structure_section(res, err, note)
+
+    if a.structure_only:
+        section = structure_md()
+        out = Path(a.out)
+        old = out.read_text() if out.exists() else "# Peers in the same run\n\n"
+        keep = old.split(STRUCTURE_HEADING)[0].rstrip() + "\n\n"
+        out.write_text(keep + section)
+        print(section)
+        return
 
     if a.no_bench:
         sk_times = {(t, n): None for t in TASKS for n in sizes}
@@ -380,6 +469,8 @@ Threads: {a.threads or 'default (all cores)'}.
 
 {chr(10).join(notes)}
 """
+    if not a.no_structure:
+        md = md.rstrip() + "\n\n" + structure_md()
     Path(a.out).write_text(md)
     print(table)
     print(f"\n(written to {Path(a.out).relative_to(ROOT) if Path(a.out).is_relative_to(ROOT) else a.out}; "
