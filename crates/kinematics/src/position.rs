@@ -405,46 +405,74 @@ pub(crate) fn describe(
         .collect::<Vec<_>>()
         .join(", ");
     let reference = vec![0.0; model.freedom_count()];
-    let rank_here = rank_of(model, geo, q, &passive);
-    let rank_ref = rank_of(model, geo, &reference, &passive);
-    let sigma = smallest_sigma(model, geo, q, &passive);
     // Where the inputs no longer determine the passive motion (beyond idle spins), the
     // configuration is singular even if the reference was singular too (a linkage that is
     // locked at its reference compares equal to it).
     let info = VelocityProblem::new(model, geo, q, inputs)
         .ok()
         .map(|p| p.info(model));
-    let undetermined = info.as_ref().is_some_and(|i| i.free_passive > i.idle);
-    let expected_rank = passive.len() - info.map_or(0, |i| i.idle.min(passive.len()));
-    let failure = match (rank_here, rank_ref) {
+    let evidence = Evidence {
+        rank_here: rank_of(model, geo, q, &passive),
+        rank_reference: rank_of(model, geo, &reference, &passive),
+        sigma: smallest_sigma(model, geo, q, &passive),
+        sigma_reference: smallest_sigma(model, geo, &reference, &passive),
+        passive: passive.len(),
+        idle: info.as_ref().map_or(0, |i| i.idle),
+        undetermined: info.as_ref().is_some_and(|i| i.free_passive > i.idle),
+    };
+    let failure = classify(failure, &evidence);
+    KinematicsError::Solve { at, failure }
+}
+
+/// What the last good configuration of a failed solve shows about its passive Jacobian.
+#[derive(Debug, Clone, Copy)]
+struct Evidence {
+    /// Numerical rank of the passive Jacobian there and at the reference (`None`: no SVD).
+    rank_here: Option<usize>,
+    rank_reference: Option<usize>,
+    /// Smallest kept singular value over the largest, there and at the reference.
+    sigma: f64,
+    sigma_reference: f64,
+    /// Passive freedoms, and idle spins among them (null motions of the passive Jacobian that
+    /// are real but move one body only).
+    passive: usize,
+    idle: usize,
+    /// The inputs leave passive motion free beyond the idle spins.
+    undetermined: bool,
+}
+
+/// Name a failure from its evidence: a rank drop (against the reference, or below the cut-off
+/// of σ_min/σ_max, or inputs that no longer determine the motion) is a singular configuration
+/// whatever the corrector said; a stall where σ_min has collapsed against the reference is the
+/// edge of the workspace (a dead centre), not a configuration that merely fails to exist.
+fn classify(failure: Failure, e: &Evidence) -> Failure {
+    let expected_rank = e.passive - e.idle.min(e.passive);
+    match (e.rank_here, e.rank_reference) {
         (Some(h), Some(r)) if h < r => Failure::Singular {
             rank: h,
             generic_rank: r,
-            sigma,
+            sigma: e.sigma,
         },
-        _ if sigma < 1e-6 => Failure::Singular {
-            rank: rank_here.unwrap_or(0),
-            generic_rank: rank_ref.unwrap_or(0),
-            sigma,
+        _ if e.sigma < 1e-6 => Failure::Singular {
+            rank: e.rank_here.unwrap_or(0),
+            generic_rank: e.rank_reference.unwrap_or(0),
+            sigma: e.sigma,
         },
-        (Some(h), _) if undetermined => Failure::Singular {
+        (Some(h), _) if e.undetermined => Failure::Singular {
             rank: h,
             generic_rank: expected_rank,
-            sigma,
+            sigma: e.sigma,
         },
-        // A stall where σ_min has collapsed against the reference is the edge of the workspace
-        // (a dead centre), not a configuration that merely fails to exist.
         _ if matches!(failure, Failure::NoAssembly { .. } | Failure::BranchJump)
-            && sigma < 1e-2 * smallest_sigma(model, geo, &reference, &passive) =>
+            && e.sigma < 1e-2 * e.sigma_reference =>
         {
             Failure::Boundary {
-                sigma,
-                sigma_reference: smallest_sigma(model, geo, &reference, &passive),
+                sigma: e.sigma,
+                sigma_reference: e.sigma_reference,
             }
         }
         _ => failure,
-    };
-    KinematicsError::Solve { at, failure }
+    }
 }
 
 fn rank_of(
@@ -480,4 +508,130 @@ fn dist(a: &[f64], b: &[f64]) -> f64 {
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    //! The naming of a failure, case by case: each evidence is written by hand to sit on one
+    //! side of one rule (and on the threshold itself where the rule is a strict inequality).
+
+    use super::*;
+
+    /// A regular configuration of three passive freedoms: full rank here and at the
+    /// reference, well conditioned, determined.
+    fn regular() -> Evidence {
+        Evidence {
+            rank_here: Some(3),
+            rank_reference: Some(3),
+            sigma: 0.3,
+            sigma_reference: 0.5,
+            passive: 3,
+            idle: 0,
+            undetermined: false,
+        }
+    }
+
+    const STALL: Failure = Failure::NoAssembly { residual: 1e-3 };
+
+    fn singular(rank: usize, generic_rank: usize, sigma: f64) -> Failure {
+        Failure::Singular {
+            rank,
+            generic_rank,
+            sigma,
+        }
+    }
+
+    #[test]
+    fn a_stall_at_a_regular_configuration_keeps_its_cause() {
+        assert_eq!(classify(STALL, &regular()), STALL);
+        assert_eq!(
+            classify(Failure::BranchJump, &regular()),
+            Failure::BranchJump
+        );
+    }
+
+    #[test]
+    fn a_rank_drop_against_the_reference_is_singular() {
+        let e = Evidence {
+            rank_here: Some(2),
+            ..regular()
+        };
+        assert_eq!(classify(STALL, &e), singular(2, 3, 0.3));
+        // A rank above the reference's (a reference that is itself singular) is no drop.
+        let e = Evidence {
+            rank_here: Some(3),
+            rank_reference: Some(2),
+            ..regular()
+        };
+        assert_eq!(classify(STALL, &e), STALL);
+    }
+
+    #[test]
+    fn sigma_below_the_cut_off_is_singular_at_full_rank() {
+        let e = Evidence {
+            sigma: 1e-8,
+            ..regular()
+        };
+        assert_eq!(classify(STALL, &e), singular(3, 3, 1e-8));
+        // At the cut-off itself it is not (a strict inequality), but far below the reference's
+        // σ: the workspace boundary.
+        let e = Evidence {
+            sigma: 1e-6,
+            ..regular()
+        };
+        assert_eq!(
+            classify(STALL, &e),
+            Failure::Boundary {
+                sigma: 1e-6,
+                sigma_reference: 0.5
+            }
+        );
+    }
+
+    #[test]
+    fn undetermined_passive_motion_is_singular_against_the_expected_rank() {
+        let e = Evidence {
+            rank_here: Some(2),
+            rank_reference: Some(2),
+            undetermined: true,
+            ..regular()
+        };
+        assert_eq!(classify(STALL, &e), singular(2, 3, 0.3));
+        // Idle spins do not count towards the rank a determined mechanism has.
+        let e = Evidence {
+            rank_here: Some(2),
+            rank_reference: Some(2),
+            passive: 4,
+            idle: 1,
+            undetermined: true,
+            ..regular()
+        };
+        assert_eq!(classify(STALL, &e), singular(2, 3, 0.3));
+    }
+
+    #[test]
+    fn a_stall_with_collapsed_sigma_is_the_workspace_boundary() {
+        let e = Evidence {
+            sigma: 1e-3,
+            ..regular()
+        };
+        let boundary = Failure::Boundary {
+            sigma: 1e-3,
+            sigma_reference: 0.5,
+        };
+        assert_eq!(classify(STALL, &e), boundary);
+        assert_eq!(classify(Failure::BranchJump, &e), boundary);
+        // Only a stall is reinterpreted: an exhausted iteration count is reported as it is.
+        let limit = Failure::IterationLimit {
+            residual: 1e-3,
+            iterations: 50,
+        };
+        assert_eq!(classify(limit.clone(), &e), limit);
+        // The threshold is 1e-2 of the reference's σ, strictly: 0.005 = 1e-2 · 0.5 exactly.
+        let e = Evidence {
+            sigma: 0.005,
+            ..regular()
+        };
+        assert_eq!(classify(STALL, &e), STALL);
+    }
 }

@@ -1,8 +1,10 @@
-//! The consistency decisions of the dense motion solve: when a right-hand side has no
-//! solution, which error names it. Expected outcomes come from the geometry of each case (a
+//! The consistency decisions of the dense motion solve (when a right-hand side has no
+//! solution, which error names it), how a failed position solve is named, and the body twists
+//! the idle-freedom count rests on. Expected outcomes come from the geometry of each case (a
 //! triangle cannot move, a locked dead centre has no second-order motion at any speed), never
 //! from screwkit's output.
 
+use screwkit_kinematics::motion::{VelocityProblem, body_twists};
 use screwkit_kinematics::{Failure, KinematicsError};
 use screwkit_test_support::kinematics;
 
@@ -94,5 +96,29 @@ fn driving_a_linkage_locked_at_its_reference_names_the_singularity() {
             ..
         }) => assert_eq!((rank, generic_rank), (2, 3)),
         other => panic!("expected a singular configuration, got {other:?}"),
+    }
+}
+
+/// `body_twists` (the sum of the joint screws along the tree path, used by the idle-freedom
+/// count and the finite-mobility analysis) against the twists `motion` reports, which
+/// accumulate velocity and acceleration together in their own pass: planar and spatial cases.
+#[test]
+fn body_twists_are_the_motion_s_twists() {
+    for (file, rate) in [("four-bar.toml", 1.3), ("bennett.toml", -0.7)] {
+        let k = kinematics(file, &[]);
+        let q = k.reference();
+        let s = k.motion(&q, &[rate], &[0.0]).unwrap();
+        let vp = VelocityProblem::new(&k.model, &k.geometry, &q, &k.inputs).unwrap();
+        let twists = body_twists(&k.model, &vp.screws, &s.qd);
+        let scale = s
+            .bodies
+            .iter()
+            .map(|b| b.twist.to_vector().norm())
+            .fold(0.0, f64::max);
+        assert!(scale > 0.1, "{file}: nothing moves");
+        for (b, (mine, theirs)) in twists.iter().zip(&s.bodies).enumerate() {
+            let d = (mine.to_vector() - theirs.twist.to_vector()).norm();
+            assert!(d <= 1e-12 * scale, "{file}, body {b}: {d:e}");
+        }
     }
 }
