@@ -163,6 +163,14 @@ fn bennett_json_has_the_contract_fields_and_values() {
     assert_eq!(field(&v, "singular"), &Value::Bool(false), "{v}");
     assert_eq!(uint(&v, "finite_mobility"), 1);
     assert_eq!(uint(&v, "idle_freedoms"), 0);
+    // One loop transmits its loop wrench through every joint: each of the four carries all
+    // three states of self-stress.
+    let stress = field(&v, "self_stress");
+    assert_eq!(uint(stress, "states"), 3);
+    let carried = field(stress, "carried").as_array().unwrap();
+    assert_eq!(carried.len(), 4, "{v}");
+    assert!(carried.iter().all(|j| uint(j, "states") == 3), "{v}");
+    assert_eq!(field(stress, "basis").as_array().unwrap().len(), 3, "{v}");
 }
 
 #[test]
@@ -179,6 +187,7 @@ fn bennett_text_names_the_singular_values_and_grubler_kutzbach() {
         "tolerance",
         "mobility (first order): 1",
         "redundant constraints: 3",
+        "states of self-stress: 3, carried by",
         "Grübler–Kutzbach",
         "-2",
     ] {

@@ -3,7 +3,8 @@
 use crate::args::{Cli, Command, GraphArgs, LoopFormat, LoopsArgs, MobilityArgs};
 use crate::diagnostics::CliError;
 use screwkit_graph::{LoopClosure, Mechanism, ParamOverride, Source, Topology};
-use screwkit_kinematics::{FiniteMobility, KinematicsError, Mobility};
+use screwkit_kinematics::constraint::ConstraintMatrix;
+use screwkit_kinematics::{FiniteMobility, KinematicsError, Mobility, SelfStress};
 
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
@@ -110,10 +111,22 @@ fn mobility(a: MobilityArgs) -> Result<(), CliError> {
     } else {
         None
     };
-    if a.json {
-        println!("{}", mobility_json(&mob, finite.as_ref()));
+    // Which joints carry the redundant constraints: a full SVD of the same matrix, so only
+    // where the rank itself was decided dense.
+    let stress = if mob.method == "dense SVD" {
+        let c =
+            ConstraintMatrix::reference(&m, &topology).map_err(|e| kinematics_error(e, &source))?;
+        Some(
+            SelfStress::from_matrix(&m, &topology, &c, a.tolerance)
+                .map_err(|e| kinematics_error(e, &source))?,
+        )
     } else {
-        print!("{}", mobility_text(&mob, finite.as_ref()));
+        None
+    };
+    if a.json {
+        println!("{}", mobility_json(&mob, finite.as_ref(), stress.as_ref()));
+    } else {
+        print!("{}", mobility_text(&mob, finite.as_ref(), stress.as_ref()));
     }
     Ok(())
 }
@@ -130,7 +143,11 @@ fn finite_not_analysed(m: &Mobility) -> String {
 
 /// The contract's fields (in its order), then ours. Without a finite-mobility analysis its
 /// fields are null and `finite_mobility_note` says why.
-fn mobility_json(m: &Mobility, f: Option<&FiniteMobility>) -> serde_json::Value {
+fn mobility_json(
+    m: &Mobility,
+    f: Option<&FiniteMobility>,
+    stress: Option<&SelfStress>,
+) -> serde_json::Value {
     let mut v = serde_json::json!({
         "mechanism": m.mechanism,
         "bodies": m.bodies,
@@ -162,14 +179,47 @@ fn mobility_json(m: &Mobility, f: Option<&FiniteMobility>) -> serde_json::Value 
         }
     }
     fields.insert("rank_warning".into(), serde_json::json!(m.rank_warning()));
+    fields.insert("self_stress".into(), serde_json::json!(stress));
+    if stress.is_none() {
+        fields.insert(
+            "self_stress_note".into(),
+            "not analysed: the rank was decided by the sparse iteration, which finds no basis of the states"
+                .into(),
+        );
+    }
     v
+}
+
+/// "3 states of self-stress, carried by O2 (3), A (3); not by R1, SA (releasing those leaves
+/// the mobility unchanged)".
+fn self_stress_text(s: &SelfStress) -> String {
+    let loaded: Vec<String> = s
+        .carried
+        .iter()
+        .filter(|j| j.states > 0)
+        .map(|j| format!("{} ({})", j.joint, j.states))
+        .collect();
+    let unloaded: Vec<&str> = s.unloaded().collect();
+    let mut out = format!(
+        "  states of self-stress: {}, carried by {}",
+        s.states,
+        loaded.join(", ")
+    );
+    if !unloaded.is_empty() {
+        out.push_str(&format!(
+            "; not by {} (releasing those leaves the mobility unchanged)",
+            unloaded.join(", ")
+        ));
+    }
+    out.push('\n');
+    out
 }
 
 fn sci(x: Option<f64>) -> String {
     x.map_or_else(|| "none".to_string(), |v| format!("{v:.3e}"))
 }
 
-fn mobility_text(m: &Mobility, f: Option<&FiniteMobility>) -> String {
+fn mobility_text(m: &Mobility, f: Option<&FiniteMobility>, stress: Option<&SelfStress>) -> String {
     let mut out = format!("{}\n", m.mechanism);
     if let Some(w) = m.rank_warning() {
         out.push_str(&format!("  WARNING: {w}\n"));
@@ -202,6 +252,9 @@ fn mobility_text(m: &Mobility, f: Option<&FiniteMobility>) -> String {
         "  redundant constraints: {}\n",
         m.redundant_constraints
     ));
+    if let Some(s) = stress.filter(|s| s.states > 0) {
+        out.push_str(&self_stress_text(s));
+    }
     let gk = m.gruebler_kutzbach;
     let note = if gk == m.mobility as i64 {
         "agrees"

@@ -1,7 +1,8 @@
 //! Numerical kinematics of closed-loop mechanisms.
 //!
 //! Owns: the numeric loop-closure screw matrix ([`ConstraintMatrix`]) and its rank decision
-//! ([`Mobility`], by SVD with a stated relative tolerance and the singular-value gap); the
+//! ([`Mobility`], by SVD with a stated relative tolerance and the singular-value gap) and the
+//! states of self-stress it leaves, with the joints that carry them ([`SelfStress`]); the
 //! kinematic model ([`model`]); position kinematics by Newton continuation on the
 //! product-of-exponentials closure ([`position`]); velocity and acceleration — by Lie brackets
 //! and, independently, by num-dual — with body and point motion ([`motion`]); finite mobility
@@ -23,6 +24,7 @@ pub mod mobility;
 pub mod model;
 pub mod motion;
 pub mod position;
+pub mod self_stress;
 pub mod sensitivity;
 pub mod singular;
 pub mod solve;
@@ -35,6 +37,7 @@ pub use error::{Failure, KinematicsError};
 pub use mobility::{DEFAULT_RANK_TOLERANCE, Mobility};
 pub use motion::{BodyMotion, MotionState, PointMotion};
 pub use position::{CONDITIONING_CUTOFF, Conditioning, Configuration, SolverOptions};
+pub use self_stress::SelfStress;
 pub use sensitivity::{PointSensitivity, Sensitivity};
 pub use singular::{Branch, FiniteMobility, SingularOptions};
 pub use solve::{Engine, Kinematics, SPARSE_FROM_FREEDOMS};
