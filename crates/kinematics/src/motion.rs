@@ -540,8 +540,9 @@ pub fn dual_motion(
             }
         }
         let xp = factor.solve(&b);
+        // A zero right-hand side solves to exactly zero, with residual 0: no test of b needed.
         let rel = relative_residual(&jp, &xp, &b, floor.max(1e-300));
-        let inconsistent = rel > CONSISTENCY_TOLERANCE && b.iter().any(|v| v.abs() > 0.0);
+        let inconsistent = rel > CONSISTENCY_TOLERANCE;
         let mut x = vec![0.0; model.freedom_count()];
         for (k, &f) in passive.iter().enumerate() {
             x[f] = xp[k];

@@ -2,11 +2,25 @@
 //! solution, which error names it), how a failed position solve is named, and the body twists
 //! the idle-freedom count rests on. Expected outcomes come from the geometry of each case (a
 //! triangle cannot move, a locked dead centre has no second-order motion at any speed), never
-//! from screwkit's output.
+//! from screwkit's output. Each decision is checked on both velocity methods: the Lie-bracket
+//! solve and the num-dual one, which takes nothing from it.
 
-use screwkit_kinematics::motion::{VelocityProblem, body_twists};
-use screwkit_kinematics::{Failure, KinematicsError};
+use screwkit_kinematics::motion::{VelocityProblem, body_twists, dual_motion};
+use screwkit_kinematics::{Failure, Kinematics, KinematicsError};
 use screwkit_test_support::kinematics;
+
+type Rates = Result<(Vec<f64>, Vec<f64>), KinematicsError>;
+type Method = fn(&Kinematics, &[f64], &[f64], &[f64]) -> Rates;
+
+/// (name, joint rates and accelerations from input rates and accelerations at q).
+const METHODS: [(&str, Method); 2] = [
+    ("Lie brackets", |k, q, rates, accels| {
+        k.motion(q, rates, accels).map(|s| (s.qd, s.qdd))
+    }),
+    ("num-dual", |k, q, rates, accels| {
+        dual_motion(&k.model, &k.geometry, q, &k.inputs, rates, accels).map(|d| (d.qd, d.qdd))
+    }),
+];
 
 /// The locked dead centre (`four-bar-dead-centre.toml`: its second-order loop equation
 /// −(a u² + b v² + c w²) = 0 has no real solution but 0) is singular to second order whatever
@@ -18,13 +32,19 @@ fn second_order_singularity_is_found_at_any_speed() {
     let mut k = kinematics("four-bar-dead-centre.toml", &[]);
     k.set_inputs(&["O2".to_string(), "A".to_string()]).unwrap();
     let q = k.reference();
-    for lambda in [1e-4, 1e-2, 1.0, 1e2, 1e4] {
-        match k.motion(&q, &[lambda, 0.0], &[0.0, 0.0]) {
-            Err(KinematicsError::SecondOrderSingular { residual, .. }) => {
-                // The relative residual is a property of the geometry: the same at every speed.
-                assert!(residual > 1e-3, "λ = {lambda}: residual {residual}");
+    for (method, motion) in METHODS {
+        for lambda in [1e-4, 1e-2, 1.0, 1e2, 1e4] {
+            match motion(&k, &q, &[lambda, 0.0], &[0.0, 0.0]) {
+                Err(KinematicsError::SecondOrderSingular { residual, .. }) => {
+                    assert!(
+                        residual > 1e-3,
+                        "{method}, λ = {lambda}: residual {residual}"
+                    );
+                }
+                other => panic!(
+                    "{method}, λ = {lambda}: expected a second-order singularity, got {other:?}"
+                ),
             }
-            other => panic!("λ = {lambda}: expected a second-order singularity, got {other:?}"),
         }
     }
 }
@@ -36,17 +56,21 @@ fn second_order_residual_does_not_depend_on_the_speed() {
     let mut k = kinematics("four-bar-dead-centre.toml", &[]);
     k.set_inputs(&["O2".to_string(), "A".to_string()]).unwrap();
     let q = k.reference();
-    let residual = |lambda: f64| match k.motion(&q, &[lambda, 0.0], &[0.0, 0.0]) {
-        Err(KinematicsError::SecondOrderSingular { residual, .. }) => residual,
-        other => panic!("λ = {lambda}: expected a second-order singularity, got {other:?}"),
-    };
-    let r1 = residual(1.0);
-    for lambda in [1e-3, 1e3] {
-        let r = residual(lambda);
-        assert!(
-            (r - r1).abs() <= 1e-9 * r1,
-            "λ = {lambda}: residual {r}, at λ = 1: {r1}"
-        );
+    for (method, motion) in METHODS {
+        let residual = |lambda: f64| match motion(&k, &q, &[lambda, 0.0], &[0.0, 0.0]) {
+            Err(KinematicsError::SecondOrderSingular { residual, .. }) => residual,
+            other => {
+                panic!("{method}, λ = {lambda}: expected a second-order singularity, got {other:?}")
+            }
+        };
+        let r1 = residual(1.0);
+        for lambda in [1e-3, 1e3] {
+            let r = residual(lambda);
+            assert!(
+                (r - r1).abs() <= 1e-9 * r1,
+                "{method}, λ = {lambda}: residual {r}, at λ = 1: {r1}"
+            );
+        }
     }
 }
 
@@ -59,23 +83,25 @@ fn dependent_input_accelerations_are_named_as_such() {
     let mut k = kinematics("four-bar.toml", &[]);
     k.set_inputs(&["O2".to_string(), "O4".to_string()]).unwrap();
     let q = k.reference();
-    let at_rest = k.motion(&q, &[0.0, 0.0], &[0.0, 0.0]).unwrap();
-    assert!(at_rest.qd.iter().chain(&at_rest.qdd).all(|x| *x == 0.0));
-    let e = k.motion(&q, &[0.0, 0.0], &[1.0, 0.0]).unwrap_err();
-    match &e {
-        KinematicsError::InconsistentInputs { what, residual } => {
-            assert_eq!(what, "the input accelerations", "{e}");
-            assert!(*residual > 1e-3, "{e}");
+    for (method, motion) in METHODS {
+        let (qd, qdd) = motion(&k, &q, &[0.0, 0.0], &[0.0, 0.0]).unwrap();
+        assert!(qd.iter().chain(&qdd).all(|x| *x == 0.0), "{method}");
+        let e = motion(&k, &q, &[0.0, 0.0], &[1.0, 0.0]).unwrap_err();
+        match &e {
+            KinematicsError::InconsistentInputs { what, residual } => {
+                assert_eq!(what, "the input accelerations", "{method}: {e}");
+                assert!(*residual > 1e-3, "{method}: {e}");
+            }
+            other => panic!("{method}: expected inconsistent inputs, got {other:?}"),
         }
-        other => panic!("expected inconsistent inputs, got {other:?}"),
-    }
-    // The same over-specification at the rate level.
-    let e = k.motion(&q, &[1.0, 0.0], &[0.0, 0.0]).unwrap_err();
-    match &e {
-        KinematicsError::InconsistentInputs { what, .. } => {
-            assert_eq!(what, "the input rates", "{e}")
+        // The same over-specification at the rate level.
+        let e = motion(&k, &q, &[1.0, 0.0], &[0.0, 0.0]).unwrap_err();
+        match &e {
+            KinematicsError::InconsistentInputs { what, .. } => {
+                assert_eq!(what, "the input rates", "{method}: {e}")
+            }
+            other => panic!("{method}: expected inconsistent inputs, got {other:?}"),
         }
-        other => panic!("expected inconsistent inputs, got {other:?}"),
     }
 }
 

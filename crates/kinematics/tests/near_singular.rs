@@ -12,7 +12,7 @@
 
 use screwkit_graph::{Source, load};
 use screwkit_kinematics::{
-    CONDITIONING_CUTOFF, Configuration, Failure, Kinematics, KinematicsError,
+    CONDITIONING_CUTOFF, Configuration, Engine, Failure, Kinematics, KinematicsError,
 };
 use screwkit_test_support::{kinematics_of, overrides, read_graph};
 
@@ -492,6 +492,34 @@ fn four_bar_keeps_the_open_branch_through_the_near_change_point() {
                 "large step {large_step}, {deg}°: {err:e} rad from the open branch (κ = {cond:e})"
             );
         }
+    }
+}
+
+/// The sparse solver keeps the open branch through the near change point too, at its default
+/// continuation step. (It has no orientation guard — it computes no SVD — and driven through in
+/// one step of the whole drive it lands on the crossed assembly, 0.97 rad away: the dense solver
+/// is the one that refuses that step; see the module notes of `position`.)
+#[test]
+fn sparse_solver_keeps_the_open_branch_through_the_near_change_point() {
+    let gap = -1e-4;
+    let (mut k, sigma) = near_change_point(gap, false);
+    k.engine = Engine::Sparse;
+    for deg in [180.0, 210.0] {
+        let target = f64::to_radians(deg) - FB_THETA_REF;
+        let c = k
+            .position(&k.reference(), &[target])
+            .unwrap_or_else(|e| panic!("sparse, {deg}°: {e}"));
+        assert!(c.sparse, "the sparse solver answered");
+        let err = branch_error(gap, sigma, &c.q);
+        let cond = 1.0 / k.passive_conditioning(&c.q).unwrap().ratio;
+        eprintln!(
+            "four-bar gap {gap:e}, sparse, {deg}°: κ = {cond:.2e}, |q − open| = {err:.1e} rad, {} steps",
+            c.steps
+        );
+        assert!(
+            err <= cond * EPS,
+            "sparse, {deg}°: {err:e} rad from the open branch (κ = {cond:e})"
+        );
     }
 }
 

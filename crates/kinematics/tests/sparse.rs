@@ -257,3 +257,97 @@ fn sparse_rank_of_large_mechanisms_matches_their_closed_forms() {
     );
     assert_eq!(mobility("lazy-tongs.toml", &["n=400"], true).mobility, 1);
 }
+
+/// The structure's bookkeeping on the four-bar, counted by hand: one loop of four terms (below
+/// `DIRECT_TERMS`, so one block and no auxiliary unknowns), the three passive freedoms as
+/// unknowns and the input as none, and a dense 3 × 3 normal matrix: 6 entries in its lower
+/// triangle.
+#[test]
+fn the_four_bar_structure_counted_by_hand() {
+    let k = kinematics("four-bar.toml", &[]);
+    let input = k.inputs[0];
+    let passive: Vec<usize> = (0..4).filter(|&f| f != input).collect();
+    let st = SparseStructure::new(&k.model, &passive).unwrap();
+    assert_eq!(st.blocks(), 1);
+    assert_eq!(st.normal_entries(), 6);
+    assert_eq!(st.unknown_of(input), None);
+    let mut unknowns: Vec<usize> = passive.iter().map(|&f| st.unknown_of(f).unwrap()).collect();
+    unknowns.sort();
+    assert_eq!(unknowns, [0, 1, 2]);
+}
+
+/// `loop_apply_transpose` is the adjoint of `loop_apply`: ⟨J v, w⟩ = ⟨v, Jᵀ w⟩ for any v, w
+/// (here fixed pseudo-random ones), on a single loop and on a ring whose long loop is cut into
+/// segments.
+#[test]
+fn the_loop_transpose_is_the_adjoint() {
+    for (file, params) in [
+        ("bennett.toml", &[][..]),
+        ("tsdam-ring.toml", &["units=12"][..]),
+    ] {
+        let k = kinematics(file, params);
+        let n = k.model.freedom_count();
+        let all: Vec<usize> = (0..n).collect();
+        let st = SparseStructure::new(&k.model, &all).unwrap();
+        let state = screwkit_kinematics::engine::evaluate(&k.model, &k.geometry, &vec![0.0; n]);
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let v: Vec<f64> = (0..n).map(|_| next()).collect();
+        let w: Vec<[f64; 6]> = (0..k.model.loops.len())
+            .map(|_| std::array::from_fn(|_| next()))
+            .collect();
+        let jv = st.loop_apply(&state.columns, &v);
+        let jtw = st.loop_apply_transpose(&state.columns, &w, n);
+        let lhs: f64 = jv
+            .iter()
+            .flatten()
+            .zip(w.iter().flatten())
+            .map(|(a, b)| a * b)
+            .sum();
+        let rhs: f64 = v.iter().zip(&jtw).map(|(a, b)| a * b).sum();
+        let size: f64 = jv.iter().flatten().map(|x| x.abs()).sum();
+        assert!(size > 1e-3, "{file}: J v vanished");
+        assert!(
+            (lhs - rhs).abs() <= 1e-12 * size,
+            "{file}: ⟨Jv, w⟩ = {lhs:e}, ⟨v, Jᵀw⟩ = {rhs:e}"
+        );
+    }
+}
+
+/// Every failure says what it is in words a user can act on; the ill-conditioned one states the
+/// memory budget of the sparse QR it refused (`QR_MEMORY`, 256 MiB).
+#[test]
+fn sparse_failures_explain_themselves() {
+    for (failure, words) in [
+        (
+            SparseFailure::Unconstrained { freedom: 3 },
+            &["freedom 3 is in no loop"][..],
+        ),
+        (
+            SparseFailure::NotPositiveDefinite,
+            &["dependent", "singular configuration", "smaller copy"][..],
+        ),
+        (
+            SparseFailure::IllConditioned { residual: 2.5e-9 },
+            &["ill-conditioned", "2.5e-9", "256 MB"][..],
+        ),
+        (
+            SparseFailure::Inconsistent { residual: 1.5e-3 },
+            &["no exact solution", "1.5e-3"][..],
+        ),
+        (
+            SparseFailure::Factorization("out of memory".into()),
+            &["sparse factorisation failed: out of memory"][..],
+        ),
+    ] {
+        let text = failure.to_string();
+        for w in words {
+            assert!(text.contains(w), "{failure:?}: `{text}` lacks `{w}`");
+        }
+    }
+}
