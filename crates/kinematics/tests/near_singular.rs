@@ -11,6 +11,7 @@
 //!    closed form) wherever it exists, and names the dead centre where it does not.
 
 use screwkit_graph::{Source, load};
+use screwkit_kinematics::sparse::{QR_TRIGGER, SparseStructure};
 use screwkit_kinematics::{
     CONDITIONING_CUTOFF, Configuration, Engine, Failure, Kinematics, KinematicsError,
 };
@@ -315,6 +316,59 @@ fn slider_crank_refuses_below_the_conditioning_cut_off() {
                 other => panic!("δ = {delta:e}: expected the workspace boundary, got {other:?}"),
             }
         }
+    }
+}
+
+/// At 1e-14 of the stroke from its end (κ ≈ 2e7, far below the dense cut-off) the sparse
+/// normal equations square the condition number to about 1e-1/ε: their refinement stalls above
+/// `QR_TRIGGER` (measured 1.9e-9), and the sparse QR of the system, which does not square it,
+/// is asked and kept only because its residual is smaller (measured 5.4e-10). Both answers are
+/// within κ·ε of the closed form. At the closed-form configuration itself, so no position solve
+/// is involved.
+#[test]
+fn sparse_qr_takes_over_where_the_normal_equations_stall() {
+    let k = slider_driven();
+    let (_, length) = stroke();
+    let center = [k.model.center.x, k.model.center.y];
+    let truth = slider_crank(1e-14 * length, XD, 0.0, center, k.model.length_scale);
+    let cond = 1.0 / truth.ratio;
+    assert!(cond > 1e6, "κ = {cond:e}");
+    let passive = [0, 1, 2];
+    let st = SparseStructure::new(&k.model, &passive).unwrap();
+    let state = screwkit_kinematics::engine::evaluate(&k.model, &k.geometry, &truth.q);
+    let factor = st.factor(&state.columns).unwrap();
+    let rhs = factor.rhs(None, &[0.0, 0.0, 0.0, XD]);
+    let rates = |x: &[f64]| -> Vec<f64> {
+        passive
+            .iter()
+            .map(|&f| x[st.unknown_of(f).unwrap()])
+            .collect()
+    };
+    let (normal, rel_normal) = factor.solve_with(&rhs, XD, false);
+    let (qr, rel_qr) = factor.solve_with(&rhs, XD, true);
+    let err = |x: &[f64]| relative_error(&rates(x), &truth.qd[..3]);
+    eprintln!(
+        "slider-crank 1e-14 of the stroke, κ = {cond:.2e}: normal equations residual {rel_normal:.1e}, error {:.1e}; sparse QR residual {rel_qr:.1e}, error {:.1e}",
+        err(&normal),
+        err(&qr)
+    );
+    assert!(
+        rel_normal > QR_TRIGGER,
+        "the normal equations did not stall: {rel_normal:e}"
+    );
+    // The QR answer is returned only when it is better: strictly smaller means it was made.
+    assert!(
+        rel_qr < rel_normal,
+        "QR residual {rel_qr:e}, normal {rel_normal:e}"
+    );
+    assert!(!factor.qr_refused());
+    for (what, x) in [("normal equations", &normal), ("QR", &qr)] {
+        assert!(
+            err(x) <= cond * EPS,
+            "{what}: rates off by {:e} (κ·ε = {:e})",
+            err(x),
+            cond * EPS
+        );
     }
 }
 
