@@ -500,11 +500,6 @@ impl SparseFactor<'_> {
         matches!(self.qr.get(), Some(None))
     }
 
-    /// The term columns (conditioned) the factorisation was built from.
-    pub fn columns(&self) -> &[[f64; 6]] {
-        &self.c
-    }
-
     /// A x per block (six rows each).
     fn apply(&self, x: &[f64]) -> Vec<[f64; 6]> {
         let s = self.structure;

@@ -6,6 +6,7 @@
 //! solve and the num-dual one, which takes nothing from it.
 
 use screwkit_kinematics::motion::{VelocityProblem, body_twists, dual_motion};
+use screwkit_kinematics::position::newton;
 use screwkit_kinematics::{Failure, Kinematics, KinematicsError};
 use screwkit_test_support::kinematics;
 
@@ -147,4 +148,27 @@ fn body_twists_are_the_motion_s_twists() {
             assert!(d <= 1e-12 * scale, "{file}, body {b}: {d:e}");
         }
     }
+}
+
+/// Newton's corrector from a poor start: the four-bar's reference (a closed configuration, q = 0)
+/// with its passive joints pushed off by up to 0.5 rad. The residual may shrink slowly at first
+/// and must then converge quadratically back to the same configuration; the stall test (a
+/// residual that fails to halve, from the fifth iteration on) must not fire on the way.
+#[test]
+fn newton_returns_from_a_poor_start() {
+    let k = kinematics("four-bar.toml", &[]);
+    let passive: Vec<usize> = (0..4).filter(|f| !k.inputs.contains(f)).collect();
+    let mut most = 0;
+    for d in [0.05, 0.2, 0.5] {
+        let mut q = k.reference();
+        for (&f, w) in passive.iter().zip([1.0, -0.7, 0.4]) {
+            q[f] += d * w;
+        }
+        let (q, iterations) = newton(&k.model, &k.geometry, q, &passive, &k.options)
+            .unwrap_or_else(|(_, e)| panic!("d = {d}: {e}"));
+        eprintln!("four-bar pushed off by {d} rad: {iterations} Newton iterations");
+        assert!(q.iter().all(|x| x.abs() < 1e-12), "d = {d}: {q:?}");
+        most = most.max(iterations);
+    }
+    assert!(most >= 6, "the hardest start took only {most} iterations");
 }
