@@ -689,3 +689,54 @@ impl SparseFactor<'_> {
 fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solve::Kinematics;
+    use screwkit_graph::{Source, Topology, load};
+
+    /// The factor's A and Aᵀ, auxiliary running sums included, are adjoint:
+    /// ⟨A x, b⟩ = ⟨x, Aᵀ b⟩ for fixed pseudo-random x and b. (A wrong Aᵀ is invisible to a
+    /// consistent solve, which refinement drives to r = 0 whatever Aᵀ it uses, but not to a
+    /// least-squares one.) On the 12-unit TSDAM ring, whose long loop is cut into segments.
+    #[test]
+    fn the_augmented_transpose_is_the_adjoint() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../graphs/tsdam-ring.toml");
+        let text = std::fs::read_to_string(path).unwrap();
+        let m = load(&Source::new(path, text), &[]).unwrap();
+        let k = Kinematics::new(&m, &Topology::new(&m)).unwrap();
+        let n = k.model.freedom_count();
+        let unknowns: Vec<usize> = (0..n).filter(|f| !k.inputs.contains(f)).collect();
+        let st = SparseStructure::new(&k.model, &unknowns).unwrap();
+        assert!(st.unknowns > unknowns.len(), "no auxiliary unknowns");
+        let state = crate::engine::evaluate(&k.model, &k.geometry, &vec![0.0; n]);
+        let factor = st.factor(&state.columns).unwrap();
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let x: Vec<f64> = (0..st.unknowns).map(|_| next()).collect();
+        let b: Vec<[f64; 6]> = (0..st.blocks())
+            .map(|_| std::array::from_fn(|_| next()))
+            .collect();
+        let ax = factor.apply(&x);
+        let atb = factor.apply_transpose(&b);
+        let lhs: f64 = ax
+            .iter()
+            .flatten()
+            .zip(b.iter().flatten())
+            .map(|(p, q)| p * q)
+            .sum();
+        let rhs: f64 = x.iter().zip(&atb).map(|(p, q)| p * q).sum();
+        let size: f64 = ax.iter().flatten().map(|v| v.abs()).sum();
+        assert!(size > 1e-3, "A x vanished");
+        assert!(
+            (lhs - rhs).abs() <= 1e-12 * size,
+            "⟨Ax, b⟩ = {lhs:e}, ⟨x, Aᵀb⟩ = {rhs:e}"
+        );
+    }
+}
