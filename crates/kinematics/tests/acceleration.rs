@@ -28,6 +28,7 @@ fn max_abs(v: &[f64]) -> f64 {
 
 #[test]
 fn lie_bracket_and_num_dual_accelerations_agree() {
+    let mut points = 0;
     for &(file, targets) in CASES {
         let k = kinematics(file, &[]);
         assert_eq!(k.inputs.len(), targets.len(), "{file}");
@@ -64,6 +65,8 @@ fn lie_bracket_and_num_dual_accelerations_agree() {
         // Points: twists and brackets along (a)'s motion against the second derivative of
         // E_b(q(t)) p along (b)'s.
         let pts = dual_point_motion(&k.model, &k.geometry, &c.q, &dual.qd, &dual.qdd);
+        assert_eq!(pts.len(), k.model.point_ids.len(), "{file}: every point");
+        points += pts.len();
         for (i, (a, b)) in s.points.iter().zip(&pts).enumerate() {
             let sv = a.velocity.norm().max(1e-3);
             let sa = a.acceleration.norm().max(1e-3);
@@ -78,6 +81,7 @@ fn lie_bracket_and_num_dual_accelerations_agree() {
             );
         }
     }
+    assert!(points >= 5, "only {points} points compared");
 }
 
 /// A unit direction in input space with every component nonzero: (1) for one input,

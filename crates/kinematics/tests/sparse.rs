@@ -351,3 +351,24 @@ fn sparse_failures_explain_themselves() {
         }
     }
 }
+
+/// Dependent inputs on the sparse engine itself (the facade hands them to the dense solver):
+/// the four-bar driven at both grounded pivots, crank turning and rocker held, has no rates —
+/// the rest is a rigid triangle. The failure is an inconsistency, not an ill-conditioned
+/// system whose QR was refused.
+#[test]
+fn sparse_rates_of_dependent_inputs_are_inconsistent() {
+    let mut k = kinematics("four-bar.toml", &[]);
+    k.set_inputs(&["O2".to_string(), "O4".to_string()]).unwrap();
+    let unknowns: Vec<usize> = (0..4).filter(|f| !k.inputs.contains(f)).collect();
+    let st = SparseStructure::new(&k.model, &unknowns).unwrap();
+    let state = screwkit_kinematics::engine::evaluate(&k.model, &k.geometry, &k.reference());
+    let factor = st.factor(&state.columns).unwrap();
+    let mut known = vec![0.0; 4];
+    known[k.inputs[0]] = 1.0;
+    match screwkit_kinematics::engine::velocity(&st, &factor, &known) {
+        Err(SparseFailure::Inconsistent { residual }) => assert!(residual > 1e-3, "{residual:e}"),
+        other => panic!("expected an inconsistency, got {other:?}"),
+    }
+    assert!(!factor.qr_refused());
+}
