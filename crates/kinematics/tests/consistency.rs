@@ -172,3 +172,30 @@ fn newton_returns_from_a_poor_start() {
     }
     assert!(most >= 6, "the hardest start took only {most} iterations");
 }
+
+/// Both dense velocity methods refuse a matrix above the dense limit (`MAX_DENSE_ENTRIES`)
+/// before allocating it: lazy tongs of 600 cells have 600 loops and 1801 freedoms, a
+/// 3600 × 1801 matrix of 6.5e6 entries.
+#[test]
+fn dense_motion_refuses_what_does_not_fit() {
+    let k = kinematics("lazy-tongs.toml", &["n=600"]);
+    let q = k.reference();
+    assert_eq!((k.model.loops.len(), k.model.freedom_count()), (600, 1801));
+    let refused = |r: Result<(), KinematicsError>| match r {
+        Err(KinematicsError::TooLarge { rows, cols }) => assert_eq!((rows, cols), (3600, 1801)),
+        other => panic!("expected the dense limit, got {other:?}"),
+    };
+    refused(dual_motion(&k.model, &k.geometry, &q, &k.inputs, &[1.0], &[0.0]).map(|_| ()));
+    refused(VelocityProblem::new(&k.model, &k.geometry, &q, &k.inputs).map(|_| ()));
+}
+
+/// With every freedom an input nothing is passive: the (empty) passive Jacobian determines its
+/// nothing perfectly, ratio 1 and rank 0 — not 0/0.
+#[test]
+fn nothing_passive_is_perfectly_conditioned() {
+    let mut k = kinematics("four-bar.toml", &[]);
+    let all: Vec<String> = k.model.freedoms.iter().map(|f| f.label.clone()).collect();
+    k.set_inputs(&all).unwrap();
+    let c = k.passive_conditioning(&k.reference()).unwrap();
+    assert_eq!((c.ratio, c.rank), (1.0, 0));
+}
