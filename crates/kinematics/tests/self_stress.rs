@@ -6,7 +6,7 @@
 use screwkit_graph::{Mechanism, Source, Topology, load};
 use screwkit_kinematics::constraint::ConstraintMatrix;
 use screwkit_kinematics::{DEFAULT_RANK_TOLERANCE, Mobility, SelfStress};
-use screwkit_test_support::load_graph;
+use screwkit_test_support::{load_graph, read_graph};
 
 fn analyse(m: &Mechanism) -> (Mobility, SelfStress) {
     let topology = Topology::new(m);
@@ -54,58 +54,10 @@ fn a_planar_linkage_carries_its_out_of_plane_wrenches_at_every_joint() {
 /// RSSR's loop has full rank 6 (8 freedoms, mobility 2 with its idle spin, redundant 0); the
 /// four-bar's has rank 3. So all three states live in the four-bar's loop: its four joints
 /// carry three each, the RSSR's none — they could be released without a change of mobility.
-const FOUR_BAR_AND_RSSR: &str = r#"
-name = "a planar four-bar and an RSSR on one frame"
-ground = "frame"
-
-[params]
-d = 0.10
-a = 0.04
-b = 0.12
-c = 0.09
-theta = "60 deg"
-Ax = "a*cos(theta)"
-Ay = "a*sin(theta)"
-e = "sqrt((d - Ax)^2 + Ay^2)"
-phi = "atan2(-Ay, d - Ax)"
-gamma = "acos((b^2 + e^2 - c^2)/(2*b*e))"
-Bx = "Ax + b*cos(phi + gamma)"
-By = "Ay + b*sin(phi + gamma)"
-r = 0.04
-t = "30 deg"
-oy = 0.18
-oz = 0.06
-s = 0.08
-psi = "250 deg"
-
-[[joint]]
-id = "O2"
-kind = "revolute"
-bodies = ["frame", "crank"]
-at = [0, 0, 0]
-axis = [0, 0, 1]
-
-[[joint]]
-id = "A"
-kind = "revolute"
-bodies = ["crank", "coupler"]
-at = ["Ax", "Ay", 0]
-axis = [0, 0, 1]
-
-[[joint]]
-id = "B"
-kind = "revolute"
-bodies = ["coupler", "rocker"]
-at = ["Bx", "By", 0]
-axis = [0, 0, 1]
-
-[[joint]]
-id = "O4"
-kind = "revolute"
-bodies = ["frame", "rocker"]
-at = ["d", 0, 0]
-axis = [0, 0, 1]
-
+///
+/// The RSSR of `rssr.toml` with its numbers evaluated (the four-bar's file has its own
+/// params), one metre above the four-bar on the same frame, appended to `four-bar.toml`.
+const RSSR_ABOVE: &str = r#"
 [[joint]]
 id = "R1"
 kind = "revolute"
@@ -117,32 +69,26 @@ axis = [0, 0, 1]
 id = "SA"
 kind = "spherical"
 bodies = ["crank2", "coupler2"]
-at = ["r*cos(t)", "r*sin(t)", 1]
+at = [0.034641016151377546, 0.019999999999999997, 1]
 
 [[joint]]
 id = "SB"
 kind = "spherical"
 bodies = ["coupler2", "rocker2"]
-at = [0, "oy + s*cos(psi)", "1 + oz + s*sin(psi)"]
+at = [0, 0.1526383885339465, 0.9848245903371273]
 
 [[joint]]
 id = "R2"
 kind = "revolute"
 bodies = ["rocker2", "frame"]
-at = [0, "oy", "1 + oz"]
+at = [0, 0.18, 1.06]
 axis = [1, 0, 0]
-
-[input]
-joints = ["O2", "R1"]
 "#;
 
 #[test]
 fn a_loop_of_full_rank_carries_no_self_stress() {
-    let m = load(
-        &Source::new("four-bar-and-rssr.toml", FOUR_BAR_AND_RSSR.to_string()),
-        &[],
-    )
-    .unwrap();
+    let text = read_graph("four-bar.toml") + RSSR_ABOVE;
+    let m = load(&Source::new("four-bar-and-rssr.toml", text), &[]).unwrap();
     let (mobility, s) = analyse(&m);
     assert_eq!((mobility.rank, mobility.mobility), (9, 3));
     assert_eq!(s.states, 3);
