@@ -511,6 +511,9 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 #[cfg(test)]
+mod follow_tests;
+
+#[cfg(test)]
 mod tests {
     //! The naming of a failure, case by case: each evidence is written by hand to sit on one
     //! side of one rule (and on the threshold itself where the rule is a strict inequality).
