@@ -165,7 +165,10 @@ fn rate_solve(
     let (x, rel) = factor.solve_with(&rhs, floor, true);
     if rel > CONSISTENCY_TOLERANCE && rhs.iter().flatten().any(|v| *v != 0.0) {
         return Err(if factor.qr_refused() {
-            SparseFailure::IllConditioned { residual: rel }
+            SparseFailure::IllConditioned {
+                residual: rel,
+                qr_memory: structure.qr_memory(),
+            }
         } else {
             SparseFailure::Inconsistent { residual: rel }
         });

@@ -48,7 +48,8 @@ const NONE: u32 = u32::MAX;
 /// again by sparse QR.
 pub const QR_TRIGGER: f64 = 1e-12;
 
-/// The most memory the QR fallback may take (its factors' values and indices).
+/// The most memory the QR fallback may take by default (its factors' values and indices); see
+/// [`SparseStructure::with_qr_memory`].
 pub const QR_MEMORY: usize = 256 << 20;
 
 /// Refinement steps of the corrected semi-normal equations, at most.
@@ -99,8 +100,9 @@ pub enum SparseFailure {
     /// The solve left a relative residual above the consistency tolerance on the original rows.
     Inconsistent { residual: f64 },
     /// The refined normal equations left `residual` and the sparse QR that would resolve it is
-    /// above [`QR_MEMORY`]: too ill-conditioned for this solver.
-    IllConditioned { residual: f64 },
+    /// above the structure's memory limit for it (`qr_memory` bytes, [`QR_MEMORY`] unless set):
+    /// too ill-conditioned for this solver.
+    IllConditioned { residual: f64, qr_memory: usize },
     /// faer reported something other than a numerical failure (out of memory, index overflow).
     Factorization(String),
 }
@@ -115,10 +117,13 @@ impl std::fmt::Display for SparseFailure {
                 f,
                 "the passive columns are dependent (non-positive pivot): a singular configuration, or inputs that do not fix the motion here (the dense SVD that would tell which is beyond its size limit: analyse a smaller copy of the mechanism)"
             ),
-            SparseFailure::IllConditioned { residual } => write!(
+            SparseFailure::IllConditioned {
+                residual,
+                qr_memory,
+            } => write!(
                 f,
                 "the rate equations are too ill-conditioned for the sparse normal equations (relative residual {residual:.1e} after refinement) and their sparse QR would take more than {} MB",
-                QR_MEMORY >> 20
+                qr_memory >> 20
             ),
             SparseFailure::Inconsistent { residual } => {
                 write!(
@@ -159,6 +164,8 @@ pub struct SparseStructure {
     a_source: Vec<Entry>,
     /// Its symbolic QR analysis, made the first time a solve needs it.
     symbolic_qr: OnceLock<Result<SymbolicQr<u32>, String>>,
+    /// The most memory that QR may take, bytes.
+    qr_memory: usize,
 }
 
 /// The value of an entry of A: a component of a term's column, or ±1 of a running sum.
@@ -346,6 +353,7 @@ impl SparseStructure {
             a_row_idx,
             a_source,
             symbolic_qr: OnceLock::new(),
+            qr_memory: QR_MEMORY,
             unknown_freedoms: unknown_freedoms.to_vec(),
             unknowns,
             unknown_of,
@@ -412,6 +420,20 @@ impl SparseStructure {
     /// Number of six-row blocks.
     pub fn blocks(&self) -> usize {
         self.blocks.len()
+    }
+
+    /// The same structure with at most `bytes` for the sparse QR that rate solves fall back to
+    /// when the normal equations are not accurate enough (default [`QR_MEMORY`]); above it such
+    /// a solve fails as [`SparseFailure::IllConditioned`]. Set it before the first solve: the
+    /// decision is made once per structure.
+    pub fn with_qr_memory(mut self, bytes: usize) -> Self {
+        self.qr_memory = bytes;
+        self
+    }
+
+    /// The most memory the QR fallback may take, bytes.
+    pub fn qr_memory(&self) -> usize {
+        self.qr_memory
     }
 
     /// The unknown of a freedom, if it is one.
@@ -630,14 +652,14 @@ impl SparseFactor<'_> {
                     .get_or_init(|| {
                         let pattern = s.a_pattern();
                         // The QR's factors can fill far beyond the normal equations' (a long
-                        // planar chain); refuse it above QR_MEMORY rather than swap.
+                        // planar chain); refuse it above the limit rather than swap.
                         let sizes = faer::sparse::linalg::qr::factorize_symbolic_qr(
                             pattern,
                             Default::default(),
                         )
                         .map_err(|e| format!("{e:?}"))?;
                         let bytes = 8 * sizes.len_val() + 4 * sizes.len_idx();
-                        if bytes > QR_MEMORY {
+                        if bytes > s.qr_memory {
                             return Err(format!("the sparse QR would take {bytes} bytes"));
                         }
                         SymbolicQr::try_new(pattern).map_err(|e| format!("{e:?}"))

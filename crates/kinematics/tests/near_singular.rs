@@ -11,7 +11,7 @@
 //!    closed form) wherever it exists, and names the dead centre where it does not.
 
 use screwkit_graph::{Source, load};
-use screwkit_kinematics::sparse::{QR_TRIGGER, SparseStructure};
+use screwkit_kinematics::sparse::{QR_MEMORY, QR_TRIGGER, SparseFailure, SparseStructure};
 use screwkit_kinematics::{
     CONDITIONING_CUTOFF, Configuration, Engine, Failure, Kinematics, KinematicsError,
 };
@@ -625,6 +625,50 @@ fn four_bar_names_the_dead_centre_short_of_the_change_point() {
                 );
             }
             other => panic!("large step {large_step}: expected the dead centre, got {other:?}"),
+        }
+    }
+}
+
+/// Closer still, 1e-16 of the stroke (κ ≈ 2.4e8): the refined normal equations leave a relative
+/// residual above the consistency tolerance (measured 8e-5), and only the sparse QR gives rates
+/// that solve the equations (measured 9e-9). A structure allowed no memory for that QR cannot
+/// have it, and the rate solve names the cause — too ill-conditioned for the normal equations,
+/// with the memory limit that stopped the QR — instead of calling the equations inconsistent.
+#[test]
+fn sparse_rates_without_memory_for_the_qr_are_named_ill_conditioned() {
+    let k = slider_driven();
+    let (_, length) = stroke();
+    let center = [k.model.center.x, k.model.center.y];
+    let truth = slider_crank(1e-16 * length, XD, 0.0, center, k.model.length_scale);
+    let passive = [0, 1, 2];
+    let state = screwkit_kinematics::engine::evaluate(&k.model, &k.geometry, &truth.q);
+    let known = [0.0, 0.0, 0.0, XD];
+    for (qr_memory, allowed) in [(QR_MEMORY, true), (0, false)] {
+        let st = SparseStructure::new(&k.model, &passive)
+            .unwrap()
+            .with_qr_memory(qr_memory);
+        let factor = st.factor(&state.columns).unwrap();
+        let result = screwkit_kinematics::engine::velocity(&st, &factor, &known);
+        eprintln!(
+            "slider-crank 1e-16 of the stroke, κ = {:.2e}, QR memory {qr_memory}: {result:?}",
+            1.0 / truth.ratio
+        );
+        assert_eq!(factor.qr_refused(), !allowed);
+        match result {
+            Ok(qd) if allowed => {
+                let err = relative_error(&qd[..3], &truth.qd[..3]);
+                let cond = 1.0 / truth.ratio;
+                eprintln!("  rates off by {err:.1e} (κ·ε = {:.1e})", cond * EPS);
+                assert!(err <= cond * EPS, "rates off by {err:e}");
+            }
+            Err(SparseFailure::IllConditioned {
+                residual,
+                qr_memory: limit,
+            }) if !allowed => {
+                assert!(residual > 1e-7, "{residual:e}");
+                assert_eq!(limit, 0);
+            }
+            other => panic!("QR memory {qr_memory}: {other:?}"),
         }
     }
 }

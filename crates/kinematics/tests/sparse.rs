@@ -333,7 +333,10 @@ fn sparse_failures_explain_themselves() {
             &["dependent", "singular configuration", "smaller copy"][..],
         ),
         (
-            SparseFailure::IllConditioned { residual: 2.5e-9 },
+            SparseFailure::IllConditioned {
+                residual: 2.5e-9,
+                qr_memory: 256 << 20,
+            },
             &["ill-conditioned", "2.5e-9", "256 MB"][..],
         ),
         (
