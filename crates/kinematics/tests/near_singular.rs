@@ -319,6 +319,16 @@ fn slider_crank_refuses_below_the_conditioning_cut_off() {
     }
 }
 
+/// The slider-driven slider-crank and its closed form `fraction` of the stroke before its far
+/// end, slider rate `XD`.
+fn slider_near_the_stroke_end(fraction: f64) -> (Kinematics, SliderCrank) {
+    let k = slider_driven();
+    let (_, length) = stroke();
+    let center = [k.model.center.x, k.model.center.y];
+    let truth = slider_crank(fraction * length, XD, 0.0, center, k.model.length_scale);
+    (k, truth)
+}
+
 /// At 1e-14 of the stroke from its end (κ ≈ 2e7, far below the dense cut-off) the sparse
 /// normal equations square the condition number to about 1e-1/ε: their refinement stalls above
 /// `QR_TRIGGER` (measured 1.9e-9), and the sparse QR of the system, which does not square it,
@@ -327,10 +337,7 @@ fn slider_crank_refuses_below_the_conditioning_cut_off() {
 /// is involved.
 #[test]
 fn sparse_qr_takes_over_where_the_normal_equations_stall() {
-    let k = slider_driven();
-    let (_, length) = stroke();
-    let center = [k.model.center.x, k.model.center.y];
-    let truth = slider_crank(1e-14 * length, XD, 0.0, center, k.model.length_scale);
+    let (k, truth) = slider_near_the_stroke_end(1e-14);
     let cond = 1.0 / truth.ratio;
     assert!(cond > 1e6, "κ = {cond:e}");
     let passive = [0, 1, 2];
@@ -636,10 +643,7 @@ fn four_bar_names_the_dead_centre_short_of_the_change_point() {
 /// with the memory limit that stopped the QR — instead of calling the equations inconsistent.
 #[test]
 fn sparse_rates_without_memory_for_the_qr_are_named_ill_conditioned() {
-    let k = slider_driven();
-    let (_, length) = stroke();
-    let center = [k.model.center.x, k.model.center.y];
-    let truth = slider_crank(1e-16 * length, XD, 0.0, center, k.model.length_scale);
+    let (k, truth) = slider_near_the_stroke_end(1e-16);
     let passive = [0, 1, 2];
     let state = screwkit_kinematics::engine::evaluate(&k.model, &k.geometry, &truth.q);
     let known = [0.0, 0.0, 0.0, XD];
