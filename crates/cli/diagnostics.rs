@@ -113,16 +113,25 @@ impl SourceCode for CharColumns {
     }
 }
 
-/// Print the error once on stderr and return its exit status.
-pub fn report(err: CliError) -> ExitCode {
+/// Install the report handler. miette captures the handler when a report is *made*, so this
+/// runs first in `main`, before any error exists.
+pub fn install() {
     let _ = miette::set_hook(Box::new(|_| {
         Box::new(
             miette::MietteHandlerOpts::new()
                 .terminal_links(false)
                 .width(100)
+                // No wrapping: textwrap breaks a long path at its hyphens and slashes, and a
+                // `file:line:column` split over two lines is no longer a location an editor or
+                // a script can read. Terminals wrap long lines themselves.
+                .wrap_lines(false)
                 .build(),
         )
     }));
+}
+
+/// Print the error once on stderr and return its exit status.
+pub fn report(err: CliError) -> ExitCode {
     match err {
         CliError::Input(r) => {
             eprintln!("{r:?}");

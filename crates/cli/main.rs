@@ -18,6 +18,7 @@ use clap::Parser;
 
 fn main() -> std::process::ExitCode {
     restore_default_sigpipe();
+    diagnostics::install();
     screwkit_kinematics::single_threaded();
     let cli = args::Cli::parse();
     match commands::run(cli) {
