@@ -290,13 +290,7 @@ fn the_loop_transpose_is_the_adjoint() {
         let all: Vec<usize> = (0..n).collect();
         let st = SparseStructure::new(&k.model, &all).unwrap();
         let state = screwkit_kinematics::engine::evaluate(&k.model, &k.geometry, &vec![0.0; n]);
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = screwkit_test_support::noise(0x2545_f491_4f6c_dd1d);
         let v: Vec<f64> = (0..n).map(|_| next()).collect();
         let w: Vec<[f64; 6]> = (0..k.model.loops.len())
             .map(|_| std::array::from_fn(|_| next()))

@@ -1,6 +1,6 @@
 //! Helpers the workspace's tests share, written once: the example graph files ([`graphs`]) and
 //! the planar four-bar's closed form ([`four_bar`]), the independent truth several kinematics
-//! tests check the solver against.
+//! tests check the solver against, and reproducible test vectors ([`noise`]).
 //!
 //! A dev-dependency only (`publish = false`): no library crate depends on it. The CLI's
 //! end-to-end harness lives in `tests/common/mod.rs` instead, because only the top-level
@@ -8,9 +8,11 @@
 
 pub mod four_bar;
 pub mod graphs;
+pub mod noise;
 
 pub use four_bar::{FourBar, Pose};
 pub use graphs::{
     graph_files, graph_path, graphs_dir, kinematics, kinematics_of, load_graph, overrides,
     read_graph,
 };
+pub use noise::noise;
