@@ -6,8 +6,8 @@
 //! solve and the num-dual one, which takes nothing from it.
 
 use screwkit_kinematics::motion::{VelocityProblem, body_twists, dual_motion};
-use screwkit_kinematics::position::newton;
-use screwkit_kinematics::{Failure, Kinematics, KinematicsError};
+use screwkit_kinematics::position::{continue_to, newton};
+use screwkit_kinematics::{Failure, Kinematics, KinematicsError, SolverOptions};
 use screwkit_test_support::kinematics;
 
 type Rates = Result<(Vec<f64>, Vec<f64>), KinematicsError>;
@@ -173,9 +173,9 @@ fn newton_returns_from_a_poor_start() {
     assert!(most >= 6, "the hardest start took only {most} iterations");
 }
 
-/// Both dense velocity methods refuse a matrix above the dense limit (`MAX_DENSE_ENTRIES`)
-/// before allocating it: lazy tongs of 600 cells have 600 loops and 1801 freedoms, a
-/// 3600 × 1801 matrix of 6.5e6 entries.
+/// Both dense velocity methods and the dense position solver refuse a matrix above the dense
+/// limit (`MAX_DENSE_ENTRIES`) before allocating it: lazy tongs of 600 cells have 600 loops and
+/// 1801 freedoms, a 3600 × 1801 matrix of 6.5e6 entries.
 #[test]
 fn dense_motion_refuses_what_does_not_fit() {
     let k = kinematics("lazy-tongs.toml", &["n=600"]);
@@ -187,6 +187,8 @@ fn dense_motion_refuses_what_does_not_fit() {
     };
     refused(dual_motion(&k.model, &k.geometry, &q, &k.inputs, &[1.0], &[0.0]).map(|_| ()));
     refused(VelocityProblem::new(&k.model, &k.geometry, &q, &k.inputs).map(|_| ()));
+    let opts = SolverOptions::default();
+    refused(continue_to(&k.model, &k.geometry, &q, &k.inputs, &[0.1], &opts).map(|_| ()));
 }
 
 /// With every freedom an input nothing is passive: the (empty) passive Jacobian determines its

@@ -332,9 +332,12 @@ fn slider_near_the_stroke_end(fraction: f64) -> (Kinematics, SliderCrank) {
 /// At 1e-14 of the stroke from its end (κ ≈ 2e7, far below the dense cut-off) the sparse
 /// normal equations square the condition number to about 1e-1/ε: their refinement stalls above
 /// `QR_TRIGGER` (measured 1.9e-9), and the sparse QR of the system, which does not square it,
-/// is asked and kept only because its residual is smaller (measured 5.4e-10). Both answers are
-/// within κ·ε of the closed form. At the closed-form configuration itself, so no position solve
-/// is involved.
+/// is asked and kept only because its residual is smaller (measured 5.4e-10). At the
+/// closed-form configuration itself, so no position solve is involved, both answers are as
+/// accurate as a backward-stable method can be: error ≤ 10 κ ε with ε the machine epsilon
+/// (measured 5.1e-10 and 4.8e-10 against 10 κ ε = 5.4e-8). That is what the refinement of the
+/// corrected semi-normal equations buys (Björck 1987): the normal equations alone, or stopped
+/// after their first refinement, leave errors of order κ² ε (1.5e-6 measured with one).
 #[test]
 fn sparse_qr_takes_over_where_the_normal_equations_stall() {
     let (k, truth) = slider_near_the_stroke_end(1e-14);
@@ -369,12 +372,12 @@ fn sparse_qr_takes_over_where_the_normal_equations_stall() {
         "QR residual {rel_qr:e}, normal {rel_normal:e}"
     );
     assert!(!factor.qr_refused());
+    let bound = 10.0 * cond * f64::EPSILON;
     for (what, x) in [("normal equations", &normal), ("QR", &qr)] {
         assert!(
-            err(x) <= cond * EPS,
-            "{what}: rates off by {:e} (κ·ε = {:e})",
+            err(x) <= bound,
+            "{what}: rates off by {:e} (10 κ ε = {bound:e})",
             err(x),
-            cond * EPS
         );
     }
 }
@@ -638,7 +641,7 @@ fn four_bar_names_the_dead_centre_short_of_the_change_point() {
 
 /// Closer still, 1e-16 of the stroke (κ ≈ 2.4e8): the refined normal equations leave a relative
 /// residual above the consistency tolerance (measured 8e-5), and only the sparse QR gives rates
-/// that solve the equations (measured 9e-9). A structure allowed no memory for that QR cannot
+/// that solve the equations (measured 9e-9). A structure allowed one byte for that QR cannot
 /// have it, and the rate solve names the cause — too ill-conditioned for the normal equations,
 /// with the memory limit that stopped the QR — instead of calling the equations inconsistent.
 #[test]
@@ -647,7 +650,7 @@ fn sparse_rates_without_memory_for_the_qr_are_named_ill_conditioned() {
     let passive = [0, 1, 2];
     let state = screwkit_kinematics::engine::evaluate(&k.model, &k.geometry, &truth.q);
     let known = [0.0, 0.0, 0.0, XD];
-    for (qr_memory, allowed) in [(QR_MEMORY, true), (0, false)] {
+    for (qr_memory, allowed) in [(QR_MEMORY, true), (1, false)] {
         let st = SparseStructure::new(&k.model, &passive)
             .unwrap()
             .with_qr_memory(qr_memory);
@@ -662,15 +665,17 @@ fn sparse_rates_without_memory_for_the_qr_are_named_ill_conditioned() {
             Ok(qd) if allowed => {
                 let err = relative_error(&qd[..3], &truth.qd[..3]);
                 let cond = 1.0 / truth.ratio;
-                eprintln!("  rates off by {err:.1e} (κ·ε = {:.1e})", cond * EPS);
-                assert!(err <= cond * EPS, "rates off by {err:e}");
+                // As accurate as a backward-stable method (measured 1.2e-8, 10 κ ε = 5.4e-7).
+                let bound = 10.0 * cond * f64::EPSILON;
+                eprintln!("  rates off by {err:.1e} (10 κ ε = {bound:.1e})");
+                assert!(err <= bound, "rates off by {err:e}");
             }
             Err(SparseFailure::IllConditioned {
                 residual,
                 qr_memory: limit,
             }) if !allowed => {
                 assert!(residual > 1e-7, "{residual:e}");
-                assert_eq!(limit, 0);
+                assert_eq!(limit, 1, "the structure's own limit, not the default");
             }
             other => panic!("QR memory {qr_memory}: {other:?}"),
         }

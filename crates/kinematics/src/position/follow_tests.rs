@@ -57,26 +57,31 @@ fn options(max_step: f64) -> SolverOptions {
     }
 }
 
-/// The predictor's tangent turning back (t_new · t < 0: here the slope −10 becomes +10, a turn
-/// of 169°) refuses the step even though the corrector agrees with the prediction: the step is
-/// halved until it no longer crosses the kink, and then below the smallest step, where
-/// following stops at the last configuration before the kink.
+/// The predictor's tangent turning back (t_new · t < 0: the slope −10 becoming +10, a turn of
+/// 169°), or turning by a right angle exactly (−1 to +1: t_new · t = 0, no sign to trust),
+/// refuses the step even though the corrector agrees with the prediction: the step is halved
+/// until it no longer crosses the kink, and then below the smallest step, where following stops
+/// at the last configuration before the kink.
 #[test]
 fn a_tangent_that_turns_back_refuses_the_step() {
-    let mut c = Kinked::new(-10.0, 10.0);
-    match follow(&mut c, &[0.0, 0.0], &[0], &[1.0], &options(10.0)) {
-        Err(Stopped::Step(q, None)) => {
-            assert!(
-                q[0] < 0.5 && q[0] > 0.5 - 2e-3,
-                "stopped at x = {}, the kink is at 0.5 and the smallest step 1e-3",
-                q[0]
-            );
-            // It followed the slope before the kink: y = −10 x.
-            assert!((q[1] + 10.0 * q[0]).abs() < 1e-12);
+    for slope in [10.0, 1.0] {
+        let mut c = Kinked::new(-slope, slope);
+        match follow(&mut c, &[0.0, 0.0], &[0], &[1.0], &options(10.0)) {
+            Err(Stopped::Step(q, None)) => {
+                assert!(
+                    q[0] < 0.5 && q[0] > 0.5 - 2e-3,
+                    "slope ±{slope}: stopped at x = {}, the kink is at 0.5 and the smallest step 1e-3",
+                    q[0]
+                );
+                // It followed the slope before the kink: y = −slope · x.
+                assert!((q[1] + slope * q[0]).abs() < 1e-12);
+            }
+            Err(Stopped::Step(q, Some(()))) => panic!("the corrector never fails here (at {q:?})"),
+            Err(_) => panic!("the start and its tangent are regular"),
+            Ok((q, _, steps)) => {
+                panic!("slope ±{slope}: crossed the turn to {q:?} in {steps} steps")
+            }
         }
-        Err(Stopped::Step(q, Some(()))) => panic!("the corrector never fails here (at {q:?})"),
-        Err(_) => panic!("the start and its tangent are regular"),
-        Ok((q, _, steps)) => panic!("crossed the turn to {q:?} in {steps} steps"),
     }
 }
 
