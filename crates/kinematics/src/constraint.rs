@@ -118,6 +118,12 @@ pub fn conditioning(points: &[Vector3<f64>]) -> (Vector3<f64>, f64) {
 /// [`KinematicsError::TooLarge`] until a sparse solver arrives.
 pub const MAX_DENSE_ENTRIES: usize = 4_000_000;
 
+/// Refuse a model whose dense loop-closure matrix (six rows a loop, a column a freedom) is
+/// larger than [`MAX_DENSE_ENTRIES`]: the one check every dense solver makes before it allocates.
+pub fn check_dense_model(model: &crate::model::KinematicModel) -> Result<(), KinematicsError> {
+    check_dense_size(6 * model.loops.len(), model.freedom_count())
+}
+
 /// Refuse a dense `rows × cols` matrix larger than [`MAX_DENSE_ENTRIES`].
 pub fn check_dense_size(rows: usize, cols: usize) -> Result<(), KinematicsError> {
     if rows.saturating_mul(cols) > MAX_DENSE_ENTRIES {

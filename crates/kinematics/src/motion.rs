@@ -70,7 +70,7 @@ impl VelocityProblem {
         q: &[f64],
         inputs: &[usize],
     ) -> Result<Self, KinematicsError> {
-        crate::constraint::check_dense_size(6 * model.loops.len(), model.freedom_count())?;
+        crate::constraint::check_dense_model(model)?;
         let poses = body_poses(model, geo, q);
         let screws = world_screws(model, geo, &poses, q);
         let passive: Vec<usize> = (0..model.freedom_count())
@@ -524,7 +524,7 @@ pub fn dual_motion(
     input_rates: &[f64],
     input_accels: &[f64],
 ) -> Result<DualMotion, KinematicsError> {
-    crate::constraint::check_dense_size(6 * model.loops.len(), model.freedom_count())?;
+    crate::constraint::check_dense_model(model)?;
     let passive: Vec<usize> = (0..model.freedom_count())
         .filter(|f| !inputs.contains(f))
         .collect();

@@ -331,7 +331,7 @@ pub fn continue_to(
     targets: &[f64],
     opts: &SolverOptions,
 ) -> Result<Configuration, KinematicsError> {
-    crate::constraint::check_dense_size(6 * model.loops.len(), model.freedom_count())?;
+    crate::constraint::check_dense_model(model)?;
     let passive: Vec<usize> = (0..model.freedom_count())
         .filter(|f| !inputs.contains(f))
         .collect();

@@ -212,7 +212,7 @@ pub fn sensitivity_with_geometry(
     qd: &[f64],
     qdd: &[f64],
 ) -> Result<Sensitivity, KinematicsError> {
-    crate::constraint::check_dense_size(6 * model.loops.len(), model.freedom_count())?;
+    crate::constraint::check_dense_model(model)?;
     let n = model.freedom_count();
     let enters_geometry = geo_d
         .screws

@@ -361,7 +361,7 @@ pub fn finite_mobility(
     q: &[f64],
     opts: &SingularOptions,
 ) -> Result<FiniteMobility, KinematicsError> {
-    crate::constraint::check_dense_size(6 * model.loops.len(), model.freedom_count())?;
+    crate::constraint::check_dense_model(model)?;
     let n = model.freedom_count();
     if q.len() != n {
         return Err(KinematicsError::BadInput(format!(

@@ -101,8 +101,7 @@ impl Kinematics {
 
     /// Whether the dense solver's matrices fit the size limit.
     pub fn dense_fits(&self) -> bool {
-        crate::constraint::check_dense_size(6 * self.model.loops.len(), self.model.freedom_count())
-            .is_ok()
+        crate::constraint::check_dense_model(&self.model).is_ok()
     }
 
     fn wants_sparse(&self) -> bool {
@@ -329,10 +328,7 @@ impl Kinematics {
     /// SVD, for a solve that did not compute it (the sparse one); `TooLarge` beyond the dense
     /// limit.
     pub fn passive_conditioning(&self, q: &[f64]) -> Result<Conditioning, KinematicsError> {
-        crate::constraint::check_dense_size(
-            6 * self.model.loops.len(),
-            self.model.freedom_count(),
-        )?;
+        crate::constraint::check_dense_model(&self.model)?;
         passive_conditioning(&self.model, &self.geometry, q, &self.inputs)
     }
 
@@ -377,10 +373,7 @@ impl Kinematics {
         rates: &[f64],
         accels: &[f64],
     ) -> Result<MotionState, KinematicsError> {
-        crate::constraint::check_dense_size(
-            6 * self.model.loops.len(),
-            self.model.freedom_count(),
-        )?;
+        crate::constraint::check_dense_model(&self.model)?;
         let problem = VelocityProblem::new(&self.model, &self.geometry, q, &self.inputs)?;
         let info = problem.info(&self.model);
         if info.free_passive > info.idle {
