@@ -117,7 +117,7 @@ fn mobility(a: MobilityArgs) -> Result<(), CliError> {
         let c =
             ConstraintMatrix::reference(&m, &topology).map_err(|e| kinematics_error(e, &source))?;
         Some(
-            SelfStress::from_matrix(&m, &topology, &c, a.tolerance)
+            SelfStress::from_matrix(&m, &topology, &c, mob.rank)
                 .map_err(|e| kinematics_error(e, &source))?,
         )
     } else {

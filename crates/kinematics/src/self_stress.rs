@@ -50,17 +50,18 @@ impl SelfStress {
             .map(|j| j.joint.as_str())
     }
 
-    /// States of self-stress from an assembled loop-closure matrix, with the rank decided at
-    /// `tolerance` relative to the largest singular value (as [`crate::Mobility`] decides it).
+    /// States of self-stress from an assembled loop-closure matrix whose rank the mobility
+    /// analysis of the same matrix decided ([`crate::Mobility::rank`]): one rank decision, so
+    /// the states are always its redundant constraints.
     pub fn from_matrix(
         m: &Mechanism,
         topology: &Topology,
         c: &ConstraintMatrix,
-        tolerance: f64,
+        rank: usize,
     ) -> Result<Self, KinematicsError> {
         let (rows, cols) = (c.matrix.nrows(), c.matrix.ncols());
-        let null = left_null_space(&c.matrix, tolerance)
-            .map_err(|_| KinematicsError::Svd { rows, cols })?;
+        let null =
+            left_null_space(&c.matrix, rank).map_err(|_| KinematicsError::Svd { rows, cols })?;
         // W_j(y) for every joint and basis vector: a 6-vector per (joint, state).
         let joints = m.joints.len();
         let mut transmitted = vec![vec![[0.0f64; 6]; null.len()]; joints];
@@ -102,11 +103,11 @@ impl SelfStress {
     }
 }
 
-/// Orthonormal basis of {y : Cᵀ y = 0}: the left singular vectors of singular values at or
-/// below `tolerance` times the largest, and those beyond the column count.
+/// Orthonormal basis of {y : Cᵀ y = 0} for C of rank `rank`: the left singular vectors after
+/// the first `rank`.
 fn left_null_space(
     c: &Mat<f64>,
-    tolerance: f64,
+    rank: usize,
 ) -> Result<Vec<Vec<f64>>, faer::linalg::svd::SvdError> {
     let (rows, cols) = (c.nrows(), c.ncols());
     if rows == 0 {
@@ -118,12 +119,6 @@ fn left_null_space(
             .collect());
     }
     let svd = c.svd()?;
-    let sigma: Vec<f64> = svd.S().column_vector().iter().copied().collect();
-    let largest = sigma.first().copied().unwrap_or(0.0);
-    let rank = sigma
-        .iter()
-        .take_while(|&&s| largest > 0.0 && s / largest > tolerance)
-        .count();
     let u = svd.U();
     Ok((rank..rows)
         .map(|k| (0..rows).map(|i| u[(i, k)]).collect())

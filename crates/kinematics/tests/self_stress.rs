@@ -12,7 +12,7 @@ fn analyse(m: &Mechanism) -> (Mobility, SelfStress) {
     let topology = Topology::new(m);
     let c = ConstraintMatrix::reference(m, &topology).unwrap();
     let mobility = Mobility::from_matrix(m, &topology, &c, DEFAULT_RANK_TOLERANCE).unwrap();
-    let stress = SelfStress::from_matrix(m, &topology, &c, DEFAULT_RANK_TOLERANCE).unwrap();
+    let stress = SelfStress::from_matrix(m, &topology, &c, mobility.rank).unwrap();
     (mobility, stress)
 }
 
