@@ -5,7 +5,10 @@
 use crate::paper::Paper;
 use crate::study::Task;
 use crate::tree::{Node, Value};
-use crate::verdict::{CheckMember, ClaimInput, Verdict, check, judge, sig};
+use crate::verdict::{
+    CheckMember, ClaimInput, ReadingInput, StatementInput, Verdict, check, check_relation, judge,
+    sig,
+};
 use serde::Serialize;
 use std::path::Path;
 
@@ -74,7 +77,7 @@ pub struct Report {
 }
 
 /// Judge every claim (`ours` in SI, one per claim) and every check into the report model.
-pub fn report(file: &Path, paper: &Paper, ours: &[Option<f64>], results: &[Node]) -> Report {
+pub fn report(file: &Path, paper: &Paper, values: &[Vec<f64>], results: &[Node]) -> Report {
     let mut failed: Vec<Vec<String>> = vec![Vec::new(); paper.claims.len()];
     let mut checks = Vec::new();
     for ch in &paper.checks {
@@ -91,7 +94,10 @@ pub fn report(file: &Path, paper: &Paper, ours: &[Option<f64>], results: &[Node]
                 }
             })
             .collect();
-        let out = check(&members);
+        let out = match &ch.relation {
+            Some(rel) => check_relation(rel, &members),
+            None => check(&members),
+        };
         if !out.agree {
             for &i in &ch.claims {
                 failed[i].push(format!("check `{}` failed: {}", ch.id, out.detail));
@@ -113,14 +119,40 @@ pub fn report(file: &Path, paper: &Paper, ours: &[Option<f64>], results: &[Node]
     let rows: Vec<Row> = paper
         .claims
         .iter()
-        .zip(ours)
+        .zip(values)
         .zip(failed)
-        .map(|((c, o), failed_checks)| {
+        .map(|((c, v), failed_checks)| {
+            // Values come in the order of the claim's expressions: ours, readings, holds.
+            let mut v = v.iter().copied();
+            let ours = c.ours.as_ref().and_then(|_| v.next());
+            let readings = c
+                .readings
+                .iter()
+                .map(|r| ReadingInput {
+                    name: &r.name,
+                    kind: r.kind,
+                    value: v.next().unwrap_or(f64::NAN),
+                    informative: r.informative,
+                })
+                .collect();
+            let statement = c.statement.as_deref().map(|text| StatementInput {
+                text,
+                holds: c.holds.as_ref().map(|h| {
+                    (
+                        h.text.as_str(),
+                        h.op,
+                        v.next().unwrap_or(f64::NAN),
+                        v.next().unwrap_or(f64::NAN),
+                    )
+                }),
+            });
             let j = judge(&ClaimInput {
                 paper: &c.paper,
                 unit: c.unit,
                 tolerance: c.tolerance,
-                ours: *o,
+                ours,
+                readings,
+                statement,
                 needs: c.needs.as_deref(),
                 note: c.note.as_deref(),
                 failed_checks,
@@ -131,12 +163,17 @@ pub fn report(file: &Path, paper: &Paper, ours: &[Option<f64>], results: &[Node]
                 Verdict::Inconsistent => counts.inconsistent += 1,
                 Verdict::NotReproducible => counts.not_reproducible += 1,
             }
-            let answer = match (&c.ours, &c.needs) {
-                (Some(o), Some(n)) => format!("{} (needs {n})", o.text),
-                (Some(o), None) => o.text.clone(),
-                (None, Some(n)) => format!("needs {n}"),
-                (None, None) => String::new(),
-            };
+            let mut answers: Vec<String> = c.ours.iter().map(|o| o.text.clone()).collect();
+            answers.extend(
+                c.readings
+                    .iter()
+                    .map(|r| format!("{}: {}", r.name, r.expr.text)),
+            );
+            answers.extend(c.holds.iter().map(|h| format!("holds {}", h.text)));
+            if let Some(n) = &c.needs {
+                answers.push(format!("needs {n}"));
+            }
+            let answer = answers.join("; ");
             Row {
                 id: c.id.clone(),
                 source: c.source.clone(),
@@ -147,7 +184,11 @@ pub fn report(file: &Path, paper: &Paper, ours: &[Option<f64>], results: &[Node]
                 verdict: j.verdict,
                 reason: j.reason,
                 answer,
-                tolerance: c.tolerance.describe(&c.paper, c.unit),
+                tolerance: if c.statement.is_some() {
+                    "-".to_string()
+                } else {
+                    c.tolerance.describe(&c.paper, c.unit)
+                },
             }
         })
         .collect();
@@ -185,6 +226,10 @@ fn settings(s: &crate::study::Study) -> String {
     match &s.task {
         Task::Mobility { rank_tolerance } => {
             parts.push(format!("rank tolerance {rank_tolerance:e}"))
+        }
+        Task::Measure { name, options, .. } => {
+            parts.push(format!("measurement {name}"));
+            parts.extend(options.0.iter().map(|(k, v)| format!("{k} = {v}")));
         }
         Task::Solve {
             set, rate, accel, ..
@@ -243,6 +288,7 @@ fn summary(task: &Task, r: &Node) -> String {
         } => {
             format!("{} samples over {} s", steps + 1, sig(*duration, 6))
         }
+        Task::Measure { name, .. } => format!("measured by `{name}`"),
     }
 }
 

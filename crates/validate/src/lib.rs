@@ -17,7 +17,9 @@
 pub mod audit;
 pub mod error;
 pub mod expr;
+pub mod measure;
 pub mod paper;
+pub mod relation;
 pub mod study;
 pub mod tree;
 pub mod units;
@@ -25,6 +27,7 @@ pub mod verdict;
 
 pub use audit::{AUDIT_CSV_HEADER, Report, audit_csv};
 pub use error::{PaperError, PaperErrorKind, ValidateError};
+pub use measure::{Measurement, Measurements, Options};
 pub use paper::{Paper, name_of, paper_file};
 pub use verdict::Verdict;
 
@@ -63,19 +66,58 @@ pub fn read(file: &Path) -> Result<Source, ValidateError> {
     })
 }
 
-/// Validate the paper in `file` (see the crate docs): parse, load and check every study and
-/// claim against the result shapes, run the studies, evaluate, judge.
+/// Validate the paper in `file` with no measurement plugins (generic tasks only).
 pub fn validate(file: &Path) -> Result<Outcome, ValidateError> {
+    validate_with(file, &Measurements::none())
+}
+
+/// Validate the paper in `file` (see the crate docs): parse, load and check every study and
+/// claim against the result shapes, run the studies, evaluate, judge. `measurements` are
+/// the plugins `task = "measure"` studies may name.
+pub fn validate_with(file: &Path, measurements: &Measurements) -> Result<Outcome, ValidateError> {
     let source = read(file)?;
     let dir = file.parent().unwrap_or(Path::new("."));
     let paper = paper::parse(&source.text, dir).map_err(|e| paper_error(&source, e))?;
 
-    let mut prepared = Vec::new();
+    // A study is a generic task on its loaded graph, or a measurement plugin.
+    let mut prepared: Vec<Result<Prepared, &dyn Measurement>> = Vec::new();
     let mut shapes = Vec::new();
     for s in &paper.studies {
+        if let study::Task::Measure {
+            name,
+            name_span,
+            options,
+        } = &s.task
+        {
+            let m = measurements.find(name).ok_or_else(|| {
+                paper_error(
+                    &source,
+                    PaperError::new(
+                        PaperErrorKind::UnknownTask,
+                        format!("study `{}`: unknown measurement `{name}`", s.id),
+                    )
+                    .at(name_span.clone(), "unknown measurement")
+                    .help(format!("the measurements are: {}", measurements.names())),
+                )
+            })?;
+            let shape = m.shape(options).map_err(|why| {
+                paper_error(
+                    &source,
+                    PaperError::new(
+                        PaperErrorKind::BadValue,
+                        format!("study `{}`: {}: {why}", s.id, m.name()),
+                    )
+                    .at(s.id_span.clone(), "this study")
+                    .help(format!("`{}`: {}", m.name(), m.describe())),
+                )
+            })?;
+            shapes.push(shape);
+            prepared.push(Err(m));
+            continue;
+        }
         let p = load(s, &source)?;
         shapes.push(study::shape(s, &p));
-        prepared.push(p);
+        prepared.push(Ok(p));
     }
     for c in &paper.claims {
         resolve(c, &paper, &shapes).map_err(|e| paper_error(&source, e))?;
@@ -83,7 +125,17 @@ pub fn validate(file: &Path) -> Result<Outcome, ValidateError> {
 
     let mut results = Vec::new();
     for (s, p) in paper.studies.iter().zip(&prepared) {
-        let node = study::run(s, p).map_err(|e| match e {
+        let outcome = match (p, &s.task) {
+            (Err(m), study::Task::Measure { options, .. }) => {
+                m.run(options).map_err(RunError::Compute)
+            }
+            (Ok(p), _) => study::run(s, p),
+            (Err(m), _) => Err(RunError::Compute(format!(
+                "`{}` is not this study's task",
+                m.name()
+            ))),
+        };
+        let node = outcome.map_err(|e| match e {
             RunError::Input(message) => paper_error(
                 &source,
                 PaperError::new(
@@ -197,9 +249,44 @@ fn split<'a>(name: &'a str, at: Span, paper: &Paper) -> Result<(usize, Vec<&'a s
     Ok((i, rest))
 }
 
-/// Check a claim's names and type against the shapes: every problem is an error at the name.
+/// Every expression of a claim, with the field it is written in.
+fn expressions(c: &Claim) -> Vec<(&paper::Ours, &'static str)> {
+    let mut out = Vec::new();
+    if let Some(o) = &c.ours {
+        out.push((o, "ours"));
+    }
+    for r in &c.readings {
+        out.push((
+            &r.expr,
+            match r.kind {
+                paper::ReadingKind::Value => "ours",
+                paper::ReadingKind::AtLeast => "at_least",
+                paper::ReadingKind::AtMost => "at_most",
+            },
+        ));
+    }
+    if let Some(h) = &c.holds {
+        out.push((&h.lhs, "holds"));
+        out.push((&h.rhs, "holds"));
+    }
+    out
+}
+
+/// Check a claim's names and types against the shapes: every problem is an error at the name.
 fn resolve(c: &Claim, paper: &Paper, shapes: &[Shape]) -> Result<(), PaperError> {
-    let Some(o) = &c.ours else { return Ok(()) };
+    for (o, field) in expressions(c) {
+        resolve_one(c, o, field, paper, shapes)?;
+    }
+    Ok(())
+}
+
+fn resolve_one(
+    c: &Claim,
+    o: &paper::Ours,
+    field: &str,
+    paper: &Paper,
+    shapes: &[Shape],
+) -> Result<(), PaperError> {
     // The first name that does not resolve, as the paper error it is.
     let failed = std::cell::RefCell::new(None);
     let lookup = |name: &str, span: &expr::Span| -> Result<Type, expr::ExprError> {
@@ -235,7 +322,7 @@ fn resolve(c: &Claim, paper: &Paper, shapes: &[Shape]) -> Result<(), PaperError>
             return Err(failed.borrow_mut().take().unwrap_or_else(|| {
                 PaperError::new(
                     PaperErrorKind::Expression,
-                    format!("claim `{}`: `ours`: {}", c.id, e.message),
+                    format!("claim `{}`: `{field}`: {}", c.id, e.message),
                 )
                 .at(o.file_span(&e.span), "here")
                 .help(e.help)
@@ -243,22 +330,35 @@ fn resolve(c: &Claim, paper: &Paper, shapes: &[Shape]) -> Result<(), PaperError>
         }
     };
     if t != Type::Num {
-        return Err(PaperError::new(PaperErrorKind::Expression, format!("claim `{}`: `ours` is {}, not a number", c.id, t.describe()))
+        return Err(PaperError::new(PaperErrorKind::Expression, format!("claim `{}`: `{field}` is {}, not a number", c.id, t.describe()))
             .at(o.whole.clone(), "not a number")
             .help("reduce it to a number: norm(v), a component `.0`, or max/min/mean/first/last of a series"));
     }
     Ok(())
 }
 
-/// Ours, in SI.
+/// What a claim's expressions evaluate to, in SI, in the order of [`expressions`].
 fn evaluate(
     c: &Claim,
     paper: &Paper,
     shapes: &[Shape],
     results: &[Node],
     source: &Source,
-) -> Result<Option<f64>, ValidateError> {
-    let Some(o) = &c.ours else { return Ok(None) };
+) -> Result<Vec<f64>, ValidateError> {
+    expressions(c)
+        .into_iter()
+        .map(|(o, _)| evaluate_one(c, o, paper, shapes, results, source))
+        .collect()
+}
+
+fn evaluate_one(
+    c: &Claim,
+    o: &paper::Ours,
+    paper: &Paper,
+    shapes: &[Shape],
+    results: &[Node],
+    source: &Source,
+) -> Result<f64, ValidateError> {
     let missing = std::cell::RefCell::new(None);
     let lookup = |name: &str| {
         let (i, rest) = split(name, 0..0, paper).ok()?;
@@ -271,14 +371,12 @@ fn evaluate(
             }
         }
     };
-    expr::evaluate(&o.expr, &lookup)
-        .map(Some)
-        .map_err(|e| ValidateError::Evaluation {
-            claim: c.id.clone(),
-            location: source.location(o.file_span(&e.span).start),
-            message: missing
-                .borrow_mut()
-                .take()
-                .unwrap_or_else(|| format!("{} ({})", e.message, e.help).replace(" ()", "")),
-        })
+    expr::evaluate(&o.expr, &lookup).map_err(|e| ValidateError::Evaluation {
+        claim: c.id.clone(),
+        location: source.location(o.file_span(&e.span).start),
+        message: missing
+            .borrow_mut()
+            .take()
+            .unwrap_or_else(|| format!("{} ({})", e.message, e.help).replace(" ()", "")),
+    })
 }

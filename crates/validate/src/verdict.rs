@@ -8,6 +8,8 @@
 //! The reason is generated, never typed: ours, the printed value, the deviation, the
 //! tolerance, what failed, then the note.
 
+use crate::paper::ReadingKind;
+use crate::relation::{Op, Relation};
 use crate::units::Unit;
 use serde::Serialize;
 use std::fmt;
@@ -150,11 +152,31 @@ pub struct ClaimInput<'a> {
     pub tolerance: Tolerance,
     /// Ours in SI, when the claim has `ours`.
     pub ours: Option<f64>,
+    /// The readings of an ambiguous paper, each with its value in SI.
+    pub readings: Vec<ReadingInput<'a>>,
+    /// A statement and its decided relation.
+    pub statement: Option<StatementInput<'a>>,
     /// What the paper omits, when the claim has `needs`.
     pub needs: Option<&'a str>,
     pub note: Option<&'a str>,
     /// The reasons of the failed checks that name this claim.
     pub failed_checks: Vec<String>,
+}
+
+/// A reading and its value (SI).
+#[derive(Debug, Clone)]
+pub struct ReadingInput<'a> {
+    pub name: &'a str,
+    pub kind: ReadingKind,
+    pub value: f64,
+    pub informative: bool,
+}
+
+/// A statement: its text, and (with `holds`) the relation and both sides' values (SI).
+#[derive(Debug, Clone)]
+pub struct StatementInput<'a> {
+    pub text: &'a str,
+    pub holds: Option<(&'a str, Op, f64, f64)>,
 }
 
 /// A claim's verdict.
@@ -168,50 +190,146 @@ pub struct Judgement {
     pub reason: String,
 }
 
+/// How one judged reading came out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Outcome {
+    /// Ours within the tolerance.
+    Agrees,
+    /// A bound the printed value respects: consistent, not reproduced.
+    Respects,
+    /// Ours outside the tolerance, or a bound violated beyond it.
+    Contradicts,
+}
+
+fn value_part(o: f64, c: &ClaimInput) -> (String, f64, bool, String) {
+    let paper = c.paper;
+    let unit = c.unit;
+    let dev = o - paper.value;
+    let bound = c.tolerance.bound(paper);
+    let ok = if c.tolerance == Tolerance::Exact {
+        dev == 0.0
+    } else {
+        within(dev, bound, paper.value)
+    };
+    let text = ours_text(o, paper);
+    let mut dev_text = format!("deviation {}", with_unit(&signed(dev), unit));
+    if paper.value != 0.0 && dev != 0.0 {
+        dev_text.push_str(&format!(" ({} %)", signed(100.0 * dev / paper.value.abs())));
+    }
+    (text, dev, ok, dev_text)
+}
+
 /// Apply the rule: a failed check makes a claim inconsistent whatever else holds (the paper
-/// contradicts itself); otherwise `needs` makes it not-reproducible; otherwise the tolerance
-/// decides.
+/// contradicts itself); a statement is decided by its relation; with readings, every judged
+/// reading must agree for `reproduced` and contradict for `inconsistent` (a verdict that
+/// depends on how the paper is read is `not-reproducible`); otherwise `needs` makes it
+/// not-reproducible; otherwise the tolerance decides.
 pub fn judge(c: &ClaimInput) -> Judgement {
     let unit = c.unit;
     let paper = c.paper;
     let mut parts = Vec::new();
     let mut deviation = None;
     let mut agrees = None;
-    let ours = match c.ours {
-        Some(si) => {
-            let o = unit.from_si(si);
-            let dev = o - paper.value;
-            deviation = Some(dev);
-            let bound = c.tolerance.bound(paper);
-            let ok = if c.tolerance == Tolerance::Exact {
-                dev == 0.0
-            } else {
-                within(dev, bound, paper.value)
-            };
+    let mut outcomes: Vec<Outcome> = Vec::new();
+    let mut ours = "-".to_string();
+    if let Some(st) = &c.statement {
+        parts.push(format!("the paper states: {}", st.text));
+        if let Some((text, op, l, r)) = st.holds {
+            let ok = op.holds(l, r, REPRESENTATION_SLACK * (l.abs() + r.abs()));
             agrees = Some(ok);
-            let text = ours_text(o, paper);
-            let mut dev_text = format!("deviation {}", with_unit(&signed(dev), unit));
-            if paper.value != 0.0 && dev != 0.0 {
-                dev_text.push_str(&format!(" ({} %)", signed(100.0 * dev / paper.value.abs())));
-            }
-            parts.push(format!("ours {}", with_unit(&text, unit)));
-            parts.push(format!("printed {}", with_unit(&paper.text, unit)));
-            parts.push(dev_text);
+            ours = format!("{} {} {}", sig(l, 5), op.text(), sig(r, 5));
             parts.push(format!(
-                "tolerance {}: {}",
-                c.tolerance.describe(paper, unit),
-                if ok { "within" } else { "outside" }
+                "ours: `{text}` is {} {} {} (SI): {}",
+                sig(l, 5),
+                op.text(),
+                sig(r, 5),
+                if ok { "holds" } else { "does not hold" }
             ));
-            text
         }
-        None => {
-            parts.push(format!("printed {}", with_unit(&paper.text, unit)));
-            "-".to_string()
+    } else if let Some(si) = c.ours {
+        let (text, dev, ok, dev_text) = value_part(unit.from_si(si), c);
+        deviation = Some(dev);
+        agrees = Some(ok);
+        parts.push(format!("ours {}", with_unit(&text, unit)));
+        parts.push(format!("printed {}", with_unit(&paper.text, unit)));
+        parts.push(dev_text);
+        parts.push(format!(
+            "tolerance {}: {}",
+            c.tolerance.describe(paper, unit),
+            if ok { "within" } else { "outside" }
+        ));
+        ours = text;
+    } else {
+        parts.push(format!("printed {}", with_unit(&paper.text, unit)));
+    }
+    if !c.readings.is_empty() {
+        parts.push(format!("tolerance {}", c.tolerance.describe(paper, unit)));
+    }
+    for r in &c.readings {
+        let x = unit.from_si(r.value);
+        let (outcome, text) = match r.kind {
+            ReadingKind::Value => {
+                let (text, dev, ok, dev_text) = value_part(x, c);
+                if ours == "-" {
+                    ours = text.clone();
+                    deviation = Some(dev);
+                }
+                (
+                    if ok {
+                        Outcome::Agrees
+                    } else {
+                        Outcome::Contradicts
+                    },
+                    format!(
+                        "ours {}, {dev_text}: {}",
+                        with_unit(&text, unit),
+                        if ok { "within" } else { "outside" }
+                    ),
+                )
+            }
+            ReadingKind::AtLeast | ReadingKind::AtMost => {
+                let t = c.tolerance.bound(paper);
+                let slack = REPRESENTATION_SLACK * (paper.value.abs() + t + x.abs());
+                let (ok, word) = if r.kind == ReadingKind::AtLeast {
+                    (paper.value + t + slack >= x, "at least")
+                } else {
+                    (paper.value - t - slack <= x, "at most")
+                };
+                (
+                    if ok {
+                        Outcome::Respects
+                    } else {
+                        Outcome::Contradicts
+                    },
+                    format!(
+                        "the printed value must be {word} {}: {}",
+                        with_unit(&sig(x, 5), unit),
+                        if ok { "it is" } else { "it is not" }
+                    ),
+                )
+            }
+        };
+        if r.informative {
+            parts.push(format!("{} (shown, not judged): {text}", r.name));
+        } else {
+            parts.push(format!("{}: {text}", r.name));
+            outcomes.push(outcome);
         }
-    };
+    }
     let verdict = if !c.failed_checks.is_empty() {
         parts.extend(c.failed_checks.iter().cloned());
         Verdict::Inconsistent
+    } else if !outcomes.is_empty() {
+        if outcomes.iter().all(|o| *o == Outcome::Contradicts) {
+            Verdict::Inconsistent
+        } else if c.needs.is_none() && outcomes.iter().all(|o| *o == Outcome::Agrees) {
+            Verdict::Reproduced
+        } else {
+            if outcomes.contains(&Outcome::Contradicts) {
+                parts.push("the verdict depends on how the paper is read".to_string());
+            }
+            Verdict::NotReproducible
+        }
     } else if c.needs.is_some() {
         Verdict::NotReproducible
     } else if agrees == Some(true) {
@@ -283,6 +401,65 @@ pub fn check(members: &[CheckMember]) -> CheckOutcome {
         format!(
             "printed {} disagree: no value lies within both tolerances",
             listed.join(" and ")
+        )
+    };
+    CheckOutcome { agree, detail }
+}
+
+/// Whether a relation over printed numbers can hold: it does when some choice of values,
+/// each within its claim's tolerance of the printed value (in SI), satisfies it. The
+/// expression is evaluated at every corner of that box (exact for relations monotone in each
+/// value, such as sums, products of positive numbers and quotients).
+pub fn check_relation(rel: &Relation, members: &[CheckMember]) -> CheckOutcome {
+    let n = members.len().min(12);
+    let value = |m: &CheckMember, side: f64| {
+        let p = m.unit.si(m.paper.value);
+        let t = m.unit.si(m.tolerance.bound(m.paper));
+        p + side * (t + REPRESENTATION_SLACK * (p.abs() + t))
+    };
+    let eval = |pick: &dyn Fn(usize) -> f64| -> Option<(f64, f64)> {
+        let lookup = |name: &str| {
+            members
+                .iter()
+                .position(|m| m.id == name)
+                .map(|i| crate::tree::Value::Num(pick(i)))
+        };
+        let l = crate::expr::evaluate(&rel.lhs, &lookup).ok()?;
+        let r = crate::expr::evaluate(&rel.rhs, &lookup).ok()?;
+        Some((l, r))
+    };
+    let centre = eval(&|i| value(&members[i], 0.0));
+    let mut agree = false;
+    for corner in 0..(1usize << n) {
+        let pick = |i: usize| {
+            let side = if i < n && corner & (1 << i) != 0 {
+                1.0
+            } else {
+                -1.0
+            };
+            value(&members[i], side)
+        };
+        if let Some((l, r)) = eval(&pick)
+            && rel.op.holds(l, r, 0.0)
+        {
+            agree = true;
+            break;
+        }
+    }
+    let listed: Vec<String> = members
+        .iter()
+        .map(|m| format!("{} = {}", m.id, with_unit(&m.paper.text, m.unit)))
+        .collect();
+    let sides = centre.map_or(String::new(), |(l, r)| {
+        format!(" ({} {} {} in SI)", sig(l, 5), rel.op.text(), sig(r, 5))
+    });
+    let detail = if agree {
+        format!("printed {}: `{}` holds{sides}", listed.join(", "), rel.text)
+    } else {
+        format!(
+            "printed {}: `{}` fails{sides}, for every value within the printed tolerances",
+            listed.join(", "),
+            rel.text
         )
     };
     CheckOutcome { agree, detail }
@@ -385,6 +562,8 @@ mod tests {
             unit: crate::units::unit(unit).unwrap(),
             tolerance: tol,
             ours,
+            readings: Vec::new(),
+            statement: None,
             needs: None,
             note: None,
             failed_checks: Vec::new(),

@@ -7,12 +7,14 @@
 use crate::error::{PaperError, PaperErrorKind as K, Span};
 use crate::expr::{self, Expr};
 use crate::study::Study;
-use crate::units::{self, Unit};
+use crate::units::Unit;
 use crate::verdict::{Printed, Tolerance};
 use serde::Deserialize;
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 
+mod claims;
 mod studies;
+mod tables;
 use serde_spanned::Spanned;
 use std::collections::HashMap;
 use std::fmt;
@@ -33,6 +35,8 @@ struct RawPaper {
     claim: Vec<Spanned<RawClaim>>,
     #[serde(default)]
     check: Vec<Spanned<RawCheck>>,
+    #[serde(default)]
+    table: Vec<Spanned<RawTable>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -61,29 +65,58 @@ struct RawStudy {
     steps: Option<Spanned<i64>>,
     profile: Option<SStr>,
     rank_tolerance: Option<Spanned<f64>>,
+    measurement: Option<SStr>,
+    options: Option<Spanned<Entries>>,
     note: Option<SStr>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawClaim {
     id: Option<SStr>,
     source: Option<SStr>,
     quantity: Option<SStr>,
     paper: Option<SVal>,
+    statement: Option<SStr>,
     unit: Option<SStr>,
     ours: Option<SStr>,
+    readings: Option<Spanned<Vec<Spanned<RawReading>>>>,
+    holds: Option<SStr>,
     needs: Option<SStr>,
     tolerance: Option<SVal>,
+    note: Option<SStr>,
+    /// Only in a `[[table.claim]]`: the printed columns, one claim per cell.
+    columns: Option<Spanned<Vec<SStr>>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawReading {
+    reading: Option<SStr>,
+    ours: Option<SStr>,
+    at_least: Option<SStr>,
+    at_most: Option<SStr>,
+    informative: Option<Spanned<bool>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCheck {
+    id: Option<SStr>,
+    claims: Option<Spanned<Vec<SStr>>>,
+    holds: Option<SStr>,
     note: Option<SStr>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawCheck {
-    id: Option<SStr>,
-    claims: Option<Spanned<Vec<SStr>>>,
+struct RawTable {
+    file: Option<SStr>,
     note: Option<SStr>,
+    #[serde(default)]
+    claim: Vec<Spanned<RawClaim>>,
+    #[serde(default)]
+    check: Vec<Spanned<RawCheck>>,
 }
 
 /// A table in the order written, each value with its span.
@@ -135,8 +168,44 @@ pub struct Claim {
     pub unit: Unit,
     pub tolerance: Tolerance,
     pub ours: Option<Ours>,
+    /// Answers under different readings of an ambiguous paper ([`Reading`]).
+    pub readings: Vec<Reading>,
+    /// A statement (`statement = "…"` instead of a printed number) and the relation over
+    /// study values that decides it.
+    pub statement: Option<String>,
+    pub holds: Option<Holds>,
     pub needs: Option<String>,
     pub note: Option<String>,
+    /// For a claim from a `[[table]]`: the CSV file and line it comes from.
+    pub row: Option<String>,
+}
+
+/// One reading of an ambiguous paper (which frame, which stowed angle, …) and what answers
+/// the claim under it: a value of ours, or a bound the printed value must respect whatever
+/// the paper left unstated. An informative reading is shown, not judged (a value under a
+/// choice of ours, such as our drive profile).
+#[derive(Debug, Clone)]
+pub struct Reading {
+    pub name: String,
+    pub kind: ReadingKind,
+    pub expr: Ours,
+    pub informative: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReadingKind {
+    Value,
+    AtLeast,
+    AtMost,
+}
+
+/// A statement's relation: both sides are `ours` expressions over study values.
+#[derive(Debug, Clone)]
+pub struct Holds {
+    pub text: String,
+    pub op: crate::relation::Op,
+    pub lhs: Ours,
+    pub rhs: Ours,
 }
 
 /// An `ours` expression and where its text starts in the file (expression offsets + `base`
@@ -166,6 +235,9 @@ pub struct Check {
     pub span: Span,
     /// Indices into [`Paper::claims`].
     pub claims: Vec<usize>,
+    /// `holds = "…"`: a relation over the named claims' printed values; without it, the
+    /// claims must agree.
+    pub relation: Option<crate::relation::Relation>,
     pub note: Option<String>,
 }
 
@@ -252,14 +324,24 @@ pub fn parse(text: &str, dir: &Path) -> Result<Paper, PaperError> {
     let mut claims = Vec::new();
     let mut seen: HashMap<String, Span> = HashMap::new();
     for c in raw.claim {
-        let cl = claim(c, text)?;
+        let cl = claims::claim(c, text, None)?;
         unique(&mut seen, &cl.id, &cl.span, "claim")?;
         claims.push(cl);
     }
+    // Tables expand into claims (after the file's own, in table order) and checks.
+    let mut table_checks = Vec::new();
+    for t in raw.table {
+        let (cls, chs) = tables::expand(t, dir, text)?;
+        for cl in cls {
+            unique(&mut seen, &cl.id, &cl.span, "claim")?;
+            claims.push(cl);
+        }
+        table_checks.extend(chs);
+    }
     let mut checks = Vec::new();
     let mut seen_checks: HashMap<String, Span> = HashMap::new();
-    for c in raw.check {
-        let ch = check(c, &claims)?;
+    for c in raw.check.into_iter().chain(table_checks) {
+        let ch = claims::check(c, &claims)?;
         unique(&mut seen_checks, &ch.id, &ch.span, "check")?;
         checks.push(ch);
     }
@@ -304,201 +386,6 @@ fn id(raw: Option<SStr>, span: &Span, what: &str) -> Result<(String, Span), Pape
         .help("ids are words joined by dots, dashes or underscores: `fig3.coupler_angle`"));
     }
     Ok((id, s))
-}
-
-fn claim(c: Spanned<RawClaim>, text: &str) -> Result<Claim, PaperError> {
-    let span = c.span();
-    let r = c.into_inner();
-    let (id, id_span) = id(r.id, &span, "[[claim]]")?;
-    let need = |v: Option<SStr>, f: &str, hint: &str| {
-        v.ok_or_else(|| missing(f, &span, "[[claim]]", hint))
-    };
-    let source = need(
-        r.source,
-        "source",
-        "add source = \"Table 2\": where the paper prints it",
-    )?;
-    let quantity = need(
-        r.quantity,
-        "quantity",
-        "add quantity = \"…\": what the number is",
-    )?;
-    let unit_s = need(
-        r.unit,
-        "unit",
-        "add unit = \"mm\" (the printed unit; \"-\" for a pure number)",
-    )?;
-    let paper_v = r.paper.ok_or_else(|| {
-        missing(
-            "paper",
-            &span,
-            "[[claim]]",
-            "add paper = \"15.3\": the value exactly as printed",
-        )
-    })?;
-    let paper = match paper_v.get_ref() {
-        toml::Value::String(s) => Printed::parse(s).map_err(|why| {
-            PaperError::new(K::BadValue, why)
-                .at(paper_v.span(), "not a printed number")
-                .help("write the number exactly as printed, e.g. paper = \"0.01048\" or \"1.5e-3\"")
-        })?,
-        _ => {
-            return Err(PaperError::new(K::BadValue, "`paper` is the printed text, in quotes")
-                .at(paper_v.span(), "not a string")
-                .help("quote it, with the digits the paper prints: paper = \"15.30\" (its digits set the tolerance)"));
-        }
-    };
-    let unit = units::unit(unit_s.get_ref()).ok_or_else(|| {
-        PaperError::new(
-            K::UnknownUnit,
-            format!("unknown unit `{}`", unit_s.get_ref()),
-        )
-        .at(unit_s.span(), "unknown unit")
-        .help(format!("the units are: {}", units::names()))
-    })?;
-    let tolerance = match &r.tolerance {
-        None => Tolerance::Printed,
-        Some(t) => tolerance(t)?,
-    };
-    let ours = match r.ours {
-        None => None,
-        Some(o) => {
-            let whole = o.span();
-            let text_o = o.into_inner();
-            let base = content_start(text, &whole, &text_o);
-            let expr = expr::parse(&text_o).map_err(|e| {
-                let at = match base {
-                    Some(b) => b + e.span.start..b + e.span.end,
-                    None => whole.clone(),
-                };
-                PaperError::new(K::Expression, format!("`ours`: {}", e.message))
-                    .at(at, "here")
-                    .help(e.help)
-            })?;
-            Some(Ours {
-                text: text_o,
-                expr,
-                base,
-                whole,
-            })
-        }
-    };
-    let needs = r.needs.map(Spanned::into_inner);
-    if ours.is_none() && needs.is_none() {
-        return Err(PaperError::new(
-            K::NoOurs,
-            format!("claim `{id}` has neither `ours` nor `needs`"),
-        )
-        .at(id_span, "this claim")
-        .help(
-            "add ours = \"STUDY.PATH\" (what answers it) or needs = \"…\" (what the paper omits)",
-        ));
-    }
-    Ok(Claim {
-        id,
-        span: id_span,
-        source: source.into_inner(),
-        quantity: quantity.into_inner(),
-        paper,
-        unit,
-        tolerance,
-        ours,
-        needs,
-        note: r.note.map(Spanned::into_inner),
-    })
-}
-
-fn tolerance(t: &SVal) -> Result<Tolerance, PaperError> {
-    let bad = || {
-        PaperError::new(
-            K::BadValue,
-            "a tolerance is \"printed\", \"exact\", { rel = R } or { abs = A }",
-        )
-        .at(t.span(), "bad tolerance")
-        .help("e.g. tolerance = { rel = 0.05 } (5 %), or { abs = 0.005 } in the printed unit")
-    };
-    match t.get_ref() {
-        toml::Value::String(s) if s == "printed" => Ok(Tolerance::Printed),
-        toml::Value::String(s) if s == "exact" => Ok(Tolerance::Exact),
-        toml::Value::Table(tab) if tab.len() == 1 => {
-            let (k, v) = tab.iter().next().expect("one entry");
-            let x = match v {
-                toml::Value::Float(f) => *f,
-                toml::Value::Integer(i) => *i as f64,
-                _ => return Err(bad()),
-            };
-            if !(x.is_finite() && x >= 0.0) {
-                return Err(bad());
-            }
-            match k.as_str() {
-                "rel" => Ok(Tolerance::Relative(x)),
-                "abs" => Ok(Tolerance::Absolute(x)),
-                _ => Err(bad()),
-            }
-        }
-        _ => Err(bad()),
-    }
-}
-
-fn check(c: Spanned<RawCheck>, claims: &[Claim]) -> Result<Check, PaperError> {
-    let span = c.span();
-    let r = c.into_inner();
-    let (id, id_span) = id(r.id, &span, "[[check]]")?;
-    let list = r.claims.ok_or_else(|| {
-        missing(
-            "claims",
-            &span,
-            "[[check]]",
-            "add claims = [\"a\", \"b\"]: the claims whose printed numbers must agree",
-        )
-    })?;
-    let lspan = list.span();
-    let mut out: Vec<usize> = Vec::new();
-    for name in list.into_inner() {
-        let Some(i) = claims.iter().position(|c| c.id == *name.get_ref()) else {
-            return Err(PaperError::new(
-                K::UnknownClaim,
-                format!("check `{id}` names no claim `{}`", name.get_ref()),
-            )
-            .at(name.span(), "unknown claim")
-            .help("name claims declared by [[claim]] ids in this file"));
-        };
-        if out.contains(&i) {
-            return Err(PaperError::new(
-                K::DuplicateId,
-                format!("check `{id}` names `{}` twice", name.get_ref()),
-            )
-            .at(name.span(), "repeated"));
-        }
-        if let Some(&first) = out.first()
-            && claims[first].unit.dimension != claims[i].unit.dimension
-        {
-            return Err(PaperError::new(
-                K::UnknownUnit,
-                format!("check `{id}` compares `{}` ({}) with `{}` ({})", claims[first].id, claims[first].unit.name, claims[i].id, claims[i].unit.name),
-            )
-            .at(name.span(), "another dimension")
-            .help("a check compares printed numbers of one quantity: their units must measure the same thing"));
-        }
-        out.push(i);
-    }
-    if out.len() < 2 {
-        return Err(PaperError::new(
-            K::BadValue,
-            format!(
-                "check `{id}` names {} claim(s); it compares at least two",
-                out.len()
-            ),
-        )
-        .at(lspan, "too few")
-        .help("list two or more claim ids"));
-    }
-    Ok(Check {
-        id,
-        span: id_span,
-        claims: out,
-        note: r.note.map(Spanned::into_inner),
-    })
 }
 
 /// The paper's name for the default report directory: the directory of `paper.toml`, or the

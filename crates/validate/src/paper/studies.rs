@@ -7,7 +7,7 @@ use crate::study::{Assign, Override, Study, Task};
 use crate::units;
 use screwkit_kinematics::Profile;
 use serde_spanned::Spanned;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A study value: a number, or a string `EXPR` / `EXPR UNIT` (`"90 deg"`, `"1 rad"`, `"53 s"`,
 /// `"pi/2"`), in SI.
@@ -61,22 +61,46 @@ pub(super) fn study(s: Spanned<RawStudy>, dir: &Path) -> Result<Study, PaperErro
     let span = s.span();
     let r = s.into_inner();
     let (id, id_span) = id(r.id, &span, "[[study]]")?;
-    let graph = r.graph.ok_or_else(|| {
-        missing(
-            "graph",
-            &span,
-            "[[study]]",
-            "add graph = \"../../graphs/NAME.toml\" (relative to this file)",
-        )
-    })?;
     let task = r.task.ok_or_else(|| {
         missing(
             "task",
             &span,
             "[[study]]",
-            "add task = \"mobility\", \"solve\" or \"simulate\"",
+            "add task = \"mobility\", \"solve\", \"simulate\" or \"measure\"",
         )
     })?;
+    let measure = task.get_ref() == "measure";
+    // A measurement computes from its own options; every generic task reads a graph file.
+    let graph = match r.graph {
+        Some(g) => Some(g),
+        None if measure => None,
+        None => {
+            return Err(missing(
+                "graph",
+                &span,
+                "[[study]]",
+                "add graph = \"../../graphs/NAME.toml\" (relative to this file)",
+            ));
+        }
+    };
+    if !measure {
+        for (present, f) in [
+            (r.measurement.is_some(), "measurement"),
+            (r.options.is_some(), "options"),
+        ] {
+            if present {
+                return Err(PaperError::new(
+                    K::UnknownField,
+                    format!(
+                        "`{f}` belongs to measure studies, not to `{}` ones",
+                        task.get_ref()
+                    ),
+                )
+                .at(span.clone(), "not for this task")
+                .help("remove it, or write task = \"measure\""));
+            }
+        }
+    }
     let params = match r.params {
         None => Vec::new(),
         Some(p) => p
@@ -235,6 +259,62 @@ pub(super) fn study(s: Spanned<RawStudy>, dir: &Path) -> Result<Study, PaperErro
                 profile,
             }
         }
+        "measure" => {
+            if let Some(g) = &graph {
+                return Err(PaperError::new(
+                    K::UnknownField,
+                    "a measure study takes no `graph`: the measurement knows its mechanism",
+                )
+                .at(g.span(), "not for this task")
+                .help("remove it; pass what the measurement needs in options = { … }"));
+            }
+            if !params.is_empty() {
+                return Err(PaperError::new(
+                    K::UnknownField,
+                    "a measure study takes no `params`: they override a graph file",
+                )
+                .at(span.clone(), "not for this task")
+                .help("pass what the measurement needs in options = { … }"));
+            }
+            let name = r.measurement.ok_or_else(|| {
+                missing(
+                    "measurement",
+                    &span,
+                    "measure [[study]]",
+                    "add measurement = \"NAME\" (the measurements are listed in `screwkit validate --help`)",
+                )
+            })?;
+            let options = match r.options {
+                None => Vec::new(),
+                Some(o) => o
+                    .into_inner()
+                    .0
+                    .into_iter()
+                    .map(|(k, v)| {
+                        let text = match v.get_ref() {
+                            toml::Value::String(s) => s.clone(),
+                            toml::Value::Integer(i) => i.to_string(),
+                            toml::Value::Float(f) => format!("{f:?}"),
+                            toml::Value::Boolean(b) => b.to_string(),
+                            other => {
+                                return Err(PaperError::new(
+                                    K::BadValue,
+                                    format!("option `{k}`: a {} is not a value", other.type_str()),
+                                )
+                                .at(v.span(), "not a value")
+                                .help("an option is a number, a boolean or a string"));
+                            }
+                        };
+                        Ok((k, text))
+                    })
+                    .collect::<Result<_, _>>()?,
+            };
+            Task::Measure {
+                name: name.get_ref().clone(),
+                name_span: name.span(),
+                options: crate::measure::Options(options),
+            }
+        }
         "structure" => {
             return Err(PaperError::new(K::NotAvailable, "the `structure` task is not available yet")
                 .at(task_span, "not available yet")
@@ -243,16 +323,20 @@ pub(super) fn study(s: Spanned<RawStudy>, dir: &Path) -> Result<Study, PaperErro
         other => {
             return Err(PaperError::new(K::UnknownTask, format!("unknown task `{other}`"))
                 .at(task_span, "unknown task")
-                .help("the tasks are mobility, solve and simulate (structure is not available yet)"));
+                .help("the tasks are mobility, solve, simulate and measure (structure is not available yet)"));
         }
     };
     Ok(Study {
         id,
+        graph: graph
+            .as_ref()
+            .map_or_else(PathBuf::new, |g| dir.join(g.get_ref())),
+        graph_text: graph
+            .as_ref()
+            .map_or_else(String::new, |g| g.get_ref().clone()),
+        graph_span: graph.as_ref().map_or(span.clone(), |g| g.span()),
         span,
         id_span,
-        graph: dir.join(graph.get_ref()),
-        graph_text: graph.get_ref().clone(),
-        graph_span: graph.span(),
         params,
         task: t,
         task_span,

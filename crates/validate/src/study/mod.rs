@@ -64,6 +64,12 @@ pub enum Task {
         /// `inputs`: the input joints (default: the file's [input], else the `set` joints).
         inputs: Vec<(String, Span)>,
     },
+    /// A named measurement plugin ([`crate::measure`]).
+    Measure {
+        name: String,
+        name_span: Span,
+        options: crate::measure::Options,
+    },
     Simulate {
         input: String,
         input_span: Span,
@@ -81,6 +87,7 @@ impl Task {
             Task::Mobility { .. } => "mobility",
             Task::Solve { .. } => "solve",
             Task::Simulate { .. } => "simulate",
+            Task::Measure { .. } => "measure",
         }
     }
 }
@@ -124,7 +131,7 @@ pub fn prepare(s: &Study, source: Source, mechanism: Mechanism) -> Result<Prepar
             .help("name joint freedoms of the graph file (`screwkit loops FILE` lists them)")
     };
     match &s.task {
-        Task::Mobility { .. } => {}
+        Task::Mobility { .. } | Task::Measure { .. } => {}
         Task::Solve {
             set,
             rate,
@@ -199,7 +206,8 @@ const MOBILITY_FIELDS: [&str; 14] = [
     "largest_dropped_sigma",
 ];
 
-/// The shape of the study's result, before it runs.
+/// The shape of a generic task's result, before it runs (a measurement gives its own:
+/// [`crate::measure::Measurement::shape`]).
 pub fn shape(s: &Study, p: &Prepared) -> Shape {
     let num = || Shape::Leaf(Type::Num);
     let vector = || Shape::Leaf(Type::Vector);
@@ -207,6 +215,8 @@ pub fn shape(s: &Study, p: &Prepared) -> Shape {
         Shape::Map(v.into_iter().map(|(k, s)| (k.to_string(), s)).collect())
     };
     match &s.task {
+        // Not reached: measure studies have no graph and are shaped by their plugin.
+        Task::Measure { .. } => Shape::Map(Vec::new()),
         Task::Mobility { .. } => {
             let mut fields: Vec<(&str, Shape)> =
                 MOBILITY_FIELDS.iter().map(|f| (*f, num())).collect();
@@ -339,9 +349,12 @@ fn kin(e: KinematicsError, source: &Source) -> RunError {
     }
 }
 
-/// Run the study.
+/// Run a generic task (a measurement runs through its plugin).
 pub fn run(s: &Study, p: &Prepared) -> Result<Node, RunError> {
     match &s.task {
+        Task::Measure { name, .. } => Err(RunError::Compute(format!(
+            "the measurement `{name}` runs through its plugin, not a graph file"
+        ))),
         Task::Mobility { rank_tolerance } => {
             let mob = Mobility::at_reference(&p.mechanism, &p.topology, *rank_tolerance)
                 .map_err(|e| kin(e, &p.source))?;
