@@ -169,7 +169,7 @@ claims = ["grashof.crank_rocker.swing", "planted.swing.other"]
     let n = row(&rows, "planted.needs");
     assert_eq!((n[4].as_str(), n[6].as_str()), ("-", "not-reproducible"));
     assert!(
-        n[7].contains("needs the coupler point's position")
+        n[7].contains("not reproducible without the coupler point's position")
             && n[7].ends_with("the figure has no scale"),
         "{n:?}"
     );
@@ -316,5 +316,36 @@ fn validate_help_teaches_with_an_example_claim() {
         "Exit status",
     ] {
         assert!(r.stdout.contains(s), "help lacks `{s}`\n{}", r.describe());
+    }
+}
+
+/// The TSDAM audit is `papers/tsdam/paper.toml`: `screwkit validate papers/tsdam` writes the
+/// committed report's `audit.csv`, with every id the hand-written audit had (kept, so that
+/// links and diffs across versions hold; the list is tests/fixtures/tsdam-audit-ids.txt).
+#[test]
+fn the_tsdam_paper_is_the_reports_audit_and_keeps_its_ids() {
+    let dir = TempDir::new("tsdam-paper");
+    let r = run(&["validate", "papers/tsdam", "--out", &dir.path("out")]);
+    r.success();
+    let fresh = std::fs::read_to_string(dir.join("out/audit.csv")).unwrap();
+    let committed = std::fs::read_to_string(root().join("reports/tsdam/audit.csv")).unwrap();
+    assert_eq!(
+        fresh, committed,
+        "reports/tsdam/audit.csv is not what papers/tsdam/paper.toml gives: run `cargo run --release` and commit"
+    );
+    let rows = audit(&dir, "out");
+    assert_eq!(rows[0], HEADER);
+    let ids: std::collections::BTreeSet<&str> = rows[1..].iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(ids.len(), rows.len() - 1, "ids are unique");
+    let kept = std::fs::read_to_string(root().join("tests/fixtures/tsdam-audit-ids.txt")).unwrap();
+    for id in kept.lines() {
+        assert!(ids.contains(id), "the audit lost the id `{id}`");
+    }
+    for r in &rows[1..] {
+        assert!(
+            ["reproduced", "inconsistent", "not-reproducible"].contains(&r[6].as_str()),
+            "{r:?}"
+        );
+        assert!(!r[7].is_empty(), "{}: a reason", r[0]);
     }
 }

@@ -10,7 +10,9 @@ pub fn validate(a: ValidateArgs) -> Result<(), CliError> {
     let out = a
         .out
         .unwrap_or_else(|| PathBuf::from("reports").join(name_of(&file)));
-    let outcome = screwkit_validate::validate(&file).map_err(error)?;
+    // Every paper may use the measurement plugins this build has (the TSDAM's).
+    let tsdam = screwkit_deployable::measure::TsdamMeasurements::new();
+    let outcome = screwkit_validate::validate_with(&file, &tsdam.list()).map_err(error)?;
     let report = &outcome.report;
     let files = screwkit_report::validation_report(report)
         .map_err(|e| CliError::compute(format!("{}: {e}", file.display())))?;

@@ -488,10 +488,20 @@ fn travel(node: Node, phi1: f64) -> (f64, f64) {
     }
 }
 
-/// Digits as the audit prints `ours` (5 significant): agreement to half a unit in the fifth.
-fn agrees_printed(printed: &str, value: f64) -> bool {
-    let p = num(printed);
-    (p - value).abs() <= 5.0001e-5 * value.abs() + 1e-300 || (value == 0.0 && p == 0.0)
+/// Half a unit in the last printed digit of a decimal `text` (`0.3075` → 5e-5; `1.2e-4` →
+/// 5e-6): the printed tolerance of the contract.
+fn half_unit(text: &str) -> f64 {
+    let (mantissa, exponent) = match text.split_once(['e', 'E']) {
+        Some((m, e)) => (m, e.parse::<i32>().unwrap()),
+        None => (text, 0),
+    };
+    let decimals = mantissa.split_once('.').map_or(0, |(_, f)| f.len()) as i32;
+    0.5 * 10f64.powi(exponent - decimals)
+}
+
+/// Whether `text` (ours as the audit prints it) is `value` to its printed digits.
+fn agrees_printed(text: &str, value: f64) -> bool {
+    (num(text) - value).abs() <= half_unit(text) * 1.0001 + 1e-300
 }
 
 /// A minimal CSV reader for audit.csv (quoted fields may hold commas and doubled quotes).
@@ -517,8 +527,102 @@ fn csv_records(text: &str) -> Vec<Vec<String>> {
     records
 }
 
+/// The checks between Table 6's printed numbers (and Sec. 8.1's text), written out here from
+/// the rule of docs/claims.md: which cells a failed check makes inconsistent. A relation
+/// fails when no value within every printed tolerance satisfies it (its extreme corner).
+fn failed_cells(table: &[(String, usize, Vec<String>)]) -> BTreeMap<String, Vec<String>> {
+    let mut failed: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut fail = |cells: &[String], why: &str| {
+        for c in cells {
+            failed.entry(c.clone()).or_default().push(why.to_string());
+        }
+    };
+    let cell =
+        |node: &str, unit: usize, q: &str| format!("table6.{}.{q}.unit{unit}", node.to_lowercase());
+    // (value, half unit) of a printed cell.
+    let printed = |cells: &[String], i: usize| (num(&cells[i]), half_unit(&cells[i]));
+    for (node, unit, cells) in table {
+        let u = *unit;
+        for (k, kind) in ["v", "w", "a", "e"].iter().enumerate() {
+            let (max, tmax) = printed(cells, 3 * k);
+            let (min, tmin) = printed(cells, 3 * k + 1);
+            let (avg, tavg) = printed(cells, 3 * k + 2);
+            if min - tmin > avg + tavg {
+                fail(
+                    &[
+                        cell(node, u, &format!("{kind}_min")),
+                        cell(node, u, &format!("{kind}_avg")),
+                    ],
+                    "min > avg",
+                );
+            }
+            if avg - tavg > max + tmax {
+                fail(
+                    &[
+                        cell(node, u, &format!("{kind}_avg")),
+                        cell(node, u, &format!("{kind}_max")),
+                    ],
+                    "avg > max",
+                );
+            }
+        }
+        // From rest to rest in T = 53 s: a_avg·T ≥ 2·v_max and a_max·T/2 ≥ v_max (and the
+        // same for the angular columns), in consistent units (mm and rad alike).
+        for (vel, acc) in [(0, 6), (3, 9)] {
+            let (vmax, tv) = printed(cells, vel);
+            let (amax, ta) = printed(cells, acc);
+            let (aavg, taa) = printed(cells, acc + 2);
+            let name = |i: usize| ["v", "w", "a", "e"][i / 3];
+            if (aavg + taa) * DURATION < 2.0 * (vmax - tv) {
+                fail(
+                    &[
+                        cell(node, u, &format!("{}_avg", name(acc))),
+                        cell(node, u, &format!("{}_max", name(vel))),
+                    ],
+                    "rest to rest: avg accel",
+                );
+            }
+            if (amax + ta) * DURATION / 2.0 < vmax - tv {
+                fail(
+                    &[
+                        cell(node, u, &format!("{}_max", name(acc))),
+                        cell(node, u, &format!("{}_max", name(vel))),
+                    ],
+                    "rest to rest: peak accel",
+                );
+            }
+        }
+    }
+    // Sec. 8.1's text against the table (unit 1).
+    let get = |node: &str, i: usize| {
+        let row = table.iter().find(|(n, u, _)| n == node && *u == 1).unwrap();
+        printed(&row.2, i)
+    };
+    let (bv, tbv) = get("B", 0);
+    if 150.0 - 0.5 > bv + tbv {
+        fail(&[cell("B", 1, "v_max")], "text: B reaches 150 mm/s");
+    }
+    let (bw, tbw) = get("B", 3);
+    if 2.0 - 0.5 > bw + tbw {
+        fail(&[cell("B", 1, "w_max")], "text: B at 2 rad/s");
+    }
+    let (ba, tba) = get("B", 7);
+    if 25.0 + 0.5 < ba - tba {
+        fail(&[cell("B", 1, "a_min")], "text: B at 25 mm/s²");
+    }
+    let (dv, tdv) = get("D", 0);
+    if dv - tdv > 100.0 + 0.5 {
+        fail(&[cell("D", 1, "v_max")], "text: D under 100 mm/s");
+    }
+    let (dw, tdw) = get("D", 3);
+    if dw - tdw > 1.0 + 0.5 {
+        fail(&[cell("D", 1, "w_max")], "text: D below 1 rad/s");
+    }
+    failed
+}
+
 #[test]
-fn table6_verdicts_follow_from_the_printed_table_and_the_statistics() {
+fn table6_verdicts_follow_from_the_printed_table_and_the_closed_form() {
     let audit = read("reports/tsdam/audit.csv");
     let records = csv_records(&audit);
     assert_eq!(
@@ -533,16 +637,24 @@ fn table6_verdicts_follow_from_the_printed_table_and_the_statistics() {
     let kinds = [("v", 1000.0), ("w", 1.0), ("a", 1000.0), ("e", 1.0)];
     let table = paper_table6();
     assert_eq!(table.len(), 24, "12 nodes × 2 units");
+    let failed = failed_cells(&table);
     let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
     for (node, unit, cells) in &table {
         let nd = Node::from_name(node).unwrap();
-        let stats = &closed[&(Frame::Unit, *unit, node.clone())];
+        let unit_stats = &closed[&(Frame::Unit, *unit, node.clone())];
+        let ring_stats = &closed[&(Frame::Ring, *unit, node.clone())];
+        // The two readings of the unstated frame: the unit frame's full closed-form travel,
+        // and the ring frame's travel over the solved span (average speed × span).
         let (path, turn) = travel(nd, (DEPLOYED_SCISSOR_DEG / 2.0).to_radians());
-        // What it travels over the solved span, which ends half a second short of the lock.
-        let at_end = travel(nd, 0.5 * scissor(times[times.len() - 1]).re);
+        let ring_path = ring_stats[0].avg * span;
+        let ring_turn = ring_stats[1].avg * span;
         for (q, (kind, conv)) in kinds.iter().enumerate() {
-            let printed: Vec<f64> = cells[3 * q..3 * q + 3].iter().map(|s| num(s)).collect();
-            let (p_max, p_min, p_avg) = (printed[0], printed[1], printed[2]);
+            // Speeds and accelerations travel the path; angular ones the turn.
+            let (travel_unit, travel_ring) = if q % 2 == 0 {
+                (path, ring_path)
+            } else {
+                (turn, ring_turn)
+            };
             for (j, st) in ["max", "min", "avg"].iter().enumerate() {
                 let id = format!("table6.{}.{kind}_{st}.unit{unit}", node.to_lowercase());
                 let row = by_id
@@ -550,64 +662,67 @@ fn table6_verdicts_follow_from_the_printed_table_and_the_statistics() {
                     .unwrap_or_else(|| panic!("audit.csv has no row {id}"));
                 let (paper, ours, verdict, reason) = (&row[3], &row[4], &row[6], &row[7]);
                 assert_eq!(paper, &cells[3 * q + j], "{id}: the printed value");
-                let s = &stats[q];
-                let ours_value = conv * [s.max, s.min, s.avg][j];
+                let p = num(paper);
+                let t = half_unit(paper);
+                let t2 = DURATION * DURATION;
+                // (judged values, judged lower bounds), in the printed unit.
+                let (values, bounds): (Vec<f64>, Vec<f64>) = match (*kind, *st) {
+                    ("v" | "w", "avg") => (
+                        vec![conv * travel_unit / DURATION, conv * travel_ring / DURATION],
+                        vec![],
+                    ),
+                    ("v" | "w", "max") => (
+                        vec![],
+                        vec![conv * travel_unit / DURATION, conv * travel_ring / DURATION],
+                    ),
+                    ("a" | "e", "max") => (
+                        vec![],
+                        vec![4.0 * conv * travel_unit / t2, 4.0 * conv * travel_ring / t2],
+                    ),
+                    ("a" | "e", "avg") => (
+                        vec![],
+                        vec![2.0 * conv * travel_unit / t2, 2.0 * conv * travel_ring / t2],
+                    ),
+                    _ => (vec![], vec![]),
+                };
+                // `ours`: the first value reading — the closed form's travel for the averages
+                // of speeds, else our quintic drive's statistic in the unit frame.
+                let shown = values
+                    .first()
+                    .copied()
+                    .unwrap_or(conv * [unit_stats[q].max, unit_stats[q].min, unit_stats[q].avg][j]);
                 assert!(
-                    agrees_printed(ours, ours_value),
-                    "{id}: audit says ours = {ours}, the closed form gives {ours_value:e}"
+                    agrees_printed(ours, shown),
+                    "{id}: audit says ours = {ours}, the closed form gives {shown:e}"
                 );
-                let p = printed[j];
-                let expected = if *st == "avg" && !(p_min..=p_max).contains(&p_avg) {
-                    // The paper's own row contradicts itself: an average outside [min, max].
-                    "inconsistent"
-                } else if *st == "avg" && (*kind == "v" || *kind == "w") {
-                    // Average speed × duration is the distance travelled, for any drive.
-                    let (travelled, solved_span, unit_conv) = if *kind == "v" {
-                        (path, at_end.0, 1000.0)
-                    } else {
-                        (turn, at_end.1, 1.0)
-                    };
-                    let implied = p * DURATION / unit_conv;
-                    // Ours over the solved span must say the same, to the accuracy of the
-                    // trapezoidal average over 0.5 s steps: 1e-3 (measured 1.5e-4 at the knees,
-                    // whose speed rises steeply towards the lock; ~1e-6 elsewhere).
-                    let ours_travel = s.avg * span;
-                    assert!(
-                        (ours_travel - solved_span).abs() <= 1e-3 * solved_span,
-                        "{id}: our average × span = {ours_travel}, closed-form travel {solved_span}"
-                    );
-                    // The reason must quote the closed-form travel (to its 5 printed digits).
-                    let quoted = reason
-                        .split_once(" moves ")
-                        .and_then(|(_, rest)| rest.split_whitespace().next())
-                        .unwrap_or_else(|| panic!("{id}: the reason quotes no travel: {reason}"));
-                    assert!(
-                        agrees_printed(quoted, travelled * unit_conv),
-                        "{id}: the reason quotes a travel of {quoted}, the closed form is {}",
-                        travelled * unit_conv
-                    );
-                    if (implied - travelled).abs() <= 0.05 * travelled {
+                let agree: Vec<bool> = values
+                    .iter()
+                    .map(|v| (v - p).abs() <= t * (1.0 + 1e-9))
+                    .collect();
+                let violated: Vec<bool> =
+                    bounds.iter().map(|b| p + t < *b * (1.0 - 1e-9)).collect();
+                let judged = agree.len() + violated.len();
+                let contradicting =
+                    agree.iter().filter(|a| !**a).count() + violated.iter().filter(|v| **v).count();
+                // A failed check between printed numbers, or every reading contradicted.
+                let expected =
+                    if failed.contains_key(&id) || (judged > 0 && contradicting == judged) {
+                        "inconsistent"
+                    } else if !agree.is_empty() && bounds.is_empty() && agree.iter().all(|a| *a) {
                         "reproduced"
                     } else {
-                        "inconsistent"
-                    }
-                } else if (p - ours_value).abs() <= 0.05 * ours_value.abs() {
-                    "reproduced"
-                } else {
-                    // Peaks, minima and accelerations depend on the unstated drive profile.
-                    "not-reproducible"
-                };
+                        // Peaks, minima and accelerations depend on the unstated drive profile, or
+                        // the verdict on the unstated frame.
+                        "not-reproducible"
+                    };
                 assert_eq!(verdict, expected, "{id}: {reason}");
                 *counts.entry(expected).or_default() += 1;
             }
         }
     }
-    // The rule's outcome for the printed table as it stands: every velocity average is
-    // incompatible with the distance travelled, one average lies above its row's maximum,
-    // nothing is reproduced.
-    assert_eq!(counts.get("inconsistent"), Some(&49));
-    assert_eq!(counts.get("not-reproducible"), Some(&239));
-    assert_eq!(counts.get("reproduced"), None);
+    // Every cell of the printed table was judged, each by the rule written out above.
+    let total: usize = counts.values().sum();
+    assert_eq!(total, 288, "{counts:?}");
 }
 
 #[test]

@@ -19,21 +19,21 @@ use crate::html::{Figure, SectionLink, engine, render};
 use crate::svg::{Anchor, PALETTE, Svg, escape, n};
 use crate::{ReportError, ReportFiles};
 use nalgebra::Vector3;
-use screwkit_deployable::audit::{
-    AuditInputs, AuditRow, DeploymentFacts, TABLE6, Verdict as AuditVerdict, audit, audit_csv,
-    eq9_from_unit_file, verdict_counts,
-};
 use screwkit_deployable::deployment::{
     DEPLOYMENT_CHOICES, Deployment, DeploymentError, DeploymentSpec, NodeKinematics, STAT_NODES,
     UNIT_GRAPH, adjacent_units, deploy_ring, knee_series, load_graph, node_stats,
 };
+use screwkit_deployable::eq9::eq9_from_unit_file;
 use screwkit_deployable::geometry::{
     GeometryError, Scaling, TABLE1_PRINTED, TABLE2_PRINTED, Table2Column, default_graphs_dir,
     mobility_rows, paper_equations, table2_formulas, table2_ours,
 };
+use screwkit_deployable::measure::TsdamMeasurements;
 use screwkit_deployable::stats::{Frame, NodeStat, node_stats_csv};
 use screwkit_deployable::{BARS, Node};
 use screwkit_graph::{LoopClosure, Topology};
+use screwkit_validate::Verdict as AuditVerdict;
+use screwkit_validate::audit::{Row as AuditRow, audit_csv};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -49,6 +49,8 @@ pub struct TsdamOptions {
     pub steps: usize,
     /// The repository's `graphs/` directory (the mobility table reads its files).
     pub graphs_dir: PathBuf,
+    /// The audit: `papers/tsdam/paper.toml` (the claims, the printed tables, the rule).
+    pub paper: PathBuf,
 }
 
 impl Default for TsdamOptions {
@@ -57,6 +59,10 @@ impl Default for TsdamOptions {
             ring_units: 12,
             steps: DeploymentSpec::default().steps,
             graphs_dir: default_graphs_dir(),
+            paper: {
+                let p = default_graphs_dir().join("../papers/tsdam/paper.toml");
+                p.canonicalize().unwrap_or(p)
+            },
         }
     }
 }
@@ -86,6 +92,10 @@ pub enum TsdamError {
     Deployment(#[from] DeploymentError),
     #[error(transparent)]
     Report(#[from] ReportError),
+    #[error("the audit (papers/tsdam/paper.toml): {0}")]
+    Validate(#[from] screwkit_validate::ValidateError),
+    #[error("eq. 9: {0}")]
+    Eq9(String),
 }
 
 /// Build the TSDAM reproduction into `out_dir` (created if missing), calling `progress` with
@@ -219,6 +229,8 @@ struct Page {
     sections: Vec<SectionLink>,
     badges: Vec<Badge>,
     audit_total: usize,
+    /// The paper's conclusions and the claims they rest on (from the paper file).
+    conclusions: Vec<screwkit_validate::audit::ConclusionRow>,
     lead: String,
     files: Vec<FileLink>,
     ring_units: usize,
@@ -424,63 +436,72 @@ pub fn tsdam_report(
     // --- mobility
     progress("mobility: unit and hub rings of 12, 18, 24 units, at 25°, stowed and at the lock");
     let mobility = mobility_rows(&opts.graphs_dir)?;
-    let eq9 = eq9_from_unit_file(&opts.graphs_dir)?;
+    let eq9 = eq9_from_unit_file().map_err(TsdamError::Eq9)?;
     let unit_mech = load_graph("tsdam-unit.toml", UNIT_GRAPH, &[])?;
     let unit_topology = Topology::new(&unit_mech);
     let closure = LoopClosure::new(&unit_mech, &unit_topology);
 
-    // --- deployment
-    let spec = DeploymentSpec {
-        steps: opts.steps,
-        ..DeploymentSpec::default()
-    };
+    // --- the audit: the paper's claims as data, judged by rule; its deployment study is the
+    // deployment every figure draws
+    let mut measurements = TsdamMeasurements::new();
+    let d0 = DeploymentSpec::default();
+    measurements.deployment.overrides = (
+        (opts.ring_units != 12).then_some(opts.ring_units),
+        (opts.steps != d0.steps).then_some(opts.steps),
+    );
     progress(&format!(
-        "deployment: ring of {} units, {} samples over {} s ({} profile; the 12-unit ring takes about half a minute in release)",
+        "audit: {} — mobility studies, the closed form, and the deployment of a ring of {} units, {} samples over {} s ({} profile)",
+        opts.paper.display(),
         opts.ring_units,
-        spec.steps + 1,
-        sig(spec.duration, 4),
-        spec.profile
+        opts.steps + 1,
+        sig(d0.duration, 4),
+        d0.profile
     ));
-    let dep = deploy_ring(opts.ring_units, &spec)?;
+    let outcome = screwkit_validate::validate_with(&opts.paper, &measurements.list())?;
+    let (dep_shared, spec) = match (
+        measurements.deployment.deployment(),
+        measurements.deployment.spec(),
+    ) {
+        (Some(d), Some(s)) => (d, s),
+        // A paper file without the deployment study: deploy here with the options given.
+        _ => {
+            let spec = DeploymentSpec {
+                steps: opts.steps,
+                ..DeploymentSpec::default()
+            };
+            (
+                std::sync::Arc::new(deploy_ring(opts.ring_units, &spec)?),
+                spec,
+            )
+        }
+    };
+    let dep: &Deployment = &dep_shared;
     let profile = spec.profile()?;
     let intermediate_deg = spec.scissor_at_tau(profile, 26.0 / spec.duration)[0];
 
-    // --- statistics and audit
-    progress("statistics (unit and ring frames) and the audit");
+    // --- statistics
+    progress("statistics (unit and ring frames)");
     let all_units: Vec<usize> = (1..=dep.units).collect();
-    let mut stats = node_stats(&dep, Frame::Unit, &all_units);
-    stats.extend(node_stats(&dep, Frame::Ring, &all_units));
-    let adjacent_ring = adjacent_units(&dep, Frame::Ring);
-    let adjacent_unit = adjacent_units(&dep, Frame::Unit);
-    let inputs = AuditInputs {
-        equations: eqs.clone(),
-        table2: table2.clone(),
-        mobility: mobility.clone(),
-        node_stats: stats.clone(),
-        adjacent: adjacent_ring.clone(),
-        deployment: DeploymentFacts {
-            duration: spec.duration,
-            cycle: format!(
-                "{} drive 12.54° → 80° in {} s, symmetric {} s cycle",
-                spec.profile,
-                sig(spec.duration, 4),
-                sig(2.0 * spec.duration, 4)
-            ),
-            intermediate_scissor_deg_at_26s: intermediate_deg,
-        },
-        eq9: eq9.clone(),
-    };
-    let rows = audit(&inputs);
-    let (n_rep, n_inc, n_nr) = verdict_counts(&rows);
+    let mut stats = node_stats(dep, Frame::Unit, &all_units);
+    stats.extend(node_stats(dep, Frame::Ring, &all_units));
+    let adjacent_ring = adjacent_units(dep, Frame::Ring);
+    let adjacent_unit = adjacent_units(dep, Frame::Unit);
+    let rows = outcome.report.rows.clone();
+    let counts = outcome.report.counts;
+    let (n_rep, n_inc, n_nr) = (
+        counts.reproduced,
+        counts.inconsistent,
+        counts.not_reproducible,
+    );
 
     files.insert("audit.csv", audit_csv(&rows));
     files.insert("node-stats.csv", node_stats_csv(&stats));
-    files.insert("deployment.csv", deployment_csv(&dep));
+    files.insert("deployment.csv", deployment_csv(dep));
 
     // --- figures
     progress("figures: ring states, animation, drive, kinematics, adjacent units");
-    files.insert("deployment-states.svg", states_svg(&dep));
-    files.insert("deployment-animated.svg", animated_svg(&dep));
+    files.insert("deployment-states.svg", states_svg(dep));
+    files.insert("deployment-animated.svg", animated_svg(dep));
     let states_figure = Figure {
         src: "deployment-states.svg".into(),
         alt: "The ring and one unit at the stowed, intermediate and deployed states".into(),
@@ -502,10 +523,10 @@ pub fn tsdam_report(
             x = ANIMATION_SPEEDUP
         ),
     };
-    let drive_figures = drive_charts(&spec, &dep, &mut files)?;
-    let time_figures = time_charts(&dep, &mut files)?;
+    let drive_figures = drive_charts(&spec, dep, &mut files)?;
+    let time_figures = time_charts(dep, &mut files)?;
     let bar_figures = bar_charts(&stats, &mut files);
-    let adjacent_figures = adjacent_charts(&dep, &mut files)?;
+    let adjacent_figures = adjacent_charts(dep, &mut files)?;
 
     // --- geometry views
     let mut t1 = ComparisonTable::new(
@@ -1076,6 +1097,7 @@ pub fn tsdam_report(
         sections,
         badges,
         audit_total: rows.len(),
+        conclusions: outcome.report.conclusions.clone(),
         lead,
         files: links,
         ring_units: dep.units,
@@ -1658,18 +1680,31 @@ fn table6_view(rows: &[AuditRow]) -> (Vec<String>, Vec<T6Row>, String) {
             head.push(format!("{sym} {s} ({u})"));
         }
     }
+    // The printed table's rows, in the audit's order: `table6.NODE.KIND_STAT.unitK`.
+    let mut order: Vec<(String, usize)> = Vec::new();
+    for r in rows.iter().filter(|r| r.source == "table6") {
+        let parts: Vec<&str> = r.id.split('.').collect();
+        if let [_, node, _, unit] = parts[..]
+            && let Some(k) = unit
+                .strip_prefix("unit")
+                .and_then(|k| k.parse::<usize>().ok())
+            && !order.iter().any(|(n, u)| n == node && *u == k)
+        {
+            order.push((node.to_string(), k));
+        }
+    }
     let mut out = Vec::new();
     let mut t6rows: Vec<&AuditRow> = Vec::new();
-    for (node, unit, printed) in TABLE6 {
+    for (node, unit) in order {
         let mut cells = Vec::new();
-        for (ki, k) in kinds.iter().enumerate() {
-            for (si, s) in stats.iter().enumerate() {
-                let id = format!("table6.{}.{k}_{s}.unit{unit}", node.to_lowercase());
+        for k in kinds {
+            for s in stats {
+                let id = format!("table6.{node}.{k}_{s}.unit{unit}");
                 let r = rows.iter().find(|r| r.id == id);
                 if let Some(r) = r {
                     t6rows.push(r);
                 }
-                let paper = printed[3 * ki + si];
+                let paper = r.map_or("—".to_string(), |r| r.paper.clone());
                 let (ours, dev, class) = match r {
                     Some(r) => {
                         let p: f64 = paper.parse().unwrap_or(f64::NAN);
@@ -1685,7 +1720,7 @@ fn table6_view(rows: &[AuditRow]) -> (Vec<String>, Vec<T6Row>, String) {
                     None => ("—".into(), "—".into(), String::new()),
                 };
                 cells.push(T6Cell {
-                    paper: paper.to_string(),
+                    paper,
                     ours,
                     dev,
                     class,
@@ -1693,7 +1728,7 @@ fn table6_view(rows: &[AuditRow]) -> (Vec<String>, Vec<T6Row>, String) {
             }
         }
         out.push(T6Row {
-            node: node.to_string(),
+            node: node.to_uppercase(),
             unit,
             first: unit == 1,
             cells,

@@ -50,7 +50,9 @@ pub fn validation_report(report: &Report) -> Result<ReportFiles, ReportError> {
 mod tests {
     use super::*;
     use screwkit_validate::Verdict;
-    use screwkit_validate::audit::{CheckRow, Counts, Row, StudyRow};
+    use screwkit_validate::audit::{
+        CheckRow, ConclusionClaim, ConclusionRow, Counts, Row, StudyRow,
+    };
 
     fn row(id: &str, verdict: Verdict, reason: &str) -> Row {
         Row {
@@ -99,11 +101,31 @@ mod tests {
                 detail: "agree".into(),
                 note: String::new(),
             }],
+            conclusions: vec![ConclusionRow {
+                id: "c".into(),
+                text: "the <mechanism> moves".into(),
+                standing: Verdict::NotReproducible,
+                claims: vec![
+                    ConclusionClaim {
+                        id: "a.one".into(),
+                        verdict: Verdict::Reproduced,
+                    },
+                    ConclusionClaim {
+                        id: "b.two".into(),
+                        verdict: Verdict::NotReproducible,
+                    },
+                ],
+                counts: "2 claims: 1 reproduced, 1 not-reproducible".into(),
+                note: String::new(),
+            }],
         };
         let files = validation_report(&report).unwrap();
         let html = String::from_utf8(files.get("index.html").unwrap().to_vec()).unwrap();
         assert!(!html.contains("<script>"), "{html}");
         assert!(html.contains("&lt;script&gt;"), "{html}");
+        // The conclusion, escaped, with links to the claims it rests on.
+        assert!(html.contains("the &lt;mechanism&gt; moves"), "{html}");
+        assert!(html.contains("<a href=\"#claim-b.two\">"), "{html}");
         assert!(html.contains("A &amp; B &quot;2024&quot;"), "{html}");
         assert!(html.contains("needs &lt;x&gt;"), "{html}");
         assert!(

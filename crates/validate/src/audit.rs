@@ -6,8 +6,8 @@ use crate::paper::Paper;
 use crate::study::Task;
 use crate::tree::{Node, Value};
 use crate::verdict::{
-    CheckMember, ClaimInput, ReadingInput, StatementInput, Verdict, check, check_relation, judge,
-    sig,
+    CheckMember, ClaimInput, Decided, ReadingInput, StatementInput, Verdict, check, check_relation,
+    judge, sig,
 };
 use serde::Serialize;
 use std::path::Path;
@@ -74,13 +74,90 @@ pub struct Report {
     pub studies: Vec<StudyRow>,
     pub rows: Vec<Row>,
     pub checks: Vec<CheckRow>,
+    pub conclusions: Vec<ConclusionRow>,
+}
+
+/// A claim a conclusion rests on, with its verdict.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConclusionClaim {
+    pub id: String,
+    pub verdict: Verdict,
+}
+
+/// A conclusion of the paper, the claims it rests on with their verdicts, and its standing
+/// by rule: `inconsistent` when any of them is, `reproduced` when all are, otherwise
+/// `not-reproducible`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConclusionRow {
+    pub id: String,
+    pub text: String,
+    pub standing: Verdict,
+    /// The claims, in the order listed.
+    pub claims: Vec<ConclusionClaim>,
+    /// `3 claims: 1 reproduced, 2 inconsistent`.
+    pub counts: String,
+    pub note: String,
 }
 
 /// Judge every claim (`ours` in SI, one per claim) and every check into the report model.
-pub fn report(file: &Path, paper: &Paper, values: &[Vec<f64>], results: &[Node]) -> Report {
+/// Study values named by relations, per check and per claim (in file order).
+pub struct Constants<'a> {
+    pub checks: &'a [Vec<(String, f64)>],
+    pub claims: &'a [Vec<(String, f64)>],
+}
+
+/// Decide `lhs OP rhs`: over the printed tolerances when it names claims, else exactly.
+fn decide(
+    text: &str,
+    op: crate::relation::Op,
+    lhs: &crate::expr::Expr,
+    rhs: &crate::expr::Expr,
+    values: (f64, f64),
+    paper: &Paper,
+    constants: &[(String, f64)],
+) -> Decided {
+    let mut members: Vec<CheckMember> = Vec::new();
+    for (n, _) in lhs.names().into_iter().chain(rhs.names()) {
+        if let Some(c) = paper
+            .claims
+            .iter()
+            .find(|c| c.id == n && c.statement.is_none())
+            && !members.iter().any(|m| m.id == n)
+        {
+            members.push(CheckMember {
+                id: &c.id,
+                paper: &c.paper,
+                unit: c.unit,
+                tolerance: c.tolerance,
+            });
+        }
+    }
+    if members.is_empty() {
+        return Decided::exact(text, op, values.0, values.1);
+    }
+    let rel = crate::relation::Relation {
+        text: text.to_string(),
+        lhs: lhs.clone(),
+        op,
+        rhs: rhs.clone(),
+    };
+    let out = check_relation(&rel, &members, constants);
+    Decided {
+        holds: out.agree,
+        detail: out.detail,
+    }
+}
+
+pub fn report(
+    file: &Path,
+    paper: &Paper,
+    values: &[Vec<f64>],
+    constants: &Constants,
+    results: &[Node],
+) -> Report {
     let mut failed: Vec<Vec<String>> = vec![Vec::new(); paper.claims.len()];
     let mut checks = Vec::new();
-    for ch in &paper.checks {
+    for (ci, ch) in paper.checks.iter().enumerate() {
         let members: Vec<CheckMember> = ch
             .claims
             .iter()
@@ -95,7 +172,11 @@ pub fn report(file: &Path, paper: &Paper, values: &[Vec<f64>], results: &[Node])
             })
             .collect();
         let out = match &ch.relation {
-            Some(rel) => check_relation(rel, &members),
+            Some(rel) => check_relation(
+                rel,
+                &members,
+                constants.checks.get(ci).map_or(&[][..], |c| c),
+            ),
             None => check(&members),
         };
         if !out.agree {
@@ -121,28 +202,55 @@ pub fn report(file: &Path, paper: &Paper, values: &[Vec<f64>], results: &[Node])
         .iter()
         .zip(values)
         .zip(failed)
-        .map(|((c, v), failed_checks)| {
+        .enumerate()
+        .map(|(ci, ((c, v), failed_checks))| {
+            let consts = constants.claims.get(ci).map_or(&[][..], |c| c);
             // Values come in the order of the claim's expressions: ours, readings, holds.
             let mut v = v.iter().copied();
             let ours = c.ours.as_ref().and_then(|_| v.next());
             let readings = c
                 .readings
                 .iter()
-                .map(|r| ReadingInput {
-                    name: &r.name,
-                    kind: r.kind,
-                    value: v.next().unwrap_or(f64::NAN),
-                    informative: r.informative,
+                .map(|r| {
+                    let value = v.next().unwrap_or(f64::NAN);
+                    let decided = match (r.kind, &r.rhs) {
+                        (crate::paper::ReadingKind::Holds(op), Some(rhs)) => {
+                            let rv = v.next().unwrap_or(f64::NAN);
+                            Some(decide(
+                                &r.expr.text,
+                                op,
+                                &r.expr.expr,
+                                &rhs.expr,
+                                (value, rv),
+                                paper,
+                                consts,
+                            ))
+                        }
+                        _ => None,
+                    };
+                    ReadingInput {
+                        name: &r.name,
+                        kind: r.kind,
+                        value,
+                        decided,
+                        tolerance: r.tolerance,
+                        informative: r.informative,
+                    }
                 })
                 .collect();
             let statement = c.statement.as_deref().map(|text| StatementInput {
                 text,
                 holds: c.holds.as_ref().map(|h| {
-                    (
-                        h.text.as_str(),
+                    let l = v.next().unwrap_or(f64::NAN);
+                    let r = v.next().unwrap_or(f64::NAN);
+                    decide(
+                        &h.text,
                         h.op,
-                        v.next().unwrap_or(f64::NAN),
-                        v.next().unwrap_or(f64::NAN),
+                        &h.lhs.expr,
+                        &h.rhs.expr,
+                        (l, r),
+                        paper,
+                        consts,
                     )
                 }),
             });
@@ -205,7 +313,53 @@ pub fn report(file: &Path, paper: &Paper, values: &[Vec<f64>], results: &[Node])
             note: s.note.clone().unwrap_or_default(),
         })
         .collect();
+    let conclusions = paper
+        .conclusions
+        .iter()
+        .map(|c| {
+            let claims: Vec<ConclusionClaim> = c
+                .claims
+                .iter()
+                .map(|&i| ConclusionClaim {
+                    id: rows[i].id.clone(),
+                    verdict: rows[i].verdict,
+                })
+                .collect();
+            let n = |v: Verdict| claims.iter().filter(|k| k.verdict == v).count();
+            let standing = if n(Verdict::Inconsistent) > 0 {
+                Verdict::Inconsistent
+            } else if n(Verdict::Reproduced) == claims.len() {
+                Verdict::Reproduced
+            } else {
+                Verdict::NotReproducible
+            };
+            let mut parts = Vec::new();
+            for v in [
+                Verdict::Reproduced,
+                Verdict::Inconsistent,
+                Verdict::NotReproducible,
+            ] {
+                if n(v) > 0 {
+                    parts.push(format!("{} {}", n(v), v.word()));
+                }
+            }
+            ConclusionRow {
+                id: c.id.clone(),
+                text: c.text.clone(),
+                standing,
+                counts: format!(
+                    "{} claim{}: {}",
+                    claims.len(),
+                    if claims.len() == 1 { "" } else { "s" },
+                    parts.join(", ")
+                ),
+                claims,
+                note: c.note.clone().unwrap_or_default(),
+            }
+        })
+        .collect();
     Report {
+        conclusions,
         title: paper.title.clone(),
         citation: paper.citation.clone(),
         note: paper.note.clone().unwrap_or_default(),
@@ -224,8 +378,14 @@ fn settings(s: &crate::study::Study) -> String {
         .map(|o| format!("{} = {}", o.name, o.value))
         .collect();
     match &s.task {
-        Task::Mobility { rank_tolerance } => {
-            parts.push(format!("rank tolerance {rank_tolerance:e}"))
+        Task::Mobility {
+            rank_tolerance,
+            finite,
+        } => {
+            parts.push(format!("rank tolerance {rank_tolerance:e}"));
+            if !finite {
+                parts.push("no finite-mobility analysis".to_string());
+            }
         }
         Task::Measure { name, options, .. } => {
             parts.push(format!("measurement {name}"));

@@ -122,6 +122,46 @@ pub fn validate_with(file: &Path, measurements: &Measurements) -> Result<Outcome
     for c in &paper.claims {
         resolve(c, &paper, &shapes).map_err(|e| paper_error(&source, e))?;
     }
+    for ch in &paper.checks {
+        for name in &ch.study_names {
+            let (i, rest) =
+                split(name, ch.span.clone(), &paper).map_err(|e| paper_error(&source, e))?;
+            let t = tree::resolve(&shapes[i], &rest)
+                .map(|(_, t)| t)
+                .map_err(|e| {
+                    paper_error(
+                        &source,
+                        PaperError::new(
+                            PaperErrorKind::UnknownPath,
+                            format!(
+                                "check `{}`: study `{}` has no `{}`: {}",
+                                ch.id,
+                                paper.studies[i].id,
+                                rest.join("."),
+                                e.message
+                            ),
+                        )
+                        .at(ch.span.clone(), "this check")
+                        .help(e.help),
+                    )
+                })?;
+            if t != Type::Num {
+                return Err(paper_error(
+                    &source,
+                    PaperError::new(
+                        PaperErrorKind::Expression,
+                        format!(
+                            "check `{}`: `{name}` is {}, not a number",
+                            ch.id,
+                            t.describe()
+                        ),
+                    )
+                    .at(ch.span.clone(), "this check")
+                    .help("name a number: a component `.0`, or a statistic"),
+                ));
+            }
+        }
+    }
 
     let mut results = Vec::new();
     for (s, p) in paper.studies.iter().zip(&prepared) {
@@ -157,7 +197,52 @@ pub fn validate_with(file: &Path, measurements: &Measurements) -> Result<Outcome
     for c in &paper.claims {
         ours.push(evaluate(c, &paper, &shapes, &results, &source)?);
     }
-    let report = audit::report(file, &paper, &ours, &results);
+    let constants: Vec<Vec<(String, f64)>> = paper
+        .checks
+        .iter()
+        .map(|ch| {
+            ch.study_names
+                .iter()
+                .map(|n| {
+                    let v = study_value(n, &paper, &shapes, &results).unwrap_or(f64::NAN);
+                    (n.clone(), v)
+                })
+                .collect()
+        })
+        .collect();
+    // Study values named in statements' relations, for the relations that also rest on
+    // printed numbers (decided over the printed tolerances, like a check).
+    let claim_constants: Vec<Vec<(String, f64)>> = paper
+        .claims
+        .iter()
+        .map(|c| {
+            let mut out: Vec<(String, f64)> = Vec::new();
+            for (o, field) in expressions(c) {
+                if field != "holds" {
+                    continue;
+                }
+                for (n, _) in o.expr.names() {
+                    if printed_claim(&paper, n).is_none()
+                        && !out.iter().any(|(m, _)| m == n)
+                        && let Some(x) = study_value(n, &paper, &shapes, &results)
+                    {
+                        out.push((n.to_string(), x));
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    let report = audit::report(
+        file,
+        &paper,
+        &ours,
+        &audit::Constants {
+            checks: &constants,
+            claims: &claim_constants,
+        },
+        &results,
+    );
     Ok(Outcome { report })
 }
 
@@ -262,8 +347,12 @@ fn expressions(c: &Claim) -> Vec<(&paper::Ours, &'static str)> {
                 paper::ReadingKind::Value => "ours",
                 paper::ReadingKind::AtLeast => "at_least",
                 paper::ReadingKind::AtMost => "at_most",
+                paper::ReadingKind::Holds(_) => "holds",
             },
         ));
+        if let Some(rhs) = &r.rhs {
+            out.push((rhs, "holds"));
+        }
     }
     if let Some(h) = &c.holds {
         out.push((&h.lhs, "holds"));
@@ -290,6 +379,10 @@ fn resolve_one(
     // The first name that does not resolve, as the paper error it is.
     let failed = std::cell::RefCell::new(None);
     let lookup = |name: &str, span: &expr::Span| -> Result<Type, expr::ExprError> {
+        // A statement's relation may name the paper's own printed numbers by claim id.
+        if field == "holds" && printed_claim(paper, name).is_some() {
+            return Ok(Type::Num);
+        }
         let at = o.file_span(span);
         let found = split(name, at.clone(), paper).and_then(|(i, rest)| {
             tree::resolve(&shapes[i], &rest)
@@ -347,13 +440,36 @@ fn evaluate(
 ) -> Result<Vec<f64>, ValidateError> {
     expressions(c)
         .into_iter()
-        .map(|(o, _)| evaluate_one(c, o, paper, shapes, results, source))
+        .map(|(o, field)| evaluate_one(c, o, field, paper, shapes, results, source))
         .collect()
+}
+
+/// The printed value (SI) of the number claim `id`.
+fn printed_claim(paper: &Paper, id: &str) -> Option<f64> {
+    paper
+        .claims
+        .iter()
+        .find(|c| c.id == id && c.statement.is_none())
+        .map(|c| c.unit.si(c.paper.value))
+}
+
+/// A study value named `STUDY.PATH` (checks name them beside printed numbers).
+fn study_value(name: &str, paper: &Paper, shapes: &[Shape], results: &[Node]) -> Option<f64> {
+    let (i, rest) = split(name, 0..0, paper).ok()?;
+    let (steps, t) = tree::resolve(&shapes[i], &rest).ok()?;
+    if t != Type::Num {
+        return None;
+    }
+    match tree::get(&results[i], &steps).ok()? {
+        tree::Value::Num(x) => Some(x),
+        _ => None,
+    }
 }
 
 fn evaluate_one(
     c: &Claim,
     o: &paper::Ours,
+    field: &str,
     paper: &Paper,
     shapes: &[Shape],
     results: &[Node],
@@ -361,6 +477,11 @@ fn evaluate_one(
 ) -> Result<f64, ValidateError> {
     let missing = std::cell::RefCell::new(None);
     let lookup = |name: &str| {
+        if field == "holds"
+            && let Some(x) = printed_claim(paper, name)
+        {
+            return Some(tree::Value::Num(x));
+        }
         let (i, rest) = split(name, 0..0, paper).ok()?;
         let (steps, _) = tree::resolve(&shapes[i], &rest).ok()?;
         match tree::get(&results[i], &steps) {

@@ -25,6 +25,10 @@ pub enum Dimension {
     Force,
     Pressure,
     Mass,
+    Area,
+    Volume,
+    /// Mass per length (bars).
+    LinearDensity,
 }
 
 /// A known unit.
@@ -76,6 +80,14 @@ pub const UNITS: &[Unit] = &[
     u("GPa", 1e9, Dimension::Pressure),
     u("kg", 1.0, Dimension::Mass),
     u("g", 1e-3, Dimension::Mass),
+    u("m^2", 1.0, Dimension::Area),
+    u("mm^2", 1e-6, Dimension::Area),
+    u("m^3", 1.0, Dimension::Volume),
+    u("kg/m", 1.0, Dimension::LinearDensity),
+    u("g/m", 1e-3, Dimension::LinearDensity),
+    // A number printed without its unit: each reading's `ours` is the number in the unit
+    // that reading assumes (the reading's name says which).
+    u("unstated", 1.0, Dimension::Number),
 ];
 
 /// The unit written `name` (exact spelling: `mm/s^2`, `Hz`).

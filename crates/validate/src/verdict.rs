@@ -169,14 +169,43 @@ pub struct ReadingInput<'a> {
     pub name: &'a str,
     pub kind: ReadingKind,
     pub value: f64,
+    /// A [`ReadingKind::Holds`] reading: whether its relation holds, and why.
+    pub decided: Option<Decided>,
+    /// The reading's own tolerance, if it has one.
+    pub tolerance: Option<Tolerance>,
     pub informative: bool,
 }
 
-/// A statement: its text, and (with `holds`) the relation and both sides' values (SI).
+/// A relation decided: over our values exactly, or over printed numbers within their
+/// tolerances ([`check_relation`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decided {
+    pub holds: bool,
+    pub detail: String,
+}
+
+impl Decided {
+    /// `lhs OP rhs` over exact values (SI), up to representation.
+    pub fn exact(text: &str, op: Op, l: f64, r: f64) -> Decided {
+        let holds = op.holds(l, r, REPRESENTATION_SLACK * (l.abs() + r.abs()));
+        Decided {
+            holds,
+            detail: format!(
+                "`{text}` is {} {} {} (SI): {}",
+                sig(l, 5),
+                op.text(),
+                sig(r, 5),
+                if holds { "holds" } else { "does not hold" }
+            ),
+        }
+    }
+}
+
+/// A statement: its text, and (with `holds`) its decided relation.
 #[derive(Debug, Clone)]
 pub struct StatementInput<'a> {
     pub text: &'a str,
-    pub holds: Option<(&'a str, Op, f64, f64)>,
+    pub holds: Option<Decided>,
 }
 
 /// A claim's verdict.
@@ -201,12 +230,12 @@ enum Outcome {
     Contradicts,
 }
 
-fn value_part(o: f64, c: &ClaimInput) -> (String, f64, bool, String) {
+fn value_part(o: f64, c: &ClaimInput, tolerance: Tolerance) -> (String, f64, bool, String) {
     let paper = c.paper;
     let unit = c.unit;
     let dev = o - paper.value;
-    let bound = c.tolerance.bound(paper);
-    let ok = if c.tolerance == Tolerance::Exact {
+    let bound = tolerance.bound(paper);
+    let ok = if tolerance == Tolerance::Exact {
         dev == 0.0
     } else {
         within(dev, bound, paper.value)
@@ -234,20 +263,13 @@ pub fn judge(c: &ClaimInput) -> Judgement {
     let mut ours = "-".to_string();
     if let Some(st) = &c.statement {
         parts.push(format!("the paper states: {}", st.text));
-        if let Some((text, op, l, r)) = st.holds {
-            let ok = op.holds(l, r, REPRESENTATION_SLACK * (l.abs() + r.abs()));
-            agrees = Some(ok);
-            ours = format!("{} {} {}", sig(l, 5), op.text(), sig(r, 5));
-            parts.push(format!(
-                "ours: `{text}` is {} {} {} (SI): {}",
-                sig(l, 5),
-                op.text(),
-                sig(r, 5),
-                if ok { "holds" } else { "does not hold" }
-            ));
+        if let Some(d) = &st.holds {
+            agrees = Some(d.holds);
+            ours = if d.holds { "holds" } else { "does not hold" }.to_string();
+            parts.push(d.detail.clone());
         }
     } else if let Some(si) = c.ours {
-        let (text, dev, ok, dev_text) = value_part(unit.from_si(si), c);
+        let (text, dev, ok, dev_text) = value_part(unit.from_si(si), c, c.tolerance);
         deviation = Some(dev);
         agrees = Some(ok);
         parts.push(format!("ours {}", with_unit(&text, unit)));
@@ -262,14 +284,32 @@ pub fn judge(c: &ClaimInput) -> Judgement {
     } else {
         parts.push(format!("printed {}", with_unit(&paper.text, unit)));
     }
-    if !c.readings.is_empty() {
+    if c.statement.is_none() && c.readings.iter().any(|r| r.tolerance.is_none()) {
         parts.push(format!("tolerance {}", c.tolerance.describe(paper, unit)));
     }
     for r in &c.readings {
         let x = unit.from_si(r.value);
+        let tolerance = r.tolerance.unwrap_or(c.tolerance);
         let (outcome, text) = match r.kind {
+            ReadingKind::Holds(_) => {
+                let d = r.decided.clone().unwrap_or(Decided {
+                    holds: false,
+                    detail: "not decided".into(),
+                });
+                if ours == "-" {
+                    ours = if d.holds { "holds" } else { "does not hold" }.to_string();
+                }
+                (
+                    if d.holds {
+                        Outcome::Agrees
+                    } else {
+                        Outcome::Contradicts
+                    },
+                    d.detail,
+                )
+            }
             ReadingKind::Value => {
-                let (text, dev, ok, dev_text) = value_part(x, c);
+                let (text, dev, ok, dev_text) = value_part(x, c, tolerance);
                 if ours == "-" {
                     ours = text.clone();
                     deviation = Some(dev);
@@ -288,7 +328,7 @@ pub fn judge(c: &ClaimInput) -> Judgement {
                 )
             }
             ReadingKind::AtLeast | ReadingKind::AtMost => {
-                let t = c.tolerance.bound(paper);
+                let t = tolerance.bound(paper);
                 let slack = REPRESENTATION_SLACK * (paper.value.abs() + t + x.abs());
                 let (ok, word) = if r.kind == ReadingKind::AtLeast {
                     (paper.value + t + slack >= x, "at least")
@@ -338,7 +378,7 @@ pub fn judge(c: &ClaimInput) -> Judgement {
         Verdict::Inconsistent
     };
     if let Some(needs) = c.needs {
-        parts.push(format!("needs {needs}, which the paper does not give"));
+        parts.push(format!("not reproducible without {needs}"));
     }
     if let Some(note) = c.note.filter(|n| !n.trim().is_empty()) {
         parts.push(note.trim().to_string());
@@ -410,7 +450,12 @@ pub fn check(members: &[CheckMember]) -> CheckOutcome {
 /// each within its claim's tolerance of the printed value (in SI), satisfies it. The
 /// expression is evaluated at every corner of that box (exact for relations monotone in each
 /// value, such as sums, products of positive numbers and quotients).
-pub fn check_relation(rel: &Relation, members: &[CheckMember]) -> CheckOutcome {
+/// `constants` are study values the relation names beside the printed numbers (exact).
+pub fn check_relation(
+    rel: &Relation,
+    members: &[CheckMember],
+    constants: &[(String, f64)],
+) -> CheckOutcome {
     let n = members.len().min(12);
     let value = |m: &CheckMember, side: f64| {
         let p = m.unit.si(m.paper.value);
@@ -422,14 +467,20 @@ pub fn check_relation(rel: &Relation, members: &[CheckMember]) -> CheckOutcome {
             members
                 .iter()
                 .position(|m| m.id == name)
-                .map(|i| crate::tree::Value::Num(pick(i)))
+                .map(pick)
+                .or_else(|| constants.iter().find(|(n, _)| n == name).map(|(_, x)| *x))
+                .map(crate::tree::Value::Num)
         };
         let l = crate::expr::evaluate(&rel.lhs, &lookup).ok()?;
         let r = crate::expr::evaluate(&rel.rhs, &lookup).ok()?;
         Some((l, r))
     };
     let centre = eval(&|i| value(&members[i], 0.0));
-    let mut agree = false;
+    // lhs − rhs over the corners: a relation holds for some value in the box when the
+    // difference can take the sign it needs (for `==`, both: the box is connected, so the
+    // difference passes through 0 in between).
+    let (mut dmin, mut dmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut scale = 0.0f64;
     for corner in 0..(1usize << n) {
         let pick = |i: usize| {
             let side = if i < n && corner & (1 << i) != 0 {
@@ -439,17 +490,28 @@ pub fn check_relation(rel: &Relation, members: &[CheckMember]) -> CheckOutcome {
             };
             value(&members[i], side)
         };
-        if let Some((l, r)) = eval(&pick)
-            && rel.op.holds(l, r, 0.0)
-        {
-            agree = true;
-            break;
+        if let Some((l, r)) = eval(&pick) {
+            dmin = dmin.min(l - r);
+            dmax = dmax.max(l - r);
+            scale = scale.max(l.abs()).max(r.abs());
         }
     }
-    let listed: Vec<String> = members
+    let slack = REPRESENTATION_SLACK * scale;
+    let agree = dmin.is_finite()
+        && match rel.op {
+            Op::Le | Op::Lt => dmin <= slack,
+            Op::Ge | Op::Gt => dmax >= -slack,
+            Op::Eq => dmin <= slack && dmax >= -slack,
+        };
+    let mut listed: Vec<String> = members
         .iter()
         .map(|m| format!("{} = {}", m.id, with_unit(&m.paper.text, m.unit)))
         .collect();
+    listed.extend(
+        constants
+            .iter()
+            .map(|(n, x)| format!("ours {n} = {} (SI)", sig(*x, 5))),
+    );
     let sides = centre.map_or(String::new(), |(l, r)| {
         format!(" ({} {} {} in SI)", sig(l, 5), rel.op.text(), sig(r, 5))
     });
@@ -638,7 +700,7 @@ mod tests {
         assert_eq!(j.ours, "-");
         assert_eq!(
             j.reason,
-            "printed 0.01048 mm; needs the bars' cross-sections, which the paper does not give; Table 5"
+            "printed 0.01048 mm; not reproducible without the bars' cross-sections; Table 5"
         );
     }
 

@@ -5,7 +5,7 @@
 use screwkit_validate::paper::ReadingKind;
 use screwkit_validate::relation;
 use screwkit_validate::verdict::{
-    CheckMember, ClaimInput, Printed, ReadingInput, StatementInput, Tolerance, Verdict,
+    CheckMember, ClaimInput, Decided, Printed, ReadingInput, StatementInput, Tolerance, Verdict,
     check_relation, judge,
 };
 
@@ -37,6 +37,8 @@ fn value(name: &str, si: f64) -> ReadingInput<'_> {
         name,
         kind: ReadingKind::Value,
         value: si,
+        decided: None,
+        tolerance: None,
         informative: false,
     }
 }
@@ -97,6 +99,8 @@ fn bounds_are_respected_or_violated_beyond_the_printed_tolerance() {
         name: "any profile",
         kind: ReadingKind::AtLeast,
         value: si,
+        decided: None,
+        tolerance: None,
         informative: false,
     };
     let ok = judge(&with_readings(
@@ -124,6 +128,8 @@ fn bounds_are_respected_or_violated_beyond_the_printed_tolerance() {
         name: "r",
         kind: ReadingKind::AtMost,
         value: si,
+        decided: None,
+        tolerance: None,
         informative: false,
     };
     assert_eq!(
@@ -143,6 +149,8 @@ fn informative_readings_are_shown_and_never_decide() {
         name: "our quintic drive",
         kind: ReadingKind::Value,
         value: 0.0691,
+        decided: None,
+        tolerance: None,
         informative: true,
     };
     let j = judge(&with_readings(
@@ -177,7 +185,7 @@ fn a_statement_is_decided_by_its_relation_over_our_values() {
         readings: Vec::new(),
         statement: Some(StatementInput {
             text: "24 units stow smaller",
-            holds: Some(("v24 < v12", relation::Op::Lt, l, r)),
+            holds: Some(Decided::exact("v24 < v12", relation::Op::Lt, l, r)),
         }),
         needs: None,
         note: None,
@@ -202,14 +210,14 @@ fn a_relation_check_fails_only_when_no_value_within_the_tolerances_satisfies_it(
     let avg: &'static Printed = Box::leak(Box::new(avg));
     let max: &'static Printed = Box::leak(Box::new(max));
     let rel = relation::parse("b.e_avg <= b.e_max").unwrap();
-    let out = check_relation(&rel, &[m("b.e_avg", avg), m("b.e_max", max)]);
+    let out = check_relation(&rel, &[m("b.e_avg", avg), m("b.e_max", max)], &[]);
     assert!(!out.agree, "{}", out.detail);
     assert!(out.detail.contains("fails"), "{}", out.detail);
     // 0.30 (±0.005) <= 0.3075 (±0.00005) holds; 0.31 (±0.005) <= 0.3075 holds at the corner
     // 0.305 <= 0.30755; 0.32 (±0.005) does not.
     for (text, holds) in [("0.30", true), ("0.31", true), ("0.32", false)] {
         let a: &'static Printed = Box::leak(Box::new(Printed::parse(text).unwrap()));
-        let out = check_relation(&rel, &[m("b.e_avg", a), m("b.e_max", max)]);
+        let out = check_relation(&rel, &[m("b.e_avg", a), m("b.e_max", max)], &[]);
         assert_eq!(out.agree, holds, "{text}: {}", out.detail);
     }
     // Products and quotients: rest to rest, a_avg·T ≥ 2·v_max. 50·53 = 2650 ≥ 720 holds;
@@ -228,6 +236,7 @@ fn a_relation_check_fails_only_when_no_value_within_the_tolerances_satisfies_it(
         let out = check_relation(
             &rel,
             &[mm("a", a, "mm/s^2"), mm("t", t, "s"), mm("v", v, "mm/s")],
+            &[],
         );
         assert_eq!(out.agree, holds, "{text}: {}", out.detail);
     }

@@ -3,8 +3,8 @@
 //! checks between printed numbers.
 
 use super::{
-    Check, Claim, Holds, Ours, RawCheck, RawClaim, RawReading, Reading, ReadingKind, SStr, SVal,
-    content_start, id, missing,
+    Check, Claim, Conclusion, Holds, Ours, RawCheck, RawClaim, RawConclusion, RawReading, Reading,
+    ReadingKind, SStr, SVal, content_start, id, missing,
 };
 use crate::error::{PaperError, PaperErrorKind as K, Span};
 use crate::expr;
@@ -74,10 +74,11 @@ fn reading(r: Spanned<RawReading>, text: &str) -> Result<Reading, PaperError> {
             "name the reading: reading = \"ring frame (ring axis fixed)\"",
         )
     })?;
-    let given: Vec<(ReadingKind, SStr, &str)> = [
-        (ReadingKind::Value, r.ours, "ours"),
-        (ReadingKind::AtLeast, r.at_least, "at_least"),
-        (ReadingKind::AtMost, r.at_most, "at_most"),
+    let given: Vec<(Option<ReadingKind>, SStr, &str)> = [
+        (Some(ReadingKind::Value), r.ours, "ours"),
+        (Some(ReadingKind::AtLeast), r.at_least, "at_least"),
+        (Some(ReadingKind::AtMost), r.at_most, "at_most"),
+        (None, r.holds, "holds"),
     ]
     .into_iter()
     .filter_map(|(k, v, f)| v.map(|v| (k, v, f)))
@@ -89,7 +90,7 @@ fn reading(r: Spanned<RawReading>, text: &str) -> Result<Reading, PaperError> {
             format!("reading `{}` has no answer", name.get_ref()),
         )
         .at(name.span(), "this reading")
-        .help("give ours = \"…\" (a value), at_least = \"…\" or at_most = \"…\" (a bound the printed value must respect)"));
+        .help("give ours = \"…\" (a value), at_least = \"…\" or at_most = \"…\" (a bound the printed value must respect), or holds = \"A <= B\" (a statement)"));
     };
     if let Some((_, e2, f2)) = given.next() {
         return Err(PaperError::new(
@@ -99,12 +100,54 @@ fn reading(r: Spanned<RawReading>, text: &str) -> Result<Reading, PaperError> {
         .at(e2.span(), "a second answer")
         .help("one answer a reading: split it into two readings"));
     }
-    Ok(Reading {
-        expr: expression(e, text, field)?,
-        name: name.into_inner(),
-        kind,
-        informative: r.informative.is_some_and(|b| *b.get_ref()),
+    let tolerance = r.tolerance.as_ref().map(tolerance).transpose()?;
+    let informative = r.informative.is_some_and(|b| *b.get_ref());
+    let name = name.into_inner();
+    Ok(match kind {
+        Some(kind) => Reading {
+            expr: expression(e, text, field)?,
+            rhs: None,
+            name,
+            kind,
+            tolerance,
+            informative,
+        },
+        None => {
+            let h = relation_of(e, text, "holds")?;
+            Reading {
+                expr: h.lhs,
+                rhs: Some(h.rhs),
+                name,
+                kind: ReadingKind::Holds(h.op),
+                tolerance,
+                informative,
+            }
+        }
     })
+}
+
+/// The names in a claim's relations that are other claims' ids: a statement may rest on the
+/// paper's own printed numbers.
+pub fn holds_names<'a>(c: &'a Claim, claims: &[Claim]) -> Vec<&'a str> {
+    let mut out: Vec<&str> = Vec::new();
+    let mut add = |o: &'a Ours| {
+        for (n, _) in o.expr.names() {
+            if claims.iter().any(|k| k.id == n && k.statement.is_none()) && !out.contains(&n) {
+                out.push(n);
+            }
+        }
+    };
+    if let Some(h) = &c.holds {
+        add(&h.lhs);
+        add(&h.rhs);
+    }
+    for r in &c.readings {
+        if let Some(rhs) = &r.rhs {
+            add(&r.expr);
+            add(rhs);
+        }
+    }
+    out
 }
 
 /// Check one claim table. `row` says where a claim expanded from a `[[table]]` comes from.
@@ -149,7 +192,6 @@ pub(super) fn claim(
         }
         for (present, f) in [
             (r.ours.is_some(), "ours"),
-            (r.readings.is_some(), "readings"),
             (r.tolerance.is_some(), "tolerance"),
         ] {
             if present {
@@ -226,12 +268,30 @@ pub(super) fn claim(
                 .at(lspan, "empty")
                 .help("give at least one reading, or remove `readings`"));
             }
+            let statement_reading = |r: &Reading| matches!(r.kind, ReadingKind::Holds(_));
+            if let Some(bad) = v
+                .iter()
+                .find(|r| statement_reading(r) != statement.is_some())
+            {
+                return Err(PaperError::new(
+                    K::BadValue,
+                    format!("claim `{id}`: reading `{}` does not fit the claim", bad.name),
+                )
+                .at(bad.expr.whole.clone(), "this reading")
+                .help(if statement.is_some() {
+                    "a statement's readings decide it with holds = \"A <= B\""
+                } else {
+                    "a printed number's readings answer it with ours, at_least or at_most; holds is for statements"
+                }));
+            }
             v
         }
     };
     let holds = r.holds.map(|h| relation_of(h, text, "holds")).transpose()?;
     let needs = r.needs.map(Spanned::into_inner);
-    if ours.is_none() && readings.is_empty() && holds.is_none() && needs.is_none() {
+    // Informative readings are shown, not judged: they answer nothing.
+    let judged_readings = readings.iter().any(|r| !r.informative);
+    if ours.is_none() && !judged_readings && holds.is_none() && needs.is_none() {
         return Err(PaperError::new(
             K::NoOurs,
             format!("claim `{id}` has neither `ours` nor `needs`"),
@@ -339,7 +399,11 @@ fn claim_index(claims: &[Claim], id: &str, name: &str, at: Span) -> Result<usize
 }
 
 /// Check one `[[check]]`: `claims` that must agree, or `holds`, a relation over them.
-pub(super) fn check(c: Spanned<RawCheck>, claims: &[Claim]) -> Result<Check, PaperError> {
+pub(super) fn check(
+    c: Spanned<RawCheck>,
+    claims: &[Claim],
+    studies: &[crate::study::Study],
+) -> Result<Check, PaperError> {
     let span = c.span();
     let r = c.into_inner();
     let (id, id_span) = id(r.id, &span, "[[check]]")?;
@@ -362,7 +426,13 @@ pub(super) fn check(c: Spanned<RawCheck>, claims: &[Claim]) -> Result<Check, Pap
             .help(e.help)
         })?;
         let mut out = Vec::new();
+        let mut study_names = Vec::new();
         for (name, _) in rel.names() {
+            let head = name.split('.').next().unwrap_or_default();
+            if !claims.iter().any(|c| c.id == name) && studies.iter().any(|s| s.id == head) {
+                study_names.push(name.to_string());
+                continue;
+            }
             out.push(claim_index(claims, &id, name, hspan.clone())?);
         }
         if out.is_empty() {
@@ -378,6 +448,7 @@ pub(super) fn check(c: Spanned<RawCheck>, claims: &[Claim]) -> Result<Check, Pap
             span: id_span,
             claims: out,
             relation: Some(rel),
+            study_names,
             note: r.note.map(Spanned::into_inner),
         });
     }
@@ -428,6 +499,61 @@ pub(super) fn check(c: Spanned<RawCheck>, claims: &[Claim]) -> Result<Check, Pap
         span: id_span,
         claims: out,
         relation: None,
+        study_names: Vec::new(),
+        note: r.note.map(Spanned::into_inner),
+    })
+}
+
+/// Check one `[[conclusion]]`: its text and the claims it rests on.
+pub(super) fn conclusion(
+    c: Spanned<RawConclusion>,
+    claims: &[Claim],
+) -> Result<Conclusion, PaperError> {
+    let span = c.span();
+    let r = c.into_inner();
+    let (id, _) = id(r.id, &span, "[[conclusion]]")?;
+    let text = r.text.ok_or_else(|| {
+        missing(
+            "text",
+            &span,
+            "[[conclusion]]",
+            "add text = \"…\": the conclusion as the paper draws it",
+        )
+    })?;
+    let list = r.claims.ok_or_else(|| {
+        missing(
+            "claims",
+            &span,
+            "[[conclusion]]",
+            "add claims = [\"a\", \"b\"]: the claims it rests on",
+        )
+    })?;
+    let lspan = list.span();
+    let mut out = Vec::new();
+    for name in list.into_inner() {
+        let Some(i) = claims.iter().position(|c| c.id == *name.get_ref()) else {
+            return Err(PaperError::new(
+                K::UnknownClaim,
+                format!("conclusion `{id}` names no claim `{}`", name.get_ref()),
+            )
+            .at(name.span(), "unknown claim")
+            .help("name claims declared in this file (or expanded from its tables) by id"));
+        };
+        if !out.contains(&i) {
+            out.push(i);
+        }
+    }
+    if out.is_empty() {
+        return Err(
+            PaperError::new(K::BadValue, format!("conclusion `{id}` rests on no claim"))
+                .at(lspan, "empty")
+                .help("list the claims it rests on"),
+        );
+    }
+    Ok(Conclusion {
+        id,
+        text: text.into_inner(),
+        claims: out,
         note: r.note.map(Spanned::into_inner),
     })
 }

@@ -9,6 +9,7 @@ use crate::expr::{self, Expr};
 use crate::study::Study;
 use crate::units::Unit;
 use crate::verdict::{Printed, Tolerance};
+pub use claims::holds_names;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 
@@ -37,6 +38,17 @@ struct RawPaper {
     check: Vec<Spanned<RawCheck>>,
     #[serde(default)]
     table: Vec<Spanned<RawTable>>,
+    #[serde(default)]
+    conclusion: Vec<Spanned<RawConclusion>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawConclusion {
+    id: Option<SStr>,
+    text: Option<SStr>,
+    claims: Option<Spanned<Vec<SStr>>>,
+    note: Option<SStr>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -65,6 +77,7 @@ struct RawStudy {
     steps: Option<Spanned<i64>>,
     profile: Option<SStr>,
     rank_tolerance: Option<Spanned<f64>>,
+    finite: Option<Spanned<bool>>,
     measurement: Option<SStr>,
     options: Option<Spanned<Entries>>,
     note: Option<SStr>,
@@ -96,6 +109,8 @@ struct RawReading {
     ours: Option<SStr>,
     at_least: Option<SStr>,
     at_most: Option<SStr>,
+    holds: Option<SStr>,
+    tolerance: Option<SVal>,
     informative: Option<Spanned<bool>>,
 }
 
@@ -155,6 +170,18 @@ pub struct Paper {
     pub studies: Vec<Study>,
     pub claims: Vec<Claim>,
     pub checks: Vec<Check>,
+    pub conclusions: Vec<Conclusion>,
+}
+
+/// A conclusion the paper draws and the claims it rests on: its standing follows from their
+/// verdicts ([`crate::audit::ConclusionRow`]).
+#[derive(Debug, Clone)]
+pub struct Conclusion {
+    pub id: String,
+    pub text: String,
+    /// Indices into [`Paper::claims`].
+    pub claims: Vec<usize>,
+    pub note: Option<String>,
 }
 
 /// One printed number and what answers it.
@@ -189,6 +216,10 @@ pub struct Reading {
     pub name: String,
     pub kind: ReadingKind,
     pub expr: Ours,
+    /// The right-hand side of a [`ReadingKind::Holds`] relation.
+    pub rhs: Option<Ours>,
+    /// This reading's own tolerance (how a printed number is read: rounded or truncated).
+    pub tolerance: Option<Tolerance>,
     pub informative: bool,
 }
 
@@ -197,6 +228,8 @@ pub enum ReadingKind {
     Value,
     AtLeast,
     AtMost,
+    /// A statement under this reading: the relation `expr OP rhs` must hold.
+    Holds(crate::relation::Op),
 }
 
 /// A statement's relation: both sides are `ours` expressions over study values.
@@ -238,6 +271,9 @@ pub struct Check {
     /// `holds = "…"`: a relation over the named claims' printed values; without it, the
     /// claims must agree.
     pub relation: Option<crate::relation::Relation>,
+    /// Names in `holds` that are study values (`STUDY.PATH`), not claims: exact, no
+    /// tolerance.
+    pub study_names: Vec<String>,
     pub note: Option<String>,
 }
 
@@ -341,11 +377,24 @@ pub fn parse(text: &str, dir: &Path) -> Result<Paper, PaperError> {
     let mut checks = Vec::new();
     let mut seen_checks: HashMap<String, Span> = HashMap::new();
     for c in raw.check.into_iter().chain(table_checks) {
-        let ch = claims::check(c, &claims)?;
+        let ch = claims::check(c, &claims, &studies)?;
         unique(&mut seen_checks, &ch.id, &ch.span, "check")?;
         checks.push(ch);
     }
+    let mut conclusions = Vec::new();
+    let mut seen_conclusions: HashMap<String, Span> = HashMap::new();
+    for c in raw.conclusion {
+        let cl = claims::conclusion(c, &claims)?;
+        unique(
+            &mut seen_conclusions,
+            &cl.id,
+            &span_of_id(text, &cl.id),
+            "conclusion",
+        )?;
+        conclusions.push(cl);
+    }
     Ok(Paper {
+        conclusions,
         title: title.into_inner(),
         citation: citation.into_inner(),
         note: meta.note.map(Spanned::into_inner),
@@ -353,6 +402,12 @@ pub fn parse(text: &str, dir: &Path) -> Result<Paper, PaperError> {
         claims,
         checks,
     })
+}
+
+/// Where `id = "ID"` is written (for a duplicate conclusion).
+fn span_of_id(text: &str, id: &str) -> Span {
+    let needle = format!("\"{id}\"");
+    text.rfind(&needle).map_or(0..0, |i| i..i + needle.len())
 }
 
 fn unique(

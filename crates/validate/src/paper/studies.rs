@@ -148,6 +148,11 @@ pub(super) fn study(s: Spanned<RawStudy>, dir: &Path) -> Result<Study, PaperErro
     };
     let sp = |x: &Option<SVal>| x.as_ref().map(|v| v.span());
     let task_span = task.span();
+    if let Some(f) = &r.finite
+        && task.get_ref() != "mobility"
+    {
+        foreign(true, "finite", "mobility", f.span())?;
+    }
     let t = match task.get_ref().as_str() {
         "mobility" => {
             foreign(r.set.is_some(), "set", "solve", span.clone())?;
@@ -172,6 +177,7 @@ pub(super) fn study(s: Spanned<RawStudy>, dir: &Path) -> Result<Study, PaperErro
             }
             Task::Mobility {
                 rank_tolerance: tol,
+                finite: r.finite.is_none_or(|f| *f.get_ref()),
             }
         }
         "solve" => {

@@ -112,6 +112,8 @@ fn fill_claim(c: &RawClaim, row: &Row) -> Result<RawClaim, PaperError> {
                             ours: fill_opt(&x.ours, row)?,
                             at_least: fill_opt(&x.at_least, row)?,
                             at_most: fill_opt(&x.at_most, row)?,
+                            holds: fill_opt(&x.holds, row)?,
+                            tolerance: x.tolerance.clone(),
                             informative: x.informative.clone(),
                         },
                     ))

@@ -56,6 +56,9 @@ pub struct Assign {
 pub enum Task {
     Mobility {
         rank_tolerance: f64,
+        /// Whether to run the finite-mobility analysis (`finite = false` skips it: its fields
+        /// are null; it steps the solver and costs seconds at a large singular configuration).
+        finite: bool,
     },
     Solve {
         set: Vec<Assign>,
@@ -355,12 +358,15 @@ pub fn run(s: &Study, p: &Prepared) -> Result<Node, RunError> {
         Task::Measure { name, .. } => Err(RunError::Compute(format!(
             "the measurement `{name}` runs through its plugin, not a graph file"
         ))),
-        Task::Mobility { rank_tolerance } => {
+        Task::Mobility {
+            rank_tolerance,
+            finite,
+        } => {
             let mob = Mobility::at_reference(&p.mechanism, &p.topology, *rank_tolerance)
                 .map_err(|e| kin(e, &p.source))?;
             // As `screwkit mobility`: the finite analysis steps the dense solver, so above the
             // dense size it is not analysed and its fields are null.
-            let finite = if mob.method == "dense SVD" {
+            let finite = if *finite && mob.method == "dense SVD" {
                 Some(
                     screwkit_kinematics::singular::at_reference(
                         &p.mechanism,
