@@ -23,10 +23,25 @@
 //!    every Q_k vanishes identically; at a bifurcation of two 1-D motions (m′ = 2) an indefinite
 //!    form has two real root lines; a definite form has none and the point is isolated. For
 //!    m′ = 2 the cone is found in closed form (eigen-decomposition of the binary forms), for
-//!    m′ ≥ 3 by multi-start Gauss–Newton on the unit sphere, the zeros grouped into linear
-//!    components (one per subspace) and one curved component (e.g. a quadric cone: the vertex
-//!    of a 2-D motion).
-//! 3. **Confirmation.** Each candidate's leading direction t (both senses, and up to two more
+//!    m′ ≥ 3 by multi-start Gauss–Newton on the unit sphere (at least 32·m′ starts).
+//! 3. **Components, tested jointly.** The real cone is split into components, each with its
+//!    local dimension: at a zero x the cone is perturbed by ε = 1e-3 in 2m′ random directions
+//!    normal to x, each perturbed point is returned to the cone by Gauss–Newton, and the
+//!    independent chords are the directions that can be taken *together* with x
+//!    (`cone::component_at`). This, not the linearisation {y : M_k x · y = 0}, is the cone's
+//!    dimension: where the forms' gradients vanish along a line (A02 flat, the branch whose
+//!    cells 1 … j−1 stay flat: every form x_(k−1)(x_k − x_(k−1)) of those cells has a double
+//!    zero there) the linearisation is j-dimensional while the cone is that one line. A
+//!    component on which every form vanishes is linear (one per subspace); the other zeros lie
+//!    on curved components (e.g. a quadric cone: the vertex of a 2-D motion), gathered into one
+//!    candidate; a zero where two linear components meet is theirs, not a component of its own.
+//!    This is the kinematic tangent cone of Müller ("Local kinematic analysis of closed-loop
+//!    linkages — mobility, singularities, and shakiness", J. Mech. Robot. 2016; "Higher-order
+//!    analysis of kinematic singularities of lower pair linkages and mechanisms", Mech. Mach.
+//!    Theory 2018), as López-Custodio and Dai use it for reconfigurable linkages: here its
+//!    second-order part K², with the orders above left to the position solver (stage 4), which
+//!    follows the complete closure equations.
+//! 4. **Confirmation.** Each candidate's leading direction t (both senses, and up to two more
 //!    of its directions one way) is followed by the position solver: a second-order predictor
 //!    q + h t + h²/2 q̈ (J q̈ = −b(t), minimum norm), then Newton with the freedom that moves
 //!    most along t held and every other freedom passive, then further steps along the tangent
@@ -34,9 +49,15 @@
 //!    (conditioned residual at the solver tolerance, 1e-12) with a correction far below the
 //!    step; the rank of J at the steps is the rank nearby. When the second-order test leaves
 //!    no moving direction, the directions of K′ are probed the same way and their failures
-//!    kept as evidence that nothing moves. A branch's dimension is its mobility at those steps,
-//!    where it is regular (freedoms − rank nearby − idle), so a curved tangent cone counts with
-//!    its true dimension.
+//!    kept as evidence that nothing moves.
+//! 5. **Dimension.** A branch's dimension is the smaller of its cone component's dimension and
+//!    the local dimension at the point the probe reached. There, freedoms − rank − idle is the
+//!    answer only if the rank has returned to its generic value; where it stays deficient (a
+//!    non-reduced component: A02's flat cells carry their first-order flutter along the whole
+//!    branch) that point is analysed like q, one level deep — its second-order cone and that
+//!    cone's dimension along the followed tangent (`nearby`). The branch is `rank_deficient`
+//!    when its first-order mobility nearby exceeds its dimension. So a curved tangent cone
+//!    (five-bar fold) counts with its true dimension 2 and a non-reduced branch with 1.
 //!
 //! Definitions (consistent with the CLI contract): `finite` is the dimension of the real motion
 //! through q — the largest dimension of a confirmed branch plus the idle freedoms, because an
@@ -49,22 +70,40 @@
 //!
 //! Limits: the second-order test is necessary, not sufficient, for a direction; a form that is
 //! degenerate along a candidate (a double root, flagged `second_order_degenerate`) leaves the
-//! decision to the stepping alone. For m′ ≥ 3 the search is by sampling and all curved
-//! components are reported as one branch (a lower bound on the branch count). Idle freedoms
-//! are taken to be exact symmetries (true of a body between two spherical joints); a body that
-//! can spin alone only at this one configuration is counted as idle too. A branch whose rank
-//! stays deficient along it (a non-reduced component) would be reported with too large a
-//! dimension.
+//! decision to the stepping alone, and no third-order jet is formed (a direction killed only at
+//! third order is refuted by the stepping, not by a form). For m′ ≥ 3 the search is by
+//! sampling: a component whose basin no start reaches is missed, and all curved components are
+//! reported as one branch (a lower bound on the branch count). The dimension of a component by
+//! chords assumes ε is small against its curvature. A branch's local dimension is decided one
+//! level deep: a point of a non-reduced branch whose own second-order cone is degenerate is
+//! taken at that cone's dimension. Idle freedoms are taken to be exact symmetries (true of a
+//! body between two spherical joints); a body that can spin alone only at this one
+//! configuration is counted as idle too.
+//!
+//! Cost, A02 flat with N cells (m′ = N + 1 first-order motions, 3N + 1 freedoms): the forms are
+//! m′² bias evaluations, the search 32·m′ Gauss–Newton runs on N forms in m′ unknowns (each
+//! iteration an SVD of an (N + 1) × m′ matrix: O(N³)), then 2m′ projections per component and
+//! N + 1 components, and per branch two probes and one nearby analysis (an SVD of the 6N × (3N + 1)
+//! matrix): O(N⁴) in all, dominated for small N by the probes. Measured in docs/testing.md.
+
+mod cone;
+mod linalg;
+mod local;
+mod nearby;
 
 use crate::closure::{condition, residual_norm};
 use crate::error::KinematicsError;
 use crate::lsq::LeastSquares;
 use crate::mobility::DEFAULT_RANK_TOLERANCE;
-use crate::model::{Geometry, KinematicModel, body_poses, world_screws};
+use crate::model::{Geometry, KinematicModel};
 use crate::motion::{body_twists, lie_bias};
-use crate::position::{SolverOptions, newton};
+use crate::position::SolverOptions;
 use crate::solve::Kinematics;
+use cone::{binary_cone, quadratic_forms, sampled_cone};
 use faer::Mat;
+use linalg::{canonical_sign, dot, identity, normalize, orthonormalize};
+use local::{local, probe};
+use nearby::nearby;
 use screwkit_graph::{Mechanism, Topology};
 
 /// Settings of the analysis.
@@ -150,14 +189,29 @@ pub struct Probe {
     pub failure: Option<String>,
     /// Cosine between the chord (last point − start) and the direction.
     pub chord_alignment: Option<f64>,
+    /// The configuration reached and the tangent followed there (for the local dimension at
+    /// the end of the probe; not serialised).
+    #[serde(skip)]
+    pub end: Vec<f64>,
+    #[serde(skip)]
+    pub end_tangent: Vec<f64>,
 }
 
 /// One real motion through the configuration (idle freedoms excluded).
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Branch {
-    /// Dimension of the branch, not counting idle freedoms: its mobility at the confirmation
-    /// steps (regular points of the branch) minus the idle freedoms.
+    /// Dimension of the branch, not counting idle freedoms: the smaller of its tangent-cone
+    /// component's dimension here and the local dimension at its confirmation point (see the
+    /// module documentation).
     pub dimension: usize,
+    /// Dimension of the second-order tangent cone's component this branch was found on.
+    pub cone_dimension: usize,
+    /// Non-idle first-order mobility at the confirmation point: freedoms − rank nearby − idle.
+    pub first_order_nearby: usize,
+    /// The rank of J stays deficient along the branch: `first_order_nearby > dimension`, so
+    /// the first-order mobility overstates the motion at every point of it (a non-reduced
+    /// component, e.g. a stretched dyad carried along).
+    pub rank_deficient: bool,
     /// Up to three confirmed directions (unit joint rates, largest component > 0): orthonormal
     /// directions of the tangent space of a smooth branch (its whole basis when its dimension
     /// is at most 3), or generators of a curved tangent cone (the vertex of a 2-D motion).
@@ -269,75 +323,6 @@ impl Kinematics {
     }
 }
 
-/// The world constraint matrix at q with its factorisation.
-struct Local {
-    screws: Vec<screwkit_screw::Twist<f64>>,
-    j: Mat<f64>,
-    ls: LeastSquares,
-    /// Largest squared column norm of J (the scale of the bias).
-    scale: f64,
-}
-
-fn local(
-    model: &KinematicModel,
-    geo: &Geometry<f64>,
-    q: &[f64],
-    tol: f64,
-) -> Result<Local, KinematicsError> {
-    let poses = body_poses(model, geo, q);
-    let screws = world_screws(model, geo, &poses, q);
-    // The conditioned world constraint matrix, every freedom a column (as in the velocity
-    // problem with no inputs).
-    let mut j = Mat::<f64>::zeros(6 * model.loops.len(), model.freedom_count());
-    for (l, factors) in model.loops.iter().enumerate() {
-        for f in factors {
-            let e = condition(
-                &screws[f.freedom].scale(f.sign),
-                &model.center,
-                model.length_scale,
-            );
-            for (i, x) in e.into_iter().enumerate() {
-                j[(6 * l + i, f.freedom)] += x;
-            }
-        }
-    }
-    if (0..j.nrows()).any(|r| (0..j.ncols()).any(|c| !j[(r, c)].is_finite())) {
-        return Err(KinematicsError::Svd {
-            rows: j.nrows(),
-            cols: j.ncols(),
-        });
-    }
-    let ls = LeastSquares::new(&j, tol)?;
-    let mut scale = 0.0f64;
-    for c in 0..j.ncols() {
-        let n2: f64 = (0..j.nrows()).map(|r| j[(r, c)].powi(2)).sum();
-        scale = scale.max(n2);
-    }
-    Ok(Local {
-        screws,
-        j,
-        ls,
-        scale: if scale > 0.0 { scale } else { 1.0 },
-    })
-}
-
-impl Local {
-    /// (I − J J⁺) v: the part of a bias outside the range of J.
-    fn outside_range(&self, v: &[f64]) -> Vec<f64> {
-        let x = self.ls.solve(v);
-        v.iter()
-            .enumerate()
-            .map(|(i, vi)| {
-                vi - x
-                    .iter()
-                    .enumerate()
-                    .map(|(c, xc)| self.j[(i, c)] * xc)
-                    .sum::<f64>()
-            })
-            .collect()
-    }
-}
-
 /// |(I − J J⁺) b(q̇)| / (scale · |q̇|²): how far the Lie-bracket bias of the rates `qd` is from
 /// the range of J at q, relative. Zero (to roundoff) for every q̇ in the null space of J at a
 /// regular configuration; of order 1 along a first-order motion that does not exist.
@@ -385,10 +370,7 @@ pub fn finite_mobility(
 
     // 1. Idle freedoms, and the non-idle first-order space K′.
     let idle = idle_subspace(model, &here.screws, &null, opts.rank_tolerance)?;
-    let mut all = idle.clone();
-    all.extend(null.iter().cloned());
-    let spanned = orthonormalize(&all, 1e-6);
-    let kprime: Vec<Vec<f64>> = spanned[idle.len()..].to_vec();
+    let kprime = non_idle(&null, &idle);
     let mp = kprime.len();
 
     // 2. Second-order forms on K′.
@@ -403,6 +385,7 @@ pub fn finite_mobility(
         vec![Candidate {
             basis: identity(mp),
             degenerate: false,
+            dimension: mp,
         }]
     } else if mp == 1 {
         Vec::new()
@@ -435,6 +418,7 @@ pub fn finite_mobility(
         let mut tangents = Vec::new();
         let mut evidence = Vec::new();
         let mut last: Option<(usize, f64)> = None;
+        let mut lead: Option<Probe> = None;
         // The leading direction both ways, up to two more one way: enough to see the rank
         // nearby without a solve per direction of a many-freedom mechanism.
         for (i, x) in c.basis.iter().take(3).enumerate() {
@@ -446,6 +430,9 @@ pub fn finite_mobility(
                 let p = probe(model, geo, q, &here, &d, opts);
                 if p.confirmed {
                     any = true;
+                    if lead.is_none() {
+                        lead = Some(p.clone());
+                    }
                     if let Some(s) = p.steps.last() {
                         last = Some(match last {
                             Some((r, sig)) if r > s.rank => (r, sig),
@@ -460,12 +447,17 @@ pub fn finite_mobility(
                 tangents.push(label(&t));
             }
         }
-        let Some((rank_nearby, sigma)) = last else {
+        let (Some((rank_nearby, sigma)), Some(lead)) = (last, lead) else {
             refuted.extend(evidence);
             continue;
         };
+        let near = nearby(model, geo, &lead, opts)?;
+        let dimension = c.dimension.min(near.dimension);
         branch_list.push(Branch {
-            dimension: branch_dimension(n, rank_nearby, idle.len()),
+            dimension,
+            cone_dimension: c.dimension,
+            first_order_nearby: near.first_order,
+            rank_deficient: near.first_order > dimension,
             tangents,
             rank_nearby,
             smallest_kept_sigma_nearby: sigma,
@@ -484,8 +476,12 @@ pub fn finite_mobility(
                 if p.confirmed && p.chord_alignment.is_some_and(|c| c > 0.99) {
                     // The test refused a direction that the solver follows: trust the solver.
                     let rank_nearby = p.steps.last().map_or(rank_here, |s| s.rank);
+                    let near = nearby(model, geo, &p, opts)?;
                     branch_list.push(Branch {
-                        dimension: branch_dimension(n, rank_nearby, idle.len()),
+                        dimension: near.dimension,
+                        cone_dimension: mp,
+                        first_order_nearby: near.first_order,
+                        rank_deficient: near.first_order > near.dimension,
                         tangents: vec![label(&t)],
                         rank_nearby,
                         smallest_kept_sigma_nearby: p
@@ -521,16 +517,21 @@ pub fn finite_mobility(
     })
 }
 
-/// The dimension of a branch: its mobility where it is regular (at the confirmation steps,
-/// where the rank has returned to the branch's generic value), idle freedoms taken out.
-fn branch_dimension(freedoms: usize, rank_nearby: usize, idle: usize) -> usize {
-    freedoms.saturating_sub(rank_nearby).saturating_sub(idle)
+/// The first-order motions K split into the idle ones I and their orthogonal complement K′ in K
+/// (orthonormal, joint rates).
+pub(super) fn non_idle(null: &[Vec<f64>], idle: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let mut all = idle.to_vec();
+    all.extend(null.iter().cloned());
+    let spanned = orthonormalize(&all, 1e-6);
+    spanned[idle.len()..].to_vec()
 }
 
 /// A candidate subspace of K′ (coordinates in the K′ basis), leading direction first.
-struct Candidate {
-    basis: Vec<Vec<f64>>,
-    degenerate: bool,
+pub(super) struct Candidate {
+    pub(super) basis: Vec<Vec<f64>>,
+    pub(super) degenerate: bool,
+    /// The local dimension of the cone component (x's own direction included).
+    pub(super) dimension: usize,
 }
 
 fn tangent(model: &KinematicModel, v: &[f64]) -> Tangent {
@@ -545,7 +546,7 @@ fn tangent(model: &KinematicModel, v: &[f64]) -> Tangent {
 }
 
 /// The motions of K that move exactly one body, as an orthonormal basis in joint rates.
-fn idle_subspace(
+pub(super) fn idle_subspace(
     model: &KinematicModel,
     screws: &[screwkit_screw::Twist<f64>],
     null: &[Vec<f64>],
@@ -591,416 +592,4 @@ fn idle_subspace(
         }
     }
     Ok(orthonormalize(&found, 1e-6))
-}
-
-/// Symmetric matrices M_k with Q_k(x) = w_kᵀ b(Σ x_a k_a) / scale, by polarisation of the
-/// quadratic bias, and the largest |(I − J J⁺) b| / scale over the pairs (the second-order
-/// defect). Rather than a basis of the whole left null space of J (6·loops − rank vectors, an
-/// SVD of Jᵀ), the w_k are an orthonormal basis of the span of the projected biases
-/// (I − J J⁺) b(k_a, k_c): the only left-null directions in which any form can be nonzero.
-fn quadratic_forms(
-    model: &KinematicModel,
-    here: &Local,
-    basis: &[Vec<f64>],
-    form_tolerance: f64,
-) -> (Vec<Vec<Vec<f64>>>, f64) {
-    let m = basis.len();
-    if m == 0 {
-        return (Vec::new(), 0.0);
-    }
-    let bias = |v: &[f64]| here.outside_range(&lie_bias(model, &here.screws, v));
-    let diag: Vec<Vec<f64>> = basis.iter().map(|k| bias(k)).collect();
-    let mut pair = vec![vec![Vec::new(); m]; m];
-    for a in 0..m {
-        pair[a][a] = diag[a].clone();
-        for c in a + 1..m {
-            let sum: Vec<f64> = basis[a].iter().zip(&basis[c]).map(|(x, y)| x + y).collect();
-            let bs = bias(&sum);
-            let p: Vec<f64> = (0..bs.len())
-                .map(|i| 0.5 * (bs[i] - diag[a][i] - diag[c][i]))
-                .collect();
-            pair[a][c] = p.clone();
-            pair[c][a] = p;
-        }
-    }
-    let largest = pair
-        .iter()
-        .flatten()
-        .map(|p| dot(p, p).sqrt() / here.scale)
-        .fold(0.0f64, f64::max);
-    let significant: Vec<Vec<f64>> = pair
-        .iter()
-        .flatten()
-        .filter(|p| dot(p, p).sqrt() > form_tolerance * here.scale)
-        .cloned()
-        .collect();
-    let w = orthonormalize(&significant, 1e-8);
-    let forms = w
-        .iter()
-        .map(|u| {
-            (0..m)
-                .map(|a| (0..m).map(|c| dot(u, &pair[a][c]) / here.scale).collect())
-                .collect()
-        })
-        .collect();
-    (forms, largest)
-}
-
-fn quad(m: &[Vec<f64>], x: &[f64]) -> f64 {
-    m.iter()
-        .zip(x)
-        .map(|(row, xi)| xi * dot(row, x))
-        .sum::<f64>()
-}
-
-fn mat_vec(m: &[Vec<f64>], x: &[f64]) -> Vec<f64> {
-    m.iter().map(|row| dot(row, x)).collect()
-}
-
-fn form_size(m: &[Vec<f64>]) -> f64 {
-    m.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()))
-}
-
-/// The real cone of binary quadratic forms (K′ of dimension 2), in closed form: the roots of
-/// the largest form from its eigen-decomposition, kept where every other form vanishes too.
-fn binary_cone(forms: &[Vec<Vec<f64>>]) -> Vec<Candidate> {
-    let dominant = forms
-        .iter()
-        .max_by(|a, b| form_size(a).total_cmp(&form_size(b)))
-        .expect("at least one nonzero form");
-    let (a, b, c) = (dominant[0][0], dominant[0][1], dominant[1][1]);
-    let mean = 0.5 * (a + c);
-    let rad = (0.5 * (a - c)).hypot(b);
-    let (l1, l2) = (mean + rad, mean - rad);
-    let phi = 0.5 * (2.0 * b).atan2(a - c);
-    let e1 = [phi.cos(), phi.sin()];
-    let e2 = [-phi.sin(), phi.cos()];
-    let big = l1.abs().max(l2.abs());
-    let mut roots: Vec<(Vec<f64>, bool)> = Vec::new();
-    if l1.abs() <= 1e-8 * big {
-        roots.push((e1.to_vec(), true));
-    } else if l2.abs() <= 1e-8 * big {
-        roots.push((e2.to_vec(), true));
-    } else if l1 * l2 < 0.0 {
-        // Q = l1 y1² + l2 y2² = 0 at y1 : y2 = √(−l2) : ±√l1 (l1 > 0 > l2).
-        let (s1, s2) = ((-l2).sqrt(), l1.sqrt());
-        for sign in [1.0, -1.0] {
-            let x = [
-                s1 * e1[0] + sign * s2 * e2[0],
-                s1 * e1[1] + sign * s2 * e2[1],
-            ];
-            roots.push((normalize(&x), false));
-        }
-    }
-    let largest = forms.iter().map(|f| form_size(f)).fold(0.0, f64::max);
-    roots
-        .into_iter()
-        .filter(|(x, _)| forms.iter().all(|f| quad(f, x).abs() <= 1e-6 * largest))
-        .map(|(x, double)| {
-            // Degenerate when no form has a nonzero gradient along the root.
-            let flat = forms
-                .iter()
-                .all(|f| mat_vec(f, &x).iter().all(|g| g.abs() <= 1e-6 * largest));
-            Candidate {
-                basis: vec![x],
-                degenerate: double && flat,
-            }
-        })
-        .collect()
-}
-
-/// The real cone of quadratic forms on a space of dimension ≥ 3, by multi-start Gauss–Newton
-/// on the unit sphere. A zero x whose linearised cone T = {y : M_k x · y = 0 ∀k} lies wholly in
-/// the cone is a linear component (a smooth branch's tangent space), kept once per subspace;
-/// the other zeros lie on curved components (e.g. a quadric cone, the tangent cone of a
-/// 2-dimensional motion at its vertex) and are gathered into one candidate of up to three
-/// well-spread generators.
-fn sampled_cone(forms: &[Vec<Vec<f64>>], samples: usize) -> Vec<Candidate> {
-    let m = forms[0].len();
-    let largest = forms.iter().map(|f| form_size(f)).fold(0.0, f64::max);
-    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
-    let mut uniform = move || {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
-    let mut starts: Vec<Vec<f64>> = identity(m);
-    for _ in 0..samples {
-        starts.push(normalize(&(0..m).map(|_| uniform()).collect::<Vec<_>>()));
-    }
-    let mut linear: Vec<Candidate> = Vec::new();
-    let mut curved: Vec<(Vec<f64>, bool)> = Vec::new();
-    for start in starts {
-        let Some(x) = sphere_zero(forms, start, largest) else {
-            continue;
-        };
-        if linear.iter().any(|c| in_span(&c.basis, &x))
-            || curved.iter().any(|(y, _)| dot(y, &x).abs() > 1.0 - 1e-9)
-        {
-            continue;
-        }
-        let g = Mat::from_fn(forms.len(), m, |k, j| mat_vec(&forms[k], &x)[j]);
-        let Ok(ls) = LeastSquares::new(&g, 1e-6) else {
-            continue;
-        };
-        let flat = ls.rank == 0;
-        let mut basis = vec![x.clone()];
-        basis.extend(ls.null_space());
-        let basis = orthonormalize(&basis, 1e-6);
-        let on_subspace = basis.iter().enumerate().all(|(i, a)| {
-            basis[i..].iter().all(|b| {
-                let s: Vec<f64> = a.iter().zip(b).map(|(p, q)| p + q).collect();
-                forms.iter().all(|f| {
-                    quad(f, a).abs() <= 1e-6 * largest && quad(f, &s).abs() <= 1e-6 * largest
-                })
-            })
-        });
-        if on_subspace {
-            linear.push(Candidate {
-                basis,
-                degenerate: false,
-            });
-        } else {
-            curved.push((x, flat));
-        }
-    }
-    if !curved.is_empty() {
-        // Greedy spread: each next generator is the one least aligned with those chosen.
-        let mut chosen = vec![curved[0].clone()];
-        while chosen.len() < 3.min(curved.len()) {
-            let next = curved
-                .iter()
-                .min_by(|a, b| {
-                    let worst = |x: &Vec<f64>| {
-                        chosen
-                            .iter()
-                            .map(|(c, _)| dot(c, x).abs())
-                            .fold(0.0, f64::max)
-                    };
-                    worst(&a.0).total_cmp(&worst(&b.0))
-                })
-                .expect("non-empty")
-                .clone();
-            if chosen
-                .iter()
-                .any(|(c, _)| dot(c, &next.0).abs() > 1.0 - 1e-9)
-            {
-                break;
-            }
-            chosen.push(next);
-        }
-        linear.push(Candidate {
-            degenerate: chosen.iter().all(|(_, flat)| *flat),
-            basis: chosen.into_iter().map(|(x, _)| x).collect(),
-        });
-    }
-    linear
-}
-
-/// Gauss–Newton for a common zero of the forms on the unit sphere.
-fn sphere_zero(forms: &[Vec<Vec<f64>>], mut x: Vec<f64>, largest: f64) -> Option<Vec<f64>> {
-    let m = x.len();
-    for _ in 0..60 {
-        let r: Vec<f64> = forms.iter().map(|f| quad(f, &x)).collect();
-        if r.iter().all(|v| v.abs() <= 1e-12 * largest) {
-            return Some(x);
-        }
-        let g = Mat::from_fn(forms.len() + 1, m, |k, j| {
-            if k < forms.len() {
-                2.0 * mat_vec(&forms[k], &x)[j]
-            } else {
-                x[j]
-            }
-        });
-        let mut rhs: Vec<f64> = r.iter().map(|v| -v).collect();
-        rhs.push(0.0);
-        let step = LeastSquares::new(&g, 1e-12).ok()?.solve(&rhs);
-        let moved: Vec<f64> = x.iter().zip(&step).map(|(a, d)| a + d).collect();
-        x = normalize(&moved);
-    }
-    let ok = forms.iter().all(|f| quad(f, &x).abs() <= 1e-9 * largest);
-    ok.then_some(x)
-}
-
-/// Follow the unit direction `d` from q with the position solver.
-fn probe(
-    model: &KinematicModel,
-    geo: &Geometry<f64>,
-    q0: &[f64],
-    here: &Local,
-    d: &[f64],
-    opts: &SingularOptions,
-) -> Probe {
-    let n = q0.len();
-    let held = (0..n)
-        .max_by(|&a, &b| d[a].abs().total_cmp(&d[b].abs()))
-        .expect("a mechanism with freedoms");
-    let passive: Vec<usize> = (0..n).filter(|&f| f != held).collect();
-    // Second-order predictor: J q̈ = −b(d), minimum norm.
-    let bias = lie_bias(model, &here.screws, d);
-    let minus: Vec<f64> = bias.iter().map(|b| -b).collect();
-    let qdd = here.ls.solve(&minus);
-    // The step is `opts.step` in conditioned units: prismatic displacements count in length
-    // scales, so a watch mechanism and an antenna are probed alike.
-    let conditioned: f64 = d
-        .iter()
-        .zip(&geo.screws)
-        .map(|(x, s)| {
-            let unit = if s.w.norm() > 0.5 {
-                1.0
-            } else {
-                model.length_scale
-            };
-            (x / unit).powi(2)
-        })
-        .sum::<f64>()
-        .sqrt();
-    let h = opts.step / conditioned.max(1e-300);
-    let mut q = q0.to_vec();
-    let mut t = d.to_vec();
-    let mut steps = Vec::new();
-    let mut failure = None;
-    for s in 0..opts.steps {
-        let mut pred: Vec<f64> = q.iter().zip(&t).map(|(a, b)| a + h * b).collect();
-        if s == 0 {
-            for (p, a) in pred.iter_mut().zip(&qdd) {
-                *p += 0.5 * h * h * a;
-            }
-        }
-        let (qn, iterations) = match newton(model, geo, pred.clone(), &passive, &opts.solver) {
-            Ok(r) => r,
-            Err((_, f)) => {
-                failure = Some(format!("step {}: {f}", s + 1));
-                break;
-            }
-        };
-        let correction = dist(&qn, &pred) / h;
-        if correction > 0.25 {
-            failure = Some(format!(
-                "step {}: the corrector moved {correction:.2} step lengths from the prediction \
-                 (onto another motion)",
-                s + 1
-            ));
-            break;
-        }
-        let l = match local(model, geo, &qn, opts.rank_tolerance) {
-            Ok(l) => l,
-            Err(e) => {
-                failure = Some(format!("step {}: {e}", s + 1));
-                break;
-            }
-        };
-        steps.push(StepRecord {
-            distance: dist(&qn, q0),
-            residual: residual_norm(model, geo, &qn),
-            relative_correction: correction,
-            iterations,
-            rank: l.ls.rank,
-            smallest_kept_sigma: l.ls.smallest_kept().unwrap_or(0.0),
-        });
-        // Continue along the old tangent projected onto the new null space.
-        let mut next = vec![0.0; n];
-        for k in l.ls.null_space() {
-            let c = dot(&k, &t);
-            for (a, b) in next.iter_mut().zip(&k) {
-                *a += c * b;
-            }
-        }
-        if next.iter().all(|x| x.abs() < 1e-300) {
-            failure = Some(format!("step {}: no first-order motion left", s + 1));
-            break;
-        }
-        t = normalize(&next);
-        q = qn;
-    }
-    let confirmed = failure.is_none() && steps.len() == opts.steps;
-    let chord_alignment = (!steps.is_empty()).then(|| {
-        let chord: Vec<f64> = q.iter().zip(q0).map(|(a, b)| a - b).collect();
-        dot(&normalize(&chord), d)
-    });
-    Probe {
-        direction: d.to_vec(),
-        held: model.freedoms[held].label.clone(),
-        steps,
-        confirmed,
-        failure,
-        chord_alignment,
-    }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-fn dist(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt()
-}
-
-fn normalize(v: &[f64]) -> Vec<f64> {
-    let n = dot(v, v).sqrt();
-    if n > 0.0 {
-        v.iter().map(|x| x / n).collect()
-    } else {
-        v.to_vec()
-    }
-}
-
-/// The sign that makes the largest component positive.
-fn canonical_sign(v: &[f64]) -> Vec<f64> {
-    let big = v
-        .iter()
-        .copied()
-        .max_by(|a, b| a.abs().total_cmp(&b.abs()))
-        .unwrap_or(0.0);
-    if big < 0.0 {
-        v.iter().map(|x| -x).collect()
-    } else {
-        v.to_vec()
-    }
-}
-
-fn identity(m: usize) -> Vec<Vec<f64>> {
-    (0..m)
-        .map(|i| (0..m).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
-        .collect()
-}
-
-/// Modified Gram–Schmidt (twice), dropping vectors that are within `tol` of the span so far.
-fn orthonormalize(vs: &[Vec<f64>], tol: f64) -> Vec<Vec<f64>> {
-    let mut out: Vec<Vec<f64>> = Vec::new();
-    for v in vs {
-        let norm0 = dot(v, v).sqrt();
-        if norm0 == 0.0 {
-            continue;
-        }
-        let mut w = v.clone();
-        for _ in 0..2 {
-            for u in &out {
-                let c = dot(u, &w);
-                for (a, b) in w.iter_mut().zip(u) {
-                    *a -= c * b;
-                }
-            }
-        }
-        if dot(&w, &w).sqrt() > tol * norm0 {
-            out.push(normalize(&w));
-        }
-    }
-    out
-}
-
-fn in_span(basis: &[Vec<f64>], x: &[f64]) -> bool {
-    let mut w = x.to_vec();
-    for u in basis {
-        let c = dot(u, &w);
-        for (a, b) in w.iter_mut().zip(u) {
-            *a -= c * b;
-        }
-    }
-    dot(&w, &w).sqrt() <= 1e-6
 }
