@@ -136,13 +136,14 @@ pub(super) fn sampled_cone(forms: &[Vec<Vec<f64>>], samples: usize) -> Vec<Candi
     let mut rng = Rng::new();
     let mut starts: Vec<Vec<f64>> = identity(m);
     // The branches of a chain of cells are lines whose basins shrink with the dimension.
-    for _ in 0..samples.max(32 * m) {
+    for _ in 0..samples.max(16 * m) {
         starts.push(rng.unit(m));
     }
     let mut linear: Vec<Candidate> = Vec::new();
     let mut curved: Vec<(Vec<f64>, bool, usize)> = Vec::new();
     for start in starts {
-        let Some(x) = sphere_zero(forms, start, largest) else {
+        let known: Vec<Vec<Vec<f64>>> = linear.iter().map(|c| c.basis.clone()).collect();
+        let Some(x) = deflated_zero(forms, start, largest, &known) else {
             continue;
         };
         // A zero where the forms are degenerate converges only to ~1e-6: a looser test.
@@ -303,30 +304,70 @@ pub(super) fn component_at(
 }
 
 /// Gauss–Newton for a common zero of the forms on the unit sphere.
-pub(super) fn sphere_zero(
+pub(super) fn sphere_zero(forms: &[Vec<Vec<f64>>], x: Vec<f64>, largest: f64) -> Option<Vec<f64>> {
+    deflated_zero(forms, x, largest, &[])
+}
+
+/// Gauss–Newton for a common zero of the forms on the unit sphere away from the subspaces
+/// `known` (orthonormal bases): the residual is multiplied by Π (1/d_c² + 1), d_c the distance
+/// to subspace c, which is unbounded at every known zero and tends to 1 away from them
+/// (deflation: Farrell, Birkisson and Funke, SIAM J. Sci. Comput. 2015). Without it the starts
+/// keep falling into the widest basins; A02 with N ≥ 6 cells then misses branches.
+pub(super) fn deflated_zero(
     forms: &[Vec<Vec<f64>>],
     mut x: Vec<f64>,
     largest: f64,
+    known: &[Vec<Vec<f64>>],
 ) -> Option<Vec<f64>> {
     let m = x.len();
+    // Projection of x onto each known subspace and the squared distance 1 − |P x|².
+    let deflation = |x: &[f64]| -> (f64, Vec<f64>) {
+        let mut mu = 1.0;
+        let mut grad_log = vec![0.0; m];
+        for basis in known {
+            let mut p = vec![0.0; m];
+            for b in basis {
+                let c = dot(b, x);
+                for (pi, bi) in p.iter_mut().zip(b) {
+                    *pi += c * bi;
+                }
+            }
+            let d2 = (1.0 - dot(&p, &p)).max(1e-300);
+            let f = 1.0 / d2 + 1.0;
+            mu *= f;
+            // d log f / dx = (−1/d2²) (∂d2/∂x) / f with ∂d2/∂x = −2 P x.
+            for (g, pi) in grad_log.iter_mut().zip(&p) {
+                *g += 2.0 * pi / (d2 * d2 * f);
+            }
+        }
+        (mu, grad_log)
+    };
     for _ in 0..60 {
         let r: Vec<f64> = forms.iter().map(|f| quad(f, &x)).collect();
         if r.iter().all(|v| v.abs() <= 1e-12 * largest) {
-            return Some(x);
+            break;
         }
+        // Falling onto a known subspace: no new zero from this start (saves the iterations).
+        if known.iter().any(|b| in_span(b, &x, 1e-3)) {
+            return None;
+        }
+        let (mu, grad_log) = deflation(&x);
         let g = Mat::from_fn(forms.len() + 1, m, |k, j| {
             if k < forms.len() {
-                2.0 * mat_vec(&forms[k], &x)[j]
+                // ∂(μ r_k) = μ (∂r_k + r_k ∂ log μ).
+                mu * (2.0 * mat_vec(&forms[k], &x)[j] + r[k] * grad_log[j])
             } else {
                 x[j]
             }
         });
-        let mut rhs: Vec<f64> = r.iter().map(|v| -v).collect();
+        let mut rhs: Vec<f64> = r.iter().map(|v| -mu * v).collect();
         rhs.push(0.0);
         let step = LeastSquares::new(&g, 1e-12).ok()?.solve(&rhs);
         let moved: Vec<f64> = x.iter().zip(&step).map(|(a, d)| a + d).collect();
         x = normalize(&moved);
     }
     let ok = forms.iter().all(|f| quad(f, &x).abs() <= 1e-9 * largest);
-    ok.then_some(x)
+    // Converging onto a known subspace is no new zero.
+    let new = known.iter().all(|b| !in_span(b, &x, 1e-4));
+    (ok && new).then_some(x)
 }
