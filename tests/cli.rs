@@ -655,3 +655,45 @@ fn driving_a_slider_past_its_stroke_names_the_workspace_boundary() {
         "stopped at {at}, the stroke ends at {stroke}"
     );
 }
+
+#[test]
+fn a02_flat_lists_its_branches_in_json_and_text() {
+    // graphs/n-four-bar.toml's header, N = 3 laid flat: freedoms 3N + 1 = 10, rank 2N = 6, first
+    // order N + 1 = 4; the motion is N + 1 = 4 curves (branch j: cranks 0 … j-1 flat, the others
+    // turn), one-dimensional; along the branches j ≥ 2 (two of them) the rank stays deficient.
+    let args = [
+        "mobility",
+        "graphs/n-four-bar.toml",
+        "--param",
+        "n=3",
+        "--param",
+        "theta=0",
+    ];
+    let mut json = args.to_vec();
+    json.push("--json");
+    let v = run(&json).success().json();
+    assert_fields_in_order(&v, &CONTRACT_FIELDS);
+    assert_eq!(uint(&v, "mobility"), 4, "{v}");
+    assert_eq!(uint(&v, "finite_mobility"), 1, "{v}");
+    assert_eq!(uint(&v, "branches"), 4, "{v}");
+    let list = field(&v, "branch_list").as_array().unwrap();
+    assert_eq!(list.len(), 4, "{v}");
+    let mut deficient = 0;
+    for (i, b) in list.iter().enumerate() {
+        assert_eq!(uint(b, "branch"), i as u64 + 1);
+        assert_eq!(uint(b, "dimension"), 1, "{b}");
+        let t = field(b, "tangents").as_array().unwrap();
+        // One rate per freedom, by label.
+        assert_eq!(t[0].as_object().unwrap().len(), 10, "{b}");
+        if field(b, "rank_deficient") == &Value::Bool(true) {
+            deficient += 1;
+            assert!(uint(b, "first_order_nearby") >= 2, "{b}");
+        }
+    }
+    assert_eq!(deficient, 2, "{v}");
+    let r = run(&args);
+    r.success();
+    for s in ["branch 4 (dimension 1", "rank deficient along it", "stay"] {
+        assert!(r.stdout.contains(s), "no `{s}` in\n{}", r.stdout);
+    }
+}

@@ -173,6 +173,7 @@ fn mobility_json(
         Some(f) => {
             fields.insert("branches".into(), serde_json::json!(f.branches));
             fields.insert("rank_nearby".into(), serde_json::json!(f.rank_nearby));
+            fields.insert("branch_list".into(), branch_list_json(f));
         }
         None => {
             fields.insert("finite_mobility_note".into(), finite_not_analysed(m).into());
@@ -188,6 +189,98 @@ fn mobility_json(
         );
     }
     v
+}
+
+/// The branches through the configuration, numbered from 1 as `--branch K` takes them.
+fn branch_list_json(f: &FiniteMobility) -> serde_json::Value {
+    let list: Vec<serde_json::Value> = f
+        .branch_list
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let tangents: Vec<serde_json::Map<String, serde_json::Value>> = b
+                .tangents
+                .iter()
+                .map(|t| {
+                    t.components
+                        .iter()
+                        .map(|(l, x)| (l.clone(), serde_json::json!(x)))
+                        .collect()
+                })
+                .collect();
+            serde_json::json!({
+                "branch": i + 1,
+                "dimension": b.dimension,
+                "rank_deficient": b.rank_deficient,
+                "rank_nearby": b.rank_nearby,
+                "first_order_nearby": b.first_order_nearby,
+                "cone_dimension": b.cone_dimension,
+                "tangents": tangents,
+            })
+        })
+        .collect();
+    serde_json::Value::Array(list)
+}
+
+/// Freedoms whose rate along a unit tangent counts as zero: a tangent on a degenerate part of the
+/// cone (A02: the lines where cells stay flat) is found to about 1e-6 only.
+const STILL: f64 = 1e-4;
+
+/// At most this many labels are named in a list; the rest are counted.
+const NAMED: usize = 12;
+
+fn label_list(labels: &[&str]) -> String {
+    let mut out = labels
+        .iter()
+        .take(NAMED)
+        .copied()
+        .collect::<Vec<_>>()
+        .join(", ");
+    if labels.len() > NAMED {
+        out.push_str(&format!(" and {} more", labels.len() - NAMED));
+    }
+    out
+}
+
+/// "    branch 2 (dimension 1, rank deficient along it: first order 2 nearby): O#2, Q#2 … turn;
+/// O0, P0, O#1 … stay". The freedoms that stay are read off the branch's first tangent.
+fn branch_lines(f: &FiniteMobility) -> String {
+    let mut out = String::new();
+    for (i, b) in f.branch_list.iter().enumerate() {
+        let rank = if b.rank_deficient {
+            format!(
+                "rank deficient along it: first order {} nearby",
+                b.first_order_nearby
+            )
+        } else {
+            "regular nearby".to_string()
+        };
+        out.push_str(&format!(
+            "    branch {} (dimension {}, {rank})",
+            i + 1,
+            b.dimension
+        ));
+        if let Some(t) = b.tangents.first() {
+            let (turn, stay): (Vec<&str>, Vec<&str>) = (
+                t.components
+                    .iter()
+                    .filter(|(_, x)| x.abs() > STILL)
+                    .map(|(l, _)| l.as_str())
+                    .collect(),
+                t.components
+                    .iter()
+                    .filter(|(_, x)| x.abs() <= STILL)
+                    .map(|(l, _)| l.as_str())
+                    .collect(),
+            );
+            out.push_str(&format!(": {} turn", label_list(&turn)));
+            if !stay.is_empty() {
+                out.push_str(&format!("; {} stay", label_list(&stay)));
+            }
+        }
+        out.push('\n');
+    }
+    out
 }
 
 /// "3 states of self-stress, carried by O2 (3), A (3); not by R1, SA (releasing those leaves
@@ -263,7 +356,12 @@ fn mobility_text(m: &Mobility, f: Option<&FiniteMobility>, stress: Option<&SelfS
     };
     out.push_str(&format!("  Grübler–Kutzbach count: {gk} ({note})\n"));
     match f {
-        Some(f) => out.push_str(&format!("  finite mobility: {}\n", f.summary())),
+        Some(f) => {
+            out.push_str(&format!("  finite mobility: {}\n", f.summary()));
+            if f.singular {
+                out.push_str(&branch_lines(f));
+            }
+        }
         None => out.push_str(&format!("  finite mobility: {}\n", finite_not_analysed(m))),
     }
     out
