@@ -67,8 +67,12 @@ pub fn tsdam(out: Option<PathBuf>) -> Result<(), CliError> {
             start.elapsed().as_secs_f64()
         );
     };
-    let summary = screwkit_report::build_tsdam(&out, &TsdamOptions::default(), &mut progress)
-        .map_err(|e| match e {
+    // The library computes (the audit's validation run, the deployment, the statistics); the
+    // report crate renders what it computed.
+    let data = screwkit_deployable::report_data::compute(&TsdamOptions::default(), &mut progress)
+        .map_err(|e| CliError::compute(format!("TSDAM reproduction: {e}")))?;
+    let summary =
+        screwkit_report::build_tsdam(&out, &data, &mut progress).map_err(|e| match e {
             TsdamError::Report(ReportError::Io { .. }) => CliError::input(
                 e.to_string(),
                 "give a directory you can write to with --out DIR",

@@ -13,6 +13,7 @@ pub mod eq9;
 pub mod geometry;
 pub mod lattice;
 pub mod measure;
+pub mod report_data;
 pub mod stats;
 
 pub use lattice::{BARS, LatticeError, Node, TsdamDimensions};

@@ -4,7 +4,10 @@
 //! (plotters), equations as MathML. Reports are self-contained, offline and deterministic.
 //!
 //! Does not own: any kinematics (it renders what the kinematics and deployable crates
-//! computed) or argument parsing (the CLI).
+//! computed) or argument parsing (the CLI). The TSDAM reproduction ([`tsdam`]) and a paper
+//! validation ([`validation`]) are pure renderers of models computed elsewhere
+//! (`screwkit_deployable::report_data::TsdamData`, `screwkit_validate::Report`); the generic
+//! report of a graph file ([`generic`]) still runs its mobility, motion and sweep here.
 //!
 //! # Rules every report keeps
 //! - **Offline**: one `index.html` with its CSS inline, SVG figures and CSV data beside it,

@@ -19,16 +19,8 @@ use crate::html::{Figure, SectionLink, engine, render};
 use crate::svg::{Anchor, PALETTE, Svg, escape, n};
 use crate::{ReportError, ReportFiles};
 use nalgebra::Vector3;
-use screwkit_deployable::deployment::{
-    DEPLOYMENT_CHOICES, Deployment, DeploymentError, DeploymentSpec, NodeKinematics, STAT_NODES,
-    UNIT_GRAPH, adjacent_units, deploy_ring, knee_series, load_graph, node_stats,
-};
-use screwkit_deployable::eq9::eq9_from_unit_file;
-use screwkit_deployable::geometry::{
-    GeometryError, Scaling, TABLE1_PRINTED, TABLE2_PRINTED, Table2Column, default_graphs_dir,
-    mobility_rows, paper_equations, table2_formulas, table2_ours,
-};
-use screwkit_deployable::measure::TsdamMeasurements;
+use screwkit_deployable::deployment::{DEPLOYMENT_CHOICES, Deployment, NodeKinematics, STAT_NODES};
+use screwkit_deployable::geometry::{Scaling, TABLE1_PRINTED, TABLE2_PRINTED, Table2Column};
 use screwkit_deployable::stats::{Frame, NodeStat, node_stats_csv};
 use screwkit_deployable::{BARS, Node};
 use screwkit_graph::{LoopClosure, Topology};
@@ -39,33 +31,7 @@ use std::path::{Path, PathBuf};
 
 const TEMPLATE: (&str, &str) = ("tsdam.html", include_str!("../templates/tsdam.html"));
 
-/// What the TSDAM report computes. The default is the paper's: a ring of 12 units deployed
-/// in 106 steps of 0.5 s.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TsdamOptions {
-    /// Units of the deployed hub ring (at least 3; the paper's 12).
-    pub ring_units: usize,
-    /// Time steps of the 53 s deployment (106: every 0.5 s, so 26 s is a sample).
-    pub steps: usize,
-    /// The repository's `graphs/` directory (the mobility table reads its files).
-    pub graphs_dir: PathBuf,
-    /// The audit: `papers/tsdam/paper.toml` (the claims, the printed tables, the rule).
-    pub paper: PathBuf,
-}
-
-impl Default for TsdamOptions {
-    fn default() -> Self {
-        Self {
-            ring_units: 12,
-            steps: DeploymentSpec::default().steps,
-            graphs_dir: default_graphs_dir(),
-            paper: {
-                let p = default_graphs_dir().join("../papers/tsdam/paper.toml");
-                p.canonicalize().unwrap_or(p)
-            },
-        }
-    }
-}
+pub use screwkit_deployable::report_data::{KNEE_STEPS, TsdamData, TsdamOptions};
 
 /// What was built.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -83,29 +49,20 @@ pub struct TsdamSummary {
     pub deployment_failure: Option<String>,
 }
 
-/// Why the TSDAM report could not be built.
+/// Why the TSDAM report could not be rendered.
 #[derive(Debug, thiserror::Error)]
 pub enum TsdamError {
-    #[error("geometry: {0}")]
-    Geometry(#[from] GeometryError),
-    #[error("deployment: {0}")]
-    Deployment(#[from] DeploymentError),
     #[error(transparent)]
     Report(#[from] ReportError),
-    #[error("the audit (papers/tsdam/paper.toml): {0}")]
-    Validate(#[from] screwkit_validate::ValidateError),
-    #[error("eq. 9: {0}")]
-    Eq9(String),
 }
 
-/// Build the TSDAM reproduction into `out_dir` (created if missing), calling `progress` with
-/// one line per stage.
+/// Render the computed reproduction into `out_dir` (created if missing).
 pub fn build_tsdam(
     out_dir: &Path,
-    opts: &TsdamOptions,
+    data: &TsdamData,
     progress: &mut dyn FnMut(&str),
 ) -> Result<TsdamSummary, TsdamError> {
-    let (files, mut summary) = tsdam_report(opts, progress)?;
+    let (files, mut summary) = tsdam_report(data, progress)?;
     progress(&format!(
         "writing {} files into {}",
         files.len(),
@@ -415,7 +372,7 @@ fn stat_of(s: &NodeStat, q: &str) -> screwkit_deployable::stats::Stat {
 /// Compute the TSDAM reproduction: the files of the report (not yet written) and its summary
 /// (`index` relative: `index.html`).
 pub fn tsdam_report(
-    opts: &TsdamOptions,
+    data: &TsdamData,
     progress: &mut dyn FnMut(&str),
 ) -> Result<(ReportFiles, TsdamSummary), TsdamError> {
     let mut files = ReportFiles::new();
@@ -426,68 +383,26 @@ pub fn tsdam_report(
             what: what.to_string(),
         })
     };
-
-    // --- geometry
-    progress("geometry: Table 1, eqs. 1–6 and Table 2 (closed form)");
-    let eqs = paper_equations();
-    let table2 = table2_ours()?;
-    let formulas = table2_formulas();
-
-    // --- mobility
-    progress("mobility: unit and hub rings of 12, 18, 24 units, at 25°, stowed and at the lock");
-    let mobility = mobility_rows(&opts.graphs_dir)?;
-    let eq9 = eq9_from_unit_file().map_err(TsdamError::Eq9)?;
-    let unit_mech = load_graph("tsdam-unit.toml", UNIT_GRAPH, &[])?;
-    let unit_topology = Topology::new(&unit_mech);
-    let closure = LoopClosure::new(&unit_mech, &unit_topology);
-
-    // --- the audit: the paper's claims as data, judged by rule; its deployment study is the
-    // deployment every figure draws
-    let mut measurements = TsdamMeasurements::new();
-    let d0 = DeploymentSpec::default();
-    measurements.deployment.overrides = (
-        (opts.ring_units != 12).then_some(opts.ring_units),
-        (opts.steps != d0.steps).then_some(opts.steps),
-    );
-    progress(&format!(
-        "audit: {} — mobility studies, the closed form, and the deployment of a ring of {} units, {} samples over {} s ({} profile)",
-        opts.paper.display(),
-        opts.ring_units,
-        opts.steps + 1,
-        sig(d0.duration, 4),
-        d0.profile
-    ));
-    let outcome = screwkit_validate::validate_with(&opts.paper, &measurements.list())?;
-    let (dep_shared, spec) = match (
-        measurements.deployment.deployment(),
-        measurements.deployment.spec(),
-    ) {
-        (Some(d), Some(s)) => (d, s),
-        // A paper file without the deployment study: deploy here with the options given.
-        _ => {
-            let spec = DeploymentSpec {
-                steps: opts.steps,
-                ..DeploymentSpec::default()
-            };
-            (
-                std::sync::Arc::new(deploy_ring(opts.ring_units, &spec)?),
-                spec,
-            )
-        }
-    };
-    let dep: &Deployment = &dep_shared;
-    let profile = spec.profile()?;
-    let intermediate_deg = spec.scissor_at_tau(profile, 26.0 / spec.duration)[0];
-
-    // --- statistics
-    progress("statistics (unit and ring frames)");
-    let all_units: Vec<usize> = (1..=dep.units).collect();
-    let mut stats = node_stats(dep, Frame::Unit, &all_units);
-    stats.extend(node_stats(dep, Frame::Ring, &all_units));
-    let adjacent_ring = adjacent_units(dep, Frame::Ring);
-    let adjacent_unit = adjacent_units(dep, Frame::Unit);
-    let rows = outcome.report.rows.clone();
-    let counts = outcome.report.counts;
+    let eqs = &data.equations;
+    let table2 = &data.table2;
+    let formulas = &data.formulas;
+    let mobility = &data.mobility;
+    let eq9 = &data.eq9;
+    // The loop equations are printed from the unit file's graph (symbolic, nothing solved).
+    let unit_topology = Topology::new(&data.unit);
+    let closure = LoopClosure::new(&data.unit, &unit_topology);
+    let dep: &Deployment = &data.deployment;
+    let spec = &data.spec;
+    let intermediate_deg = spec
+        .profile()
+        .map(|p| spec.scissor_at_tau(p, 26.0 / spec.duration)[0])
+        .unwrap_or(f64::NAN);
+    let stats = &data.stats;
+    let adjacent_ring = &data.adjacent_ring;
+    let adjacent_unit = &data.adjacent_unit;
+    let outcome_report = &data.validation;
+    let rows = outcome_report.rows.clone();
+    let counts = outcome_report.counts;
     let (n_rep, n_inc, n_nr) = (
         counts.reproduced,
         counts.inconsistent,
@@ -495,7 +410,7 @@ pub fn tsdam_report(
     );
 
     files.insert("audit.csv", audit_csv(&rows));
-    files.insert("node-stats.csv", node_stats_csv(&stats));
+    files.insert("node-stats.csv", node_stats_csv(stats));
     files.insert("deployment.csv", deployment_csv(dep));
 
     // --- figures
@@ -523,9 +438,9 @@ pub fn tsdam_report(
             x = ANIMATION_SPEEDUP
         ),
     };
-    let drive_figures = drive_charts(&spec, dep, &mut files)?;
+    let drive_figures = drive_charts(data, &mut files)?;
     let time_figures = time_charts(dep, &mut files)?;
-    let bar_figures = bar_charts(&stats, &mut files);
+    let bar_figures = bar_charts(stats, &mut files);
     let adjacent_figures = adjacent_charts(dep, &mut files)?;
 
     // --- geometry views
@@ -840,8 +755,8 @@ pub fn tsdam_report(
         .map(|(i, l)| LoopView {
             number: i + 1,
             roman: roman(i).to_string(),
-            chord: unit_mech.joints[l.chord].id.clone(),
-            base: unit_mech.bodies[l.base].clone(),
+            chord: data.unit.joints[l.chord].id.clone(),
+            base: data.unit.bodies[l.base].clone(),
             size: l.terms.len(),
             branches: closure.loop_branches_mathml(i),
         })
@@ -947,7 +862,7 @@ pub fn tsdam_report(
     );
 
     // --- Table 6
-    let stats_tables = stats_tables(&stats);
+    let stats_tables = stats_tables(stats);
     let (table6_head, table6, table6_counts) = table6_view(&rows);
 
     // --- adjacent units
@@ -993,7 +908,7 @@ pub fn tsdam_report(
         adjacent_ring.description.clone(),
         adjacent_unit.description.clone(),
     ];
-    let adjacent_table = adjacent_table(&stats);
+    let adjacent_table = adjacent_table(stats);
 
     // --- audit and FEA
     let audit_groups_all = audit_groups(&rows, None, 24);
@@ -1097,7 +1012,7 @@ pub fn tsdam_report(
         sections,
         badges,
         audit_total: rows.len(),
-        conclusions: outcome.report.conclusions.clone(),
+        conclusions: outcome_report.conclusions.clone(),
         lead,
         files: links,
         ring_units: dep.units,
@@ -1293,24 +1208,11 @@ fn figure(src: &str, alt: String, caption: String) -> Figure {
     }
 }
 
-/// Samples of the closed-form knee series (dense: the constant-rate knee speed is singular at
-/// the lock).
-const KNEE_STEPS: usize = 1060;
-
 /// The drive (scissor angle), and the knees' speed and acceleration under the quintic and a
 /// constant-rate drive (closed form, dense sampling).
-fn drive_charts(
-    spec: &DeploymentSpec,
-    dep: &Deployment,
-    files: &mut ReportFiles,
-) -> Result<Vec<Figure>, TsdamError> {
-    let dense = |profile: &str| DeploymentSpec {
-        steps: KNEE_STEPS,
-        profile: profile.to_string(),
-        ..spec.clone()
-    };
-    let quintic = knee_series(&dense(&spec.profile))?;
-    let constant = knee_series(&dense("constant"))?;
+fn drive_charts(data: &TsdamData, files: &mut ReportFiles) -> Result<Vec<Figure>, TsdamError> {
+    let (spec, dep) = (&data.spec, &*data.deployment);
+    let (quintic, constant) = (&data.knee_profile, &data.knee_constant);
     let mut out = Vec::new();
 
     let mut c = LineChart::new(
@@ -1396,9 +1298,9 @@ fn drive_charts(
             },
         );
         c.series
-            .push(Series::new(quintic.profile.clone(), series(&quintic, accel)).styled(0, 0));
+            .push(Series::new(quintic.profile.clone(), series(quintic, accel)).styled(0, 0));
         c.series
-            .push(Series::new("constant rate", series(&constant, accel)).styled(1, 1));
+            .push(Series::new("constant rate", series(constant, accel)).styled(1, 1));
         files.insert(name, c.to_svg()?);
         let last = |k: &screwkit_deployable::deployment::KneeSeries| {
             let v = series(k, accel).last().map_or(f64::NAN, |p| p.1);
@@ -1410,8 +1312,8 @@ fn drive_charts(
             format!(
                 "Closed form (unit frame), sampled every {} s; the lock sample itself is left out (the knee is at the dead centre). Last sample before the lock: quintic {}, constant rate {} {unit}. {}",
                 sig(spec.duration / KNEE_STEPS as f64, 3),
-                sig(last(&quintic), 3),
-                sig(last(&constant), 3),
+                sig(last(quintic), 3),
+                sig(last(constant), 3),
                 if accel {
                     "Log scale (log₁₀ of rad/s²; the instants at rest, where it is 0, are left out). Both grow without bound at the lock (like 1/√(T − t) for the quintic): no profile with third-order contact reaches it with bounded knee acceleration."
                 } else {

@@ -36,7 +36,9 @@ fn read_all(dir: &Path) -> BTreeMap<String, Vec<u8>> {
 fn build(tag: &str) -> (PathBuf, TsdamSummary, Vec<String>) {
     let dir = temp_dir(tag);
     let mut stages = Vec::new();
-    let summary = build_tsdam(&dir, &cheap(), &mut |s: &str| stages.push(s.to_string())).unwrap();
+    let mut progress = |s: &str| stages.push(s.to_string());
+    let data = screwkit_deployable::report_data::compute(&cheap(), &mut progress).unwrap();
+    let summary = build_tsdam(&dir, &data, &mut progress).unwrap();
     (dir, summary, stages)
 }
 

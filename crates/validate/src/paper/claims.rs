@@ -13,12 +13,19 @@ use crate::units;
 use crate::verdict::{Printed, Tolerance};
 use serde_spanned::Spanned;
 
-/// An expression string as [`Ours`]: `field` names it in errors.
-fn expression(o: SStr, text: &str, field: &str) -> Result<Ours, PaperError> {
+/// Parse a string field with `parse`, an error located in the file: at the offending part
+/// when the file holds the text verbatim, else at the whole string. Gives the text, where its
+/// content starts in the file, its span and the parsed value.
+fn located<T>(
+    o: SStr,
+    text: &str,
+    field: &str,
+    parse: impl Fn(&str) -> Result<T, expr::ExprError>,
+) -> Result<(String, Option<usize>, Span, T), PaperError> {
     let whole = o.span();
     let text_o = o.into_inner();
     let base = content_start(text, &whole, &text_o);
-    let expr = expr::parse(&text_o).map_err(|e| {
+    let parsed = parse(&text_o).map_err(|e| {
         let at = match base {
             Some(b) => b + e.span.start..b + e.span.end,
             None => whole.clone(),
@@ -27,8 +34,14 @@ fn expression(o: SStr, text: &str, field: &str) -> Result<Ours, PaperError> {
             .at(at, "here")
             .help(e.help)
     })?;
+    Ok((text_o, base, whole, parsed))
+}
+
+/// An expression string as [`Ours`]: `field` names it in errors.
+fn expression(o: SStr, text: &str, field: &str) -> Result<Ours, PaperError> {
+    let (text, base, whole, expr) = located(o, text, field, expr::parse)?;
     Ok(Ours {
-        text: text_o,
+        text,
         expr,
         base,
         whole,
@@ -37,20 +50,9 @@ fn expression(o: SStr, text: &str, field: &str) -> Result<Ours, PaperError> {
 
 /// A relation string, its sides as [`Ours`] over the same text.
 fn relation_of(o: SStr, text: &str, field: &str) -> Result<Holds, PaperError> {
-    let whole = o.span();
-    let text_o = o.into_inner();
-    let base = content_start(text, &whole, &text_o);
-    let r = relation::parse(&text_o).map_err(|e| {
-        let at = match base {
-            Some(b) => b + e.span.start..b + e.span.end,
-            None => whole.clone(),
-        };
-        PaperError::new(K::Expression, format!("`{field}`: {}", e.message))
-            .at(at, "here")
-            .help(e.help)
-    })?;
+    let (text, base, whole, r) = located(o, text, field, relation::parse)?;
     let side = |expr| Ours {
-        text: text_o.clone(),
+        text: text.clone(),
         expr,
         base,
         whole: whole.clone(),
@@ -59,7 +61,7 @@ fn relation_of(o: SStr, text: &str, field: &str) -> Result<Holds, PaperError> {
         op: r.op,
         lhs: side(r.lhs),
         rhs: side(r.rhs),
-        text: text_o.clone(),
+        text: text.clone(),
     })
 }
 
