@@ -18,6 +18,7 @@ pub mod closures;
 pub mod error;
 pub mod mjcf;
 mod mjcf_defaults;
+mod mjcf_groups;
 pub mod model;
 pub mod pose;
 pub mod urdf;

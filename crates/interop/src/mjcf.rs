@@ -7,8 +7,10 @@
 //! compiler's `angle` unit, degrees unless it says radians) relative to its parent, `<frame>`s
 //! in between; joint `pos` and `axis` in the body's frame. The model as written is `qpos0`,
 //! screwkit's reference. Several joints in one body act in the order written, parent side
-//! first: they become a chain through auxiliary bodies `BODY~1`, `BODY~2`, …. A body without
-//! joints is welded to its parent.
+//! first: they become a chain through auxiliary bodies `BODY~1`, `BODY~2`, … — except the
+//! spellings `screwkit export --mjcf` writes for a spherical, universal or cylindrical joint,
+//! which are read back as that joint (`mjcf_groups`). A body without joints is welded to its
+//! parent.
 //!
 //! MuJoCo computes a body-form `connect`'s anchor on `body2` and a `weld`'s relative pose from
 //! `qpos0` when none is given, so those closures hold at the reference by definition; an
@@ -389,24 +391,37 @@ impl<'a, 'i> Reader<'_, 'a, 'i> {
             .filter(|c| c.is_element() && c.tag_name().name() == "joint")
             .collect();
         let depth = v.depth + 1;
-        let mut prev = v.parent;
-        let body = if joints.is_empty() {
+        let read = joints
+            .iter()
+            .map(|j| self.joint(*j, &class, &pose))
+            .collect::<Result<Vec<Joint>>>()?;
+        let groups = crate::mjcf_groups::group(read, self.scale);
+        let body = if groups.is_empty() {
             let b = self.b.body(&name, depth);
             self.b.weld(v.parent, b);
             b
         } else {
-            let mut last = 0;
-            for (k, j) in joints.iter().enumerate() {
-                let next = if k + 1 == joints.len() {
+            let mut prev = v.parent;
+            for (k, (j, reversed)) in groups.iter().enumerate() {
+                let next = if k + 1 == groups.len() {
                     self.b.body(&name, depth)
                 } else {
                     self.b.body(&format!("{name}~{}", k + 1), depth)
                 };
-                self.joint(*j, &class, &pose, [prev, next])?;
+                let id = self.b.joint_ids.claim(&j.id);
+                let bodies = if *reversed {
+                    [next, prev]
+                } else {
+                    [prev, next]
+                };
+                self.b.joint(Joint {
+                    id,
+                    bodies,
+                    ..j.clone()
+                });
                 prev = next;
-                last = next;
             }
-            last
+            prev
         };
         if given.is_some() {
             self.bodies.insert(name, (Placed { body, pose }, node));
@@ -420,8 +435,7 @@ impl<'a, 'i> Reader<'_, 'a, 'i> {
         node: Node<'a, 'i>,
         inherited: &str,
         body_pose: &Transform<f64>,
-        bodies: [usize; 2],
-    ) -> Result<()> {
+    ) -> Result<Joint> {
         let id = self.joint_count;
         self.joint_count += 1;
         let class = self.class_of(node, inherited)?;
@@ -469,9 +483,8 @@ impl<'a, 'i> Reader<'_, 'a, 'i> {
         if given.is_some() {
             self.joints.insert(name.clone(), (node, scalar));
         }
-        let id = self.b.joint_ids.claim(&name);
-        self.b.joint(Joint::new(id, kind, bodies, at, axis));
-        Ok(())
+        // The id is claimed when the joint is added (after the writer's groups are joined).
+        Ok(Joint::new(name, kind, [0, 0], at, axis))
     }
 
     fn site(&mut self, v: Visit<'a, 'i>) -> Result<()> {

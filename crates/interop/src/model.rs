@@ -238,16 +238,36 @@ impl Builder {
         if kept.is_empty() {
             return Err(ImportError::new(
                 Kind::NoJoints,
-                format!("{file}: nothing moves: the model has no joint screwkit can use"),
+                "nothing moves: the model has no joint screwkit can use",
             )
             .help("screwkit analyses mechanisms: give the model at least one revolute, prismatic or spherical joint"));
+        }
+        // Finite numbers compose to an infinite one only beyond about 1e308: refuse it here
+        // rather than write a graph file the loader refuses.
+        let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+        let bad = kept
+            .iter()
+            .find(|j| !finite(&j.at) || !j.axis.as_ref().is_none_or(finite))
+            .map(|j| format!("joint `{}`", j.id))
+            .or_else(|| {
+                self.points
+                    .iter()
+                    .find(|p| !finite(&p.2))
+                    .map(|p| format!("point `{}`", p.0))
+            });
+        if let Some(what) = bad {
+            return Err(ImportError::new(
+                Kind::BadValue,
+                format!("{what} is not at a finite place: the poses overflow"),
+            )
+            .help("the model's positions compose beyond the largest number: rescale it"));
         }
         let elements = kept.len() + self.points.len();
         if elements > MAX_GRAPH_ELEMENTS {
             return Err(ImportError::new(
                 Kind::TooLarge,
                 format!(
-                    "{file}: the model is too large: {elements} joints and points, more than \
+                    "the model is too large: {elements} joints and points, more than \
                      {MAX_GRAPH_ELEMENTS}"
                 ),
             )
