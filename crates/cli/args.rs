@@ -271,13 +271,44 @@ pub enum Command {
         Example: screwkit validate papers/classic-linkages --out /tmp/classic"
     )]
     Validate(ValidateArgs),
+    /// Read a URDF or MJCF model and write the equivalent graph file (TOML).
+    #[command(
+        long_about = "Read a robot or simulation model and write the equivalent graph file \
+        (TOML), which every command reads: a URDF (.urdf) with its loops in a closure file \
+        (--closures C.toml: [[closure]] tables with id, kind, bodies, at, axis; [[point]] and \
+        [input] too), or an MJCF (.xml) with its loops as <equality><connect> and <weld>. \
+        Every command also takes the model itself (`screwkit mobility robot.urdf --closures \
+        C.toml`); import shows what screwkit reads from it. Geometry is composed into world \
+        coordinates at the reference configuration (every joint value zero, MuJoCo's qpos0); \
+        welds (URDF fixed joints, MJCF bodies without joints and <weld>s) make one body. What \
+        cannot be used (floating, planar and free joints, mimic, <include>, joint equalities) \
+        is refused with its file:line:column (exit 2); what is left out is listed on stderr. \
+        The reference is docs/import.md.\n\n\
+        Example: screwkit import graphs/interop/four-bar-connect.xml --out four-bar.toml"
+    )]
+    Import(ImportArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ImportArgs {
+    /// The model: a URDF (.urdf) or an MJCF (.xml).
+    pub file: PathBuf,
+    /// The loop closures (and points and inputs) of a URDF, as TOML.
+    #[arg(long, value_name = "C.toml")]
+    pub closures: Option<PathBuf>,
+    /// Write the graph file here instead of stdout.
+    #[arg(long, value_name = "OUT.toml")]
+    pub out: Option<PathBuf>,
 }
 
 /// Arguments every command that reads a graph file takes.
 #[derive(Debug, Args)]
 pub struct GraphArgs {
-    /// The mechanism graph file (TOML).
+    /// The mechanism graph file (TOML), or a URDF (.urdf) or MJCF (.xml) model.
     pub file: PathBuf,
+    /// A URDF's loop closures (and points and inputs), as TOML (see `screwkit import`).
+    #[arg(long, value_name = "C.toml")]
+    pub closures: Option<PathBuf>,
     /// Override a [params] entry: NAME=VALUE, VALUE a number or expression (`units=18`, `phi=25deg`).
     #[arg(long = "param", value_name = "NAME=VALUE")]
     pub params: Vec<String>,
@@ -418,8 +449,12 @@ pub struct SweepArgs {
 
 #[derive(Debug, Args)]
 pub struct ReportArgs {
-    /// The mechanism graph file (TOML). Without it: the TSDAM paper reproduction.
+    /// The mechanism graph file (TOML), or a URDF or MJCF model. Without it: the TSDAM paper
+    /// reproduction.
     pub file: Option<PathBuf>,
+    /// A URDF's loop closures (and points and inputs), as TOML (see `screwkit import`).
+    #[arg(long, value_name = "C.toml")]
+    pub closures: Option<PathBuf>,
     /// Override a [params] entry of FILE: NAME=VALUE, VALUE a number or expression (`units=18`, `phi=25deg`).
     #[arg(long = "param", value_name = "NAME=VALUE")]
     pub params: Vec<String>,

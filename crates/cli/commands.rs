@@ -17,24 +17,30 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Sweep(a)) => crate::sweep::sweep(a),
         Some(Command::Structure(a)) => crate::structure::structure(a),
         Some(Command::Validate(a)) => crate::validate::validate(a),
+        Some(Command::Import(a)) => crate::import::import(a),
         None => crate::report::tsdam(None),
     }
 }
 
 /// Read and resolve a graph file; every failure becomes an input error with its span.
 pub fn load(args: &GraphArgs) -> Result<(Source, Mechanism), CliError> {
-    let source = read_source(&args.file)?;
+    let source = read_source(args)?;
     let overrides = param_overrides(&args.params)?;
     let mechanism = resolve(&source, &overrides)?;
     Ok((source, mechanism))
 }
 
-/// Read a graph file's text; bytes that are not UTF-8 are an error at the first bad one.
-pub fn read_source(file: &std::path::Path) -> Result<Source, CliError> {
+/// A graph file's text — a URDF or MJCF model's imported, named as the user gave the model.
+pub fn read_source(args: &GraphArgs) -> Result<Source, CliError> {
+    crate::import::graph_source(&args.file, args.closures.as_deref())
+}
+
+/// Read a file's text; bytes that are not UTF-8 are an error at the first bad one.
+pub fn read_text(file: &std::path::Path, what: &str) -> Result<Source, CliError> {
     let bytes = std::fs::read(file).map_err(|e| {
         CliError::input(
             format!("cannot read `{}`: {e}", file.display()),
-            "give the path of a graph file (TOML), e.g. graphs/four-bar.toml",
+            format!("give the path of {what}"),
         )
     })?;
     Source::from_bytes(file.display().to_string(), bytes)

@@ -7,6 +7,7 @@ mod args;
 mod commands;
 mod diagnostics;
 mod export;
+mod import;
 mod report;
 mod simulate;
 mod solve;

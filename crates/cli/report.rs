@@ -20,6 +20,7 @@ pub fn report(a: ReportArgs) -> Result<(), CliError> {
     let out = a.out.unwrap_or_else(|| default_dir(&file));
     let graph = GraphArgs {
         file,
+        closures: a.closures,
         params: a.params,
     };
     let (source, m) = load(&graph)?;

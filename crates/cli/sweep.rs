@@ -520,7 +520,7 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
         }
     }
     let fixed = param_overrides(&a.graph.params)?;
-    let source = read_source(&a.graph.file)?;
+    let source = read_source(&a.graph)?;
     // The file with the fixed params must load: it names the params that can be varied.
     let base = resolve(&source, &fixed)?;
     let axes = axes(&varies, &base, &fixed, &source)?;
