@@ -10,6 +10,7 @@
 use num_dual::{Dual2_64, Dual64, HyperDual64};
 use screwkit_graph::expr::{self, Expr, ExprKind};
 use screwkit_graph::{GraphError, LoopClosure, Mechanism, ParamOverride, Source, Topology};
+use screwkit_interop::{Format, ImportError, Imported, InFile};
 use screwkit_kinematics::{DEFAULT_RANK_TOLERANCE, Mobility};
 
 /// The mobility harness skips mechanisms with more joints than this, so that no input takes
@@ -214,6 +215,61 @@ pub fn mobility(data: &[u8]) {
         finite.finite
     );
     assert!(!finite.summary().is_empty());
+}
+
+/// In a `urdf` fuzz input, the line that separates the URDF from its closure file (a TOML
+/// comment line, so the closure half stays TOML; without it the input is a URDF alone).
+pub const CLOSURES_SEPARATOR: &str = "\n#closures\n";
+
+/// (d) The URDF reader, with the closure file after [`CLOSURES_SEPARATOR`]: a refusal is
+/// located inside the file it names, and whatever the reader accepts the graph loader loads.
+pub fn urdf(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let (model, closures) = match text.split_once(CLOSURES_SEPARATOR) {
+        Some((m, c)) => (m, Some(Source::new("fuzz.closures.toml", c))),
+        None => (text, None),
+    };
+    let model = Source::new("fuzz.urdf", model);
+    let result = screwkit_interop::import(Format::Urdf, &model, closures.as_ref());
+    check_import(result, &model, closures.as_ref());
+}
+
+/// (e) The MJCF reader, on any text, with the URDF harness's properties.
+pub fn mjcf(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let model = Source::new("fuzz.xml", text);
+    let result = screwkit_interop::import(Format::Mjcf, &model, None);
+    check_import(result, &model, None);
+}
+
+fn check_import(result: Result<Imported, ImportError>, model: &Source, closures: Option<&Source>) {
+    match result {
+        Err(e) => {
+            assert!(
+                !e.message.is_empty(),
+                "import error without a message: {e:?}"
+            );
+            assert!(!e.help.is_empty(), "import error without a hint: {e:?}");
+            if let Some(span) = &e.span {
+                let file = match e.file {
+                    InFile::Model => model,
+                    InFile::Closures => closures.expect("a closure error has a closure file"),
+                };
+                check_span(&file.text, span, &e.message);
+            }
+        }
+        Ok(imported) => {
+            let graph = Source::new("imported.toml", imported.toml);
+            match screwkit_graph::load(&graph, &[]) {
+                Ok(m) => check_mechanism(&m),
+                Err(e) => panic!("an accepted import does not load: {e:?}\n{}", graph.text),
+            }
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

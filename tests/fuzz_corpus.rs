@@ -9,7 +9,7 @@ mod harness;
 mod common;
 
 use common::{files_in as files, root};
-use screwkit_test_support::{graph_files, graph_path};
+use screwkit_test_support::{graph_files, graph_path, graphs_dir};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
@@ -24,7 +24,7 @@ type Harness = fn(&[u8]);
 /// Each directory with the harnesses its files go through. Graph files go through both graph
 /// harnesses: the mobility corpus keeps only what adds to the graph corpus's coverage (see
 /// `fuzz/run`), so the two together are what the mobility fuzzer covered.
-const TARGETS: [(&str, &[(&str, Harness)]); 3] = [
+const TARGETS: [(&str, &[(&str, Harness)]); 5] = [
     (
         "graph",
         &[("graph", harness::graph), ("mobility", harness::mobility)],
@@ -34,6 +34,8 @@ const TARGETS: [(&str, &[(&str, Harness)]); 3] = [
         "mobility",
         &[("mobility", harness::mobility), ("graph", harness::graph)],
     ),
+    ("urdf", &[("urdf", harness::urdf)]),
+    ("mjcf", &[("mjcf", harness::mjcf)]),
 ];
 
 fn fuzz_dir() -> PathBuf {
@@ -101,4 +103,18 @@ fn example_graphs_pass_the_graph_harnesses() {
         harness::graph(&data);
         harness::mobility(&data);
     }
+}
+
+/// The URDF and MJCF worked examples (and the MJCF export of every example graph) pass the
+/// readers' harnesses, whatever the corpora keep of them.
+#[test]
+fn example_models_pass_the_import_harnesses() {
+    let dir = graphs_dir().join("interop");
+    let urdf = std::fs::read_to_string(dir.join("four-bar.urdf")).expect("the URDF example");
+    let closures =
+        std::fs::read_to_string(dir.join("four-bar.closures.toml")).expect("its closure file");
+    harness::urdf(urdf.as_bytes());
+    harness::urdf(format!("{urdf}{}{closures}", harness::CLOSURES_SEPARATOR).as_bytes());
+    let mjcf = std::fs::read(dir.join("four-bar-connect.xml")).expect("the MJCF example");
+    harness::mjcf(&mjcf);
 }
