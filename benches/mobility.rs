@@ -191,5 +191,37 @@ fn bench_mobility(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_load_topology, bench_mobility);
+/// The finite-mobility analysis at a singular configuration: the A02 N-four-bar laid flat
+/// (`graphs/n-four-bar.toml --param theta=0`), N = 2, 4, 6 (its cost against N is in
+/// docs/testing.md).
+fn bench_finite_mobility(c: &mut Criterion) {
+    let mut group = c.benchmark_group("finite_mobility_a02_flat");
+    group
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(5))
+        .sample_size(10);
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/graphs/n-four-bar.toml");
+    let text = std::fs::read_to_string(path).unwrap();
+    for n in [2usize, 4, 6] {
+        let overrides = [format!("n={n}"), "theta=0".to_string()]
+            .iter()
+            .map(|o| ParamOverride::parse(o).unwrap())
+            .collect::<Vec<_>>();
+        let m = load(&Source::new("n-four-bar.toml", text.clone()), &overrides).unwrap();
+        let t = Topology::new(&m);
+        let k = screwkit_kinematics::Kinematics::new(&m, &t).unwrap();
+        let q = k.reference();
+        group.bench_with_input(BenchmarkId::new("n", n), &(k, q), |b, (k, q)| {
+            b.iter(|| black_box(k.finite_mobility(black_box(q)).unwrap()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_load_topology,
+    bench_mobility,
+    bench_finite_mobility
+);
 criterion_main!(benches);

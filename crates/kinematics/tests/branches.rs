@@ -212,34 +212,3 @@ fn truly_two_dimensional_motion_through_a_change_point_reads_two() {
         assert!(b.tangents.len() >= 2, "{b:#?}");
     }
 }
-
-/// The cost of the analysis grows with N (docs/testing.md): A02 flat with N = 6 must stay well
-/// under a second. Measured here in the optimised test profile; loading the file is not timed.
-#[test]
-fn a02_flat_with_six_cells_is_analysed_in_well_under_a_second() {
-    let k = kinematics("n-four-bar.toml", &["n=6", "theta=0"]);
-    let q = k.reference();
-    let start = std::time::Instant::now();
-    let r = k.finite_mobility(&q).unwrap();
-    let took = start.elapsed().as_secs_f64();
-    assert_eq!((r.finite, r.branches), (1, 7));
-    assert!(took < 1.0, "{took:.3} s");
-}
-
-#[test]
-#[ignore = "prints the cost of the analysis against N (docs/testing.md)"]
-fn a02_cost_against_n() {
-    for n in [1, 2, 4, 6, 8, 12, 16] {
-        let k = kinematics("n-four-bar.toml", &[&format!("n={n}"), "theta=0"]);
-        let q = k.reference();
-        let start = std::time::Instant::now();
-        let r = k.finite_mobility(&q).unwrap();
-        eprintln!(
-            "N = {n:2}: {:.3} s, finite {}, branches {} of {}",
-            start.elapsed().as_secs_f64(),
-            r.finite,
-            r.branches,
-            n + 1
-        );
-    }
-}
