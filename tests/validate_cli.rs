@@ -314,8 +314,31 @@ fn validate_help_teaches_with_an_example_claim() {
         "not-reproducible",
         "audit.csv",
         "Exit status",
+        "task = \"measure\"",
+        "readings",
+        "[[table]]",
     ] {
         assert!(r.stdout.contains(s), "help lacks `{s}`\n{}", r.describe());
+    }
+    // Every unit the engine knows is listed (the list is typed in the help text).
+    let units = r
+        .stdout
+        .split("Units of claims:")
+        .nth(1)
+        .unwrap_or_default();
+    let mut listed: Vec<&str> = Vec::new();
+    for w in units.split_whitespace() {
+        listed.push(w.trim_end_matches('.'));
+        if w.ends_with('.') {
+            break;
+        }
+    }
+    for u in screwkit_validate::units::UNITS {
+        assert!(
+            listed.contains(&u.name),
+            "the help's unit list lacks `{}`: {listed:?}",
+            u.name
+        );
     }
 }
 

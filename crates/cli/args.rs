@@ -254,13 +254,22 @@ pub enum Command {
         sin cos tan asin acos atan atan2 sqrt abs, pi, deg). Study values take units: \
         \"90 deg\", \"1 rad\", \"20 mm\".\n\n\
         Units of claims: - % m cm mm km rad deg s ms min m/s mm/s m/s^2 mm/s^2 rad/s deg/s rpm \
-        rad/s^2 deg/s^2 Hz N kN Pa kPa MPa GPa kg g. Ours is SI and is converted to the printed \
+        rad/s^2 deg/s^2 Hz N kN Pa kPa MPa GPa kg g m^2 mm^2 m^3 kg/m g/m unstated. Ours is SI \
+        and is converted to the printed \
         unit. Tolerance: \"printed\" (default: half a unit in the last printed digit, so \"15.3\" \
         allows ±0.05), \"exact\", { rel = 0.05 }, { abs = 0.005 } (in the printed unit).\n\n\
         Verdicts: reproduced (ours within the tolerance), inconsistent (outside it, or named by a \
         check whose printed numbers have no value within all their tolerances), not-reproducible \
         (the claim `needs` what the paper omits). Reasons are generated: ours, printed, deviation, \
         tolerance, then the note.\n\n\
+        Beyond that (docs/claims.md): task = \"measure\" with measurement = \"tsdam.geometry\" \
+        or \"tsdam.deployment\" (quantities no generic task expresses); readings = [{ reading = \
+        \"…\", ours | at_least | at_most = \"…\", informative = true }] for a paper that can be \
+        read two ways (reproduced only if every judged reading agrees, inconsistent only if every \
+        one contradicts); statement = \"…\" with holds = \"A <= B\"; [[check]] holds = \"a <= b\" \
+        between printed numbers; [[table]] file = \"t.csv\" with [[table.claim]] templates for a \
+        printed table; [[conclusion]] text and the claims it rests on. The TSDAM paper uses them \
+        all: papers/tsdam.\n\n\
         Writes audit.csv (id,source,quantity,paper,ours,unit,verdict,reason; one row per claim \
         in file order) and index.html into --out (default reports/NAME/, NAME the paper's \
         directory).\n\n\
