@@ -229,7 +229,7 @@ impl Measurement for Geometry {
 /// draws the same motion the claims were judged on.
 #[derive(Default)]
 pub struct DeploymentMeasure {
-    last: Mutex<Option<(DeploymentSpec, usize, Arc<Deployment>)>>,
+    last: Mutex<Option<(DeploymentSpec, Arc<Deployment>)>>,
     /// Ring size and step count that replace the paper's options (a cheaper run of the same
     /// audit, for tests); `None` keeps them.
     pub overrides: (Option<usize>, Option<usize>),
@@ -278,7 +278,7 @@ impl DeploymentMeasure {
         self.last
             .lock()
             .ok()
-            .and_then(|l| l.as_ref().map(|(_, _, d)| d.clone()))
+            .and_then(|l| l.as_ref().map(|(_, d)| d.clone()))
     }
 
     /// The spec of the last run.
@@ -286,7 +286,7 @@ impl DeploymentMeasure {
         self.last
             .lock()
             .ok()
-            .and_then(|l| l.as_ref().map(|(s, _, _)| s.clone()))
+            .and_then(|l| l.as_ref().map(|(s, _)| s.clone()))
     }
 
     fn tree(spec: &DeploymentSpec, dep: Option<&Deployment>) -> Result<Tree, String> {
@@ -381,7 +381,7 @@ impl Measurement for DeploymentMeasure {
         let dep = Arc::new(deploy_ring(units, &spec).map_err(|e| e.to_string())?);
         let tree = Self::tree(&spec, Some(&dep))?;
         if let Ok(mut last) = self.last.lock() {
-            *last = Some((spec, units, dep));
+            *last = Some((spec, dep));
         }
         Ok(tree)
     }
