@@ -53,6 +53,31 @@ fn default_dir(file: &std::path::Path) -> PathBuf {
     PathBuf::from("reports").join(stem)
 }
 
+/// The checkout the TSDAM reproduction reads (`graphs/`, `papers/tsdam/`): the working
+/// directory or the nearest ancestor holding `papers/tsdam/paper.toml`, as `cargo run` from
+/// anywhere inside the repository expects.
+fn repository_root() -> Result<PathBuf, CliError> {
+    const AUDIT: &str = "papers/tsdam/paper.toml";
+    let cwd = std::env::current_dir().map_err(|e| {
+        CliError::input(
+            format!("the working directory: {e}"),
+            "run `screwkit report` from inside the screwkit repository",
+        )
+    })?;
+    cwd.ancestors()
+        .find(|dir| dir.join(AUDIT).is_file() && dir.join("graphs").is_dir())
+        .map(PathBuf::from)
+        .ok_or_else(|| {
+            CliError::input(
+                format!(
+                    "the TSDAM reproduction reads `{AUDIT}` and `graphs/`, and neither `{}` nor a directory above it has them",
+                    cwd.display()
+                ),
+                "run `screwkit report` (no FILE) from inside the screwkit repository, or give a graph file to report on",
+            )
+        })
+}
+
 /// The default directory of the TSDAM reproduction.
 pub const TSDAM_DIR: &str = "reports/tsdam";
 
@@ -71,7 +96,8 @@ pub fn tsdam(out: Option<PathBuf>) -> Result<(), CliError> {
     };
     // The library computes (the audit's validation run, the deployment, the statistics); the
     // report crate renders what it computed.
-    let data = screwkit_deployable::report_data::compute(&TsdamOptions::default(), &mut progress)
+    let options = TsdamOptions::in_repository(&repository_root()?);
+    let data = screwkit_deployable::report_data::compute(&options, &mut progress)
         .map_err(|e| CliError::compute(format!("TSDAM reproduction: {e}")))?;
     let summary =
         screwkit_report::build_tsdam(&out, &data, &mut progress).map_err(|e| match e {

@@ -813,8 +813,3 @@ pub fn mobility_rows(graphs_dir: &Path) -> Result<Vec<MobilityRow>, GeometryErro
     }
     Ok(rows)
 }
-
-/// The repository's `graphs/` directory (for tests and tools run from the workspace).
-pub fn default_graphs_dir() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../graphs")
-}

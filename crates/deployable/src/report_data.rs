@@ -10,12 +10,12 @@ use crate::deployment::{
 };
 use crate::eq9::{Eq9Check, eq9_from_unit_file};
 use crate::geometry::{
-    FormulaRow, GeometryError, MobilityRow, Table2Column, default_graphs_dir, mobility_rows,
-    table2_formulas, table2_ours,
+    FormulaRow, GeometryError, MobilityRow, Table2Column, mobility_rows, table2_formulas,
+    table2_ours,
 };
 use crate::measure::TsdamMeasurements;
 use crate::stats::{AdjacentUnits, Frame, NodeStat};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// What the TSDAM report computes. The default is the paper's: a ring of 12 units deployed
@@ -32,14 +32,16 @@ pub struct TsdamOptions {
     pub paper: PathBuf,
 }
 
-impl Default for TsdamOptions {
-    fn default() -> Self {
-        let paper = default_graphs_dir().join("../papers/tsdam/paper.toml");
+impl TsdamOptions {
+    /// The paper's defaults, reading `graphs/` and `papers/tsdam/paper.toml` under `root` (a
+    /// checkout of the repository). The library never guesses where that is: the CLI finds it
+    /// from the working directory, tests from their manifest.
+    pub fn in_repository(root: &Path) -> Self {
         Self {
             ring_units: 12,
             steps: DeploymentSpec::default().steps,
-            graphs_dir: default_graphs_dir(),
-            paper: paper.canonicalize().unwrap_or(paper),
+            graphs_dir: root.join("graphs"),
+            paper: root.join("papers/tsdam/paper.toml"),
         }
     }
 }

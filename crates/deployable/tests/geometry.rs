@@ -87,7 +87,7 @@ fn closed_form_ring_by_plane_trigonometry() {
 fn solved_stowed_ring_matches_closed_form_12_18_24() {
     // The ring file, driven by the kinematics engine from φ = 25° to the stowed 6.27° (the 24-unit
     // ring, 600 freedoms, solves in well under a second with the sparse solver, test profile).
-    let dir = geometry::default_graphs_dir();
+    let dir = screwkit_test_support::graphs_dir();
     let a = 5.09 / 50f64.to_radians().sin() / 2.0;
     for n in [12usize, 18, 24] {
         let solved = solve_ring(&dir, n, stowed_phi()).unwrap();
@@ -116,7 +116,7 @@ fn solved_stowed_ring_matches_closed_form_12_18_24() {
 fn ring_file_at_the_lock_closes_and_matches_closed_form() {
     // The lock cannot be reached by driving O (a dead centre); the file placed at φ = 40°
     // must still close its loops and agree with the closed form.
-    let dir = geometry::default_graphs_dir();
+    let dir = screwkit_test_support::graphs_dir();
     let (points, residual) = ring_file_at(&dir, 12, deployed_phi()).unwrap();
     assert!(residual < 1e-9, "{residual}");
     let ours = measure_points(&points, 12).unwrap();

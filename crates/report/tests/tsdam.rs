@@ -10,7 +10,11 @@ fn cheap() -> TsdamOptions {
     TsdamOptions {
         ring_units: 3,
         steps: 20,
-        ..TsdamOptions::default()
+        ..TsdamOptions::in_repository(
+            screwkit_test_support::graphs_dir()
+                .parent()
+                .expect("graphs/ sits in the repository root"),
+        )
     }
 }
 
