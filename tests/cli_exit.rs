@@ -45,6 +45,10 @@ fn invocations(file: &str, out: &str) -> Vec<(&'static str, Vec<String>)> {
         ),
         ("report", v(&["report", file, "--out", out])),
         ("export", v(&["export", file, "--json"])),
+        (
+            "tolerance",
+            v(&["tolerance", file, "--set", "O2=30deg", "--sigma", "a=0.1mm"]),
+        ),
     ]
 }
 
@@ -70,6 +74,7 @@ fn every_command_has_help_with_an_example() {
         ("simulate", "Example: screwkit simulate"),
         ("report", "screwkit report graphs/bennett.toml"),
         ("export", "Example: screwkit export"),
+        ("tolerance", "Example: screwkit tolerance"),
     ] {
         for args in [vec![command, "--help"], vec!["help", command]] {
             let r = run(&args);

@@ -322,6 +322,29 @@ pub enum Command {
         Example: screwkit import graphs/interop/four-bar-connect.xml --out four-bar.toml"
     )]
     Import(ImportArgs),
+    /// How manufacturing errors in the params scatter the points: first-order covariance.
+    #[command(
+        long_about = "How manufacturing errors in the design params scatter the points, at \
+        one configuration.\n\n\
+        Each --sigma NAME=VALUE makes the [params] entry NAME an independent normal error of \
+        standard deviation VALUE (with its unit: `0.1mm`, `0.05deg`); params whose expressions \
+        use it follow it. The configuration is the one `solve` reaches with the same --set \
+        (the inputs held at those values). For each point (every point of the file, or those \
+        named by --point) it prints the nominal position and, to first order, the position's \
+        covariance Σ = Σ_k σ_k² s_k s_kᵀ from the exact design sensitivities s_k = ∂x/∂p_k (dual \
+        numbers, as `solve --sensitivity`): the standard deviation along x, y, z, the rms \
+        distance √trace Σ, and each param's one-σ displacement.\n\n\
+        --samples N adds a Monte Carlo beside it: N designs drawn from the errors (sample i of \
+        --seed S is the same however the run is split), each re-solved with the inputs held, \
+        and their sample mean and covariance. For small σ the two agree within the sampling \
+        error (the standard deviation's relative error is about 1/√(2N)); where they do not, the \
+        response is nonlinear over ±σ. A param the mechanism cannot follow at first order (one \
+        that breaks Bennett's condition) is refused, as by `solve --sensitivity`.\n\n\
+        Example: screwkit tolerance graphs/four-bar.toml --set O2=90deg --sigma L2=0.1mm \
+        --sigma L3=0.1mm --point P\n  \
+        screwkit tolerance graphs/four-bar.toml --set O2=90deg --sigma L2=0.1mm --samples 2000 --json"
+    )]
+    Tolerance(ToleranceArgs),
 }
 
 #[derive(Debug, Args)]
@@ -599,6 +622,37 @@ pub struct StructureArgs {
     #[arg(long, default_value_t = 6)]
     pub modes: usize,
     /// Print one JSON object (fields as in the contract) instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct ToleranceArgs {
+    #[command(flatten)]
+    pub graph: GraphArgs,
+    /// A param's manufacturing error, NAME=SIGMA: one standard deviation with its unit
+    /// (`L2=0.1mm`, `alpha=0.05deg`). Repeat per param.
+    #[arg(long = "sigma", value_name = "NAME=SIGMA", required = true)]
+    pub sigma: Vec<String>,
+    /// An input joint's value, J=V (as in `solve`). Repeat per input.
+    #[arg(long = "set", value_name = "J=V")]
+    pub set: Vec<String>,
+    /// The input joints, comma-separated (default: the file's [input], else those --set names).
+    #[arg(long = "input", value_name = "J,K", value_delimiter = ',')]
+    pub input: Vec<String>,
+    /// The points to report, comma-separated (default: every point of the file).
+    #[arg(long = "point", value_name = "P,Q", value_delimiter = ',')]
+    pub point: Vec<String>,
+    /// Also a Monte Carlo of this many designs drawn at random (0: first order only).
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub samples: u64,
+    /// The Monte Carlo's seed.
+    #[arg(long, default_value_t = 1, value_name = "S")]
+    pub seed: u64,
+    /// Threads for the Monte Carlo (default: all cores). The samples do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Print one JSON object (docs/tolerance.md) instead of text.
     #[arg(long)]
     pub json: bool,
 }

@@ -14,6 +14,7 @@ mod simulate;
 mod solve;
 mod structure;
 mod sweep;
+mod tolerance;
 mod validate;
 
 use clap::Parser;

@@ -13,6 +13,7 @@ pub mod mobility;
 pub mod simulate;
 pub mod solve;
 pub mod sweep;
+pub mod tolerance;
 
 pub use error::Error;
 pub use mobility::MobilityAnalysis;

@@ -12,6 +12,7 @@ mod convert;
 mod mechanism;
 mod results;
 mod sweep;
+mod tolerance;
 
 use pyo3::prelude::*;
 
@@ -43,5 +44,7 @@ fn _screwkit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep_document, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_configurations, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_row, m)?)?;
+    m.add_function(wrap_pyfunction!(tolerance::tolerance_document, m)?)?;
+    m.add_function(wrap_pyfunction!(tolerance::tolerance_samples, m)?)?;
     Ok(())
 }

@@ -37,3 +37,12 @@ def test_rows_on_workers_are_the_local_rows(client):
 def test_a_bad_sweep_is_refused_before_anything_is_sent(client):
     with pytest.raises(sk.GraphError):
         sk.sweep("graphs/four-bar.toml", vary={"nope": [1]}, client=client)
+
+
+def test_tolerance_on_workers_is_the_local_document(client):
+    args = ("graphs/four-bar.toml", {"a": "0.1 mm", "d": "0.2 mm"})
+    local = sk.tolerance(*args, set={"O2": "90 deg"}, samples=500, seed=3)
+    remote = sk.tolerance(*args, set={"O2": "90 deg"}, samples=500, seed=3, client=client,
+                          block=64)
+    assert remote == local
+    assert remote["monte_carlo"]["samples"] == 500

@@ -5,8 +5,8 @@ numbers, the same documents (``Mechanism.mobility()`` is ``screwkit mobility --j
 ``Solution.to_dict()`` is ``screwkit solve --json``, ``sweep`` rows are ``screwkit sweep
 --format json``'s) and the same error messages.
 
-This file owns only the Dask path of :func:`sweep`; everything else is the extension module
-``screwkit._screwkit``.
+This file owns only the Dask paths of :func:`sweep` and :func:`tolerance`; everything else is
+the extension module ``screwkit._screwkit``.
 """
 
 from ._screwkit import (
@@ -19,6 +19,8 @@ from ._screwkit import (
     sweep_configurations,
     sweep_document,
     sweep_row,
+    tolerance_document,
+    tolerance_samples,
 )
 
 # Errors raised by the extension carry these; an error made in Python has them as None.
@@ -36,6 +38,7 @@ __all__ = [
     "load",
     "sweep",
     "sweep_document",
+    "tolerance",
 ]
 
 
@@ -91,3 +94,57 @@ def sweep(
         pure=False,
     )
     return client.gather(futures)
+
+
+def _samples(path, sigma, start, end, options):
+    # Module level, as _row: Dask sends it to the workers by reference.
+    from screwkit import tolerance_samples
+
+    return tolerance_samples(path, sigma, start, end, **options)
+
+
+def tolerance(
+    path,
+    sigma,
+    points=None,
+    samples=0,
+    seed=1,
+    client=None,
+    *,
+    set=None,
+    input=None,
+    params=None,
+    jobs=None,
+    block=256,
+):
+    """How manufacturing errors in the params scatter the points, at one configuration.
+
+    ``sigma`` maps each toleranced param to one standard deviation of its error, a number (SI)
+    or an expression with its unit (``{"a": "0.1 mm"}``); ``set`` gives the inputs' values as
+    for :meth:`Mechanism.solve`. Returns the document of ``screwkit tolerance --json``: for
+    each point (all, or those in ``points``) the first-order covariance from the exact design
+    sensitivities, each param's one-sigma displacement, and with ``samples`` > 0 a Monte Carlo
+    of that many designs drawn with ``seed`` beside it. Sample *i* of a seed is the same however
+    the run is split, so with a ``dask.distributed`` ``client`` the designs are solved on its
+    workers in blocks of ``block`` and the document is the local run's; without one, on ``jobs``
+    threads.
+    """
+    path = str(path)
+    sigma = dict(sigma)
+    options = dict(points=points, set=set, input=input, params=params, seed=seed)
+    if client is None or samples == 0:
+        return tolerance_document(path, sigma, samples=samples, jobs=jobs, **options)
+    # Checks everything (raising as the local run does) before anything is sent.
+    tolerance_document(path, sigma, **options)
+    starts = list(range(0, samples, block))
+    futures = client.map(
+        _samples,
+        [path] * len(starts),
+        [sigma] * len(starts),
+        starts,
+        [min(s + block, samples) for s in starts],
+        [options] * len(starts),
+        pure=False,
+    )
+    results = [r for part in client.gather(futures) for r in part]
+    return tolerance_document(path, sigma, samples=samples, results=results, **options)
