@@ -61,6 +61,18 @@ impl From<screwkit_api::Error> for CliError {
             screwkit_api::Error::Graph { error, file } => CliError::graph(*error, file.as_ref()),
             screwkit_api::Error::Input { message, help } => CliError::input(message, help),
             screwkit_api::Error::Compute { message } => CliError::compute(message),
+            screwkit_api::Error::Located {
+                file,
+                span,
+                message,
+                label,
+                help,
+                code,
+                compute,
+            } => match CliError::located(&file, span, &message, &label, &help, &code) {
+                CliError::Input(r) if compute => CliError::Compute(r),
+                other => other,
+            },
         }
     }
 }

@@ -19,6 +19,23 @@ pub enum Error {
         /// The file (named as the user gave it) and its text.
         file: Option<Source>,
     },
+    /// An error at a place of a file that is not a graph file (a URDF or MJCF model, a closure
+    /// file), located as graph-file errors are.
+    #[error("{}: {message}", located_at(.file, .span.as_ref()))]
+    Located {
+        /// The file (named as the user gave it) and its text.
+        file: Box<Source>,
+        /// Byte range of what is wrong.
+        span: Option<std::ops::Range<usize>>,
+        message: String,
+        /// A short label shown under the span.
+        label: String,
+        help: String,
+        /// A short code (`screwkit::CODE` at the CLI).
+        code: String,
+        /// A computation that failed (a model that cannot be assembled) rather than bad input.
+        compute: bool,
+    },
     /// Bad usage or input that is not located in a file.
     #[error("{message}")]
     Input { message: String, help: String },
@@ -35,6 +52,10 @@ fn graph_message(error: &GraphError, source: Option<&Source>) -> String {
         (None, _) => "command line".to_string(),
     };
     format!("{location}: {}", error.message)
+}
+
+fn located_at(source: &Source, span: Option<&std::ops::Range<usize>>) -> String {
+    span.map_or_else(|| source.name.clone(), |s| source.location(s.start))
 }
 
 impl Error {
@@ -60,14 +81,17 @@ impl Error {
 
     /// Bad usage or input (exit status 2), as opposed to a computation that failed.
     pub fn is_input(&self) -> bool {
-        !matches!(self, Error::Compute { .. })
+        !matches!(
+            self,
+            Error::Compute { .. } | Error::Located { compute: true, .. }
+        )
     }
 
     /// How to fix it ("" when there is nothing to say).
     pub fn help(&self) -> &str {
         match self {
             Error::Graph { error, .. } => &error.help,
-            Error::Input { help, .. } => help,
+            Error::Input { help, .. } | Error::Located { help, .. } => help,
             Error::Compute { .. } => "",
         }
     }
@@ -82,6 +106,10 @@ impl Error {
             } => Some((
                 src.name.as_str(),
                 error.span.as_ref().map(|s| src.line_col(s.start)),
+            )),
+            Error::Located { file, span, .. } => Some((
+                file.name.as_str(),
+                span.as_ref().map(|s| file.line_col(s.start)),
             )),
             _ => None,
         }

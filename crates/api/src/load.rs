@@ -1,12 +1,14 @@
 //! Reading a graph file with param overrides, and the errors of the library crates said as the
 //! commands say them (the file named, input or computation).
 //!
-//! Owns: the file read (UTF-8 checked), `NAME=VALUE` overrides, the resolution of the file, the
-//! mapping of a [`KinematicsError`] to an [`Error`], the rank tolerance check. Not: URDF/MJCF
-//! import (the CLI's `import` module), printing.
+//! Owns: the file read (UTF-8 checked), URDF and MJCF models read as their imported graph-file
+//! text ([`graph_source`]), `NAME=VALUE` overrides, the resolution of the file, the mapping of a
+//! [`KinematicsError`] to an [`Error`], the rank tolerance check. Not: the importers themselves
+//! (crates/interop), printing the import's notes (the edges).
 
 use crate::Error;
 use screwkit_graph::{Mechanism, ParamOverride, Source};
+use screwkit_interop::{Format, ImportError, ImportErrorKind, InFile};
 use screwkit_kinematics::KinematicsError;
 use std::path::Path;
 
@@ -20,6 +22,88 @@ pub fn read_text(file: &Path, what: &str) -> Result<Source, Error> {
     })?;
     Source::from_bytes(file.display().to_string(), bytes)
         .map_err(|e| Error::graph(e.error, Some(&e.source)))
+}
+
+const MODEL: &str =
+    "a graph file (TOML), a URDF (.urdf) or an MJCF (.xml), e.g. graphs/four-bar.toml";
+
+/// A model read as graph-file text, with what its import left out or merged.
+#[derive(Debug, Clone)]
+pub struct ModelSource {
+    /// The graph file's text, named as the user gave the model (so outputs name it).
+    pub source: Source,
+    /// The importer's notes (empty for a graph file).
+    pub notes: Vec<String>,
+}
+
+/// The graph-file text of `file`: the file itself, or the import of a URDF (with `closures`,
+/// its loops) or MJCF model, by extension (or the root element).
+pub fn graph_source(file: &Path, closures: Option<&Path>) -> Result<ModelSource, Error> {
+    let model = read_text(file, MODEL)?;
+    let format = Format::of(file, &model.text);
+    if format == Format::Graph {
+        if closures.is_some() {
+            return Err(Error::input(
+                format!(
+                    "--closures is for URDF models, and `{}` is a graph file",
+                    model.name
+                ),
+                "give the loops of a graph file as its own [[joint]] tables, and drop --closures",
+            ));
+        }
+        return Ok(ModelSource {
+            source: model,
+            notes: Vec::new(),
+        });
+    }
+    imported(format, &model, closures)
+}
+
+/// Import `model` (a URDF or MJCF, not a graph file) and check that the graph file loads.
+pub fn imported(
+    format: Format,
+    model: &Source,
+    closures: Option<&Path>,
+) -> Result<ModelSource, Error> {
+    let closures = closures
+        .map(|c| {
+            read_text(
+                c,
+                "a closure file (TOML), e.g. graphs/interop/four-bar.closures.toml",
+            )
+        })
+        .transpose()?;
+    let imported = screwkit_interop::import(format, model, closures.as_ref())
+        .map_err(|e| import_error(e, model, closures.as_ref()))?;
+    let source = Source::new(model.name.clone(), imported.toml);
+    // The readers check what the graph format checks, so this is a second line of defence: an
+    // error here is the importer's, shown in the text it wrote.
+    if let Err(e) = screwkit_graph::load(&source, &[]) {
+        let written = Source::new(format!("{} (as imported)", model.name), source.text.clone());
+        return Err(Error::graph(e, Some(&written)));
+    }
+    Ok(ModelSource {
+        source,
+        notes: imported.notes,
+    })
+}
+
+/// An import error, located in the file it is in; a closure open at the reference is a model
+/// screwkit cannot assemble (a failed computation, exit 1).
+fn import_error(e: ImportError, model: &Source, closures: Option<&Source>) -> Error {
+    let file = match (e.file, closures) {
+        (InFile::Closures, Some(c)) => c,
+        _ => model,
+    };
+    Error::Located {
+        file: Box::new(file.clone()),
+        span: e.span.clone(),
+        message: e.message.clone(),
+        label: e.label.clone(),
+        help: e.help.clone(),
+        code: format!("{:?}", e.kind),
+        compute: e.kind == ImportErrorKind::Open,
+    }
 }
 
 /// The `NAME=VALUE` overrides.

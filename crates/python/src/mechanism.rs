@@ -9,44 +9,50 @@ use crate::results::{Solution, Trajectory};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use screwkit_api::Error;
-use screwkit_api::load::{check_tolerance, kinematics_error, param_overrides, read_text, resolve};
+use screwkit_api::load::{
+    check_tolerance, graph_source, kinematics_error, param_overrides, resolve,
+};
 use screwkit_api::solve::{assignment, choose_inputs, per_input};
 use screwkit_graph::{LoopClosure, Source, Topology};
 use screwkit_kinematics::{DEFAULT_RANK_TOLERANCE, Kinematics, TrajectorySpec};
 use std::sync::{Arc, OnceLock};
 
-const WHAT: &str = "a graph file (TOML), e.g. graphs/four-bar.toml";
-
 /// A mechanism read from a graph file with its params resolved.
 #[pyclass(module = "screwkit", frozen)]
 pub struct Mechanism {
     source: Source,
+    /// What the import of a URDF or MJCF model left out or merged.
+    notes: Vec<String>,
     mechanism: screwkit_graph::Mechanism,
     /// Built on first use: mobility needs none.
     kinematics: OnceLock<Result<Arc<Kinematics>, Error>>,
 }
 
-/// `screwkit.load(path, params=None)`: read and resolve a graph file; `params` overrides its
-/// `[params]` (values numbers or expressions with units, `{"theta": "60 deg"}`).
+/// `screwkit.load(path, params=None, closures=None)`: read and resolve a graph file, or a URDF
+/// (its loops in the `closures` file) or MJCF model imported as `screwkit import` does;
+/// `params` overrides its `[params]` (values numbers or expressions with units,
+/// `{"theta": "60 deg"}`). What an import leaves out or merges is in `Mechanism.notes`.
 #[pyfunction]
-#[pyo3(signature = (path, params=None))]
+#[pyo3(signature = (path, params=None, closures=None))]
 pub fn load(
     py: Python<'_>,
     path: std::path::PathBuf,
     params: Option<&Bound<'_, PyDict>>,
+    closures: Option<std::path::PathBuf>,
 ) -> PyResult<Mechanism> {
     let overrides = assignments(params, "params")?;
     let file = path.display().to_string();
     py.detach(|| {
         guarded(|| {
-            let source = read_text(&path, WHAT)?;
+            let model = graph_source(&path, closures.as_deref())?;
             let overrides = param_overrides(&overrides)?;
-            let mechanism = resolve(&source, &overrides)?;
-            Ok((source, mechanism))
+            let mechanism = resolve(&model.source, &overrides)?;
+            Ok((model, mechanism))
         })
     })
-    .map(|(source, mechanism)| Mechanism {
-        source,
+    .map(|(model, mechanism)| Mechanism {
+        source: model.source,
+        notes: model.notes,
         mechanism,
         kinematics: OnceLock::new(),
     })
@@ -102,6 +108,13 @@ impl Mechanism {
     #[getter]
     fn path(&self) -> String {
         self.source.name.clone()
+    }
+
+    /// What the import of a URDF or MJCF model left out or merged (the CLI's `note:` lines);
+    /// empty for a graph file.
+    #[getter]
+    fn notes(&self) -> Vec<String> {
+        self.notes.clone()
     }
 
     /// Every freedom's label, in the order of the q/qd/qdd arrays.
