@@ -61,18 +61,12 @@ impl From<screwkit_api::Error> for CliError {
             screwkit_api::Error::Graph { error, file } => CliError::graph(*error, file.as_ref()),
             screwkit_api::Error::Input { message, help } => CliError::input(message, help),
             screwkit_api::Error::Compute { message } => CliError::compute(message),
-            screwkit_api::Error::Located {
-                file,
-                span,
-                message,
-                label,
-                help,
-                code,
-                compute,
-            } => match CliError::located(&file, span, &message, &label, &help, &code) {
-                CliError::Input(r) if compute => CliError::Compute(r),
-                other => other,
-            },
+            screwkit_api::Error::Located(l) => {
+                match CliError::located(&l.file, l.span, &l.message, &l.label, &l.help, &l.code) {
+                    CliError::Input(r) if l.compute => CliError::Compute(r),
+                    other => other,
+                }
+            }
         }
     }
 }

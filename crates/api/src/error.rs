@@ -20,22 +20,9 @@ pub enum Error {
         file: Option<Source>,
     },
     /// An error at a place of a file that is not a graph file (a URDF or MJCF model, a closure
-    /// file), located as graph-file errors are.
-    #[error("{}: {message}", located_at(.file, .span.as_ref()))]
-    Located {
-        /// The file (named as the user gave it) and its text.
-        file: Box<Source>,
-        /// Byte range of what is wrong.
-        span: Option<std::ops::Range<usize>>,
-        message: String,
-        /// A short label shown under the span.
-        label: String,
-        help: String,
-        /// A short code (`screwkit::CODE` at the CLI).
-        code: String,
-        /// A computation that failed (a model that cannot be assembled) rather than bad input.
-        compute: bool,
-    },
+    /// file), located as graph-file errors are. Boxed: it is large.
+    #[error("{}: {}", located_at(&.0.file, .0.span.as_ref()), .0.message)]
+    Located(Box<Located>),
     /// Bad usage or input that is not located in a file.
     #[error("{message}")]
     Input { message: String, help: String },
@@ -52,6 +39,23 @@ fn graph_message(error: &GraphError, source: Option<&Source>) -> String {
         (None, _) => "command line".to_string(),
     };
     format!("{location}: {}", error.message)
+}
+
+/// What [`Error::Located`] carries.
+#[derive(Debug, Clone)]
+pub struct Located {
+    /// The file (named as the user gave it) and its text.
+    pub file: Source,
+    /// Byte range of what is wrong.
+    pub span: Option<std::ops::Range<usize>>,
+    pub message: String,
+    /// A short label shown under the span.
+    pub label: String,
+    pub help: String,
+    /// A short code (`screwkit::CODE` at the CLI).
+    pub code: String,
+    /// A computation that failed (a model that cannot be assembled) rather than bad input.
+    pub compute: bool,
 }
 
 fn located_at(source: &Source, span: Option<&std::ops::Range<usize>>) -> String {
@@ -81,17 +85,15 @@ impl Error {
 
     /// Bad usage or input (exit status 2), as opposed to a computation that failed.
     pub fn is_input(&self) -> bool {
-        !matches!(
-            self,
-            Error::Compute { .. } | Error::Located { compute: true, .. }
-        )
+        !matches!(self, Error::Compute { .. }) && !matches!(self, Error::Located(l) if l.compute)
     }
 
     /// How to fix it ("" when there is nothing to say).
     pub fn help(&self) -> &str {
         match self {
             Error::Graph { error, .. } => &error.help,
-            Error::Input { help, .. } | Error::Located { help, .. } => help,
+            Error::Input { help, .. } => help,
+            Error::Located(l) => &l.help,
             Error::Compute { .. } => "",
         }
     }
@@ -107,9 +109,9 @@ impl Error {
                 src.name.as_str(),
                 error.span.as_ref().map(|s| src.line_col(s.start)),
             )),
-            Error::Located { file, span, .. } => Some((
-                file.name.as_str(),
-                span.as_ref().map(|s| file.line_col(s.start)),
+            Error::Located(l) => Some((
+                l.file.name.as_str(),
+                l.span.as_ref().map(|s| l.file.line_col(s.start)),
             )),
             _ => None,
         }

@@ -95,15 +95,15 @@ fn import_error(e: ImportError, model: &Source, closures: Option<&Source>) -> Er
         (InFile::Closures, Some(c)) => c,
         _ => model,
     };
-    Error::Located {
-        file: Box::new(file.clone()),
+    Error::Located(Box::new(crate::error::Located {
+        file: file.clone(),
         span: e.span.clone(),
         message: e.message.clone(),
         label: e.label.clone(),
         help: e.help.clone(),
         code: format!("{:?}", e.kind),
         compute: e.kind == ImportErrorKind::Open,
-    }
+    }))
 }
 
 /// The `NAME=VALUE` overrides.
