@@ -9,6 +9,7 @@
 
 pub mod error;
 pub mod load;
+pub mod mechanism;
 pub mod mobility;
 pub mod simulate;
 pub mod solve;
@@ -16,4 +17,5 @@ pub mod sweep;
 pub mod tolerance;
 
 pub use error::Error;
+pub use mechanism::{Mechanism, Solution, SolveRequest};
 pub use mobility::MobilityAnalysis;

@@ -1,31 +1,22 @@
 //! `screwkit.load` and `Mechanism`: a resolved graph file and the commands on it.
 //!
 //! Owns the Python signatures of `load`, `mobility`, `solve`, `simulate` and `loops_text`, and
-//! the summary table for Jupyter. Each call goes through `screwkit_api` exactly as the CLI's
-//! command does, with the GIL released while it computes.
+//! the summary table for Jupyter. Each call is a call of `screwkit_api::Mechanism`, the Rust
+//! face the CLI's commands use too, with the GIL released while it computes.
 
 use crate::convert::{assignments, guarded, py_err, to_python, value_text};
 use crate::results::{Solution, Trajectory};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use screwkit_api::Error;
-use screwkit_api::load::{
-    check_tolerance, graph_source, kinematics_error, param_overrides, resolve,
-};
-use screwkit_api::solve::{assignment, choose_inputs, per_input};
-use screwkit_graph::{LoopClosure, Source, Topology};
+use screwkit_api::solve::assignment;
+use screwkit_api::{Error, SolveRequest};
 use screwkit_kinematics::{DEFAULT_RANK_TOLERANCE, Kinematics, TrajectorySpec};
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
-/// A mechanism read from a graph file with its params resolved.
+/// A mechanism read from a graph file with its params resolved (`screwkit_api::Mechanism`).
 #[pyclass(module = "screwkit", frozen)]
 pub struct Mechanism {
-    source: Source,
-    /// What the import of a URDF or MJCF model left out or merged.
-    notes: Vec<String>,
-    mechanism: screwkit_graph::Mechanism,
-    /// Built on first use: mobility needs none.
-    kinematics: OnceLock<Result<Arc<Kinematics>, Error>>,
+    inner: screwkit_api::Mechanism,
 }
 
 /// `screwkit.load(path, params=None, closures=None)`: read and resolve a graph file, or a URDF
@@ -43,38 +34,19 @@ pub fn load(
     let overrides = assignments(params, "params")?;
     let file = path.display().to_string();
     py.detach(|| {
-        guarded(|| {
-            let model = graph_source(&path, closures.as_deref())?;
-            let overrides = param_overrides(&overrides)?;
-            let mechanism = resolve(&model.source, &overrides)?;
-            Ok((model, mechanism))
-        })
+        guarded(|| screwkit_api::Mechanism::load_with(&path, &overrides, closures.as_deref()))
     })
-    .map(|(model, mechanism)| Mechanism {
-        source: model.source,
-        notes: model.notes,
-        mechanism,
-        kinematics: OnceLock::new(),
-    })
+    .map(|inner| Mechanism { inner })
     .map_err(|e| py_err(py, &e, Some(&file)))
 }
 
 impl Mechanism {
     fn err(&self, py: Python<'_>, e: &Error) -> PyErr {
-        py_err(py, e, Some(&self.source.name))
+        py_err(py, e, Some(&self.inner.source().name))
     }
 
     fn kinematics(&self) -> Result<Arc<Kinematics>, Error> {
-        self.kinematics
-            .get_or_init(|| {
-                guarded(|| {
-                    let topology = Topology::new(&self.mechanism);
-                    Kinematics::new(&self.mechanism, &topology)
-                        .map(Arc::new)
-                        .map_err(|e| kinematics_error(e, &self.source))
-                })
-            })
-            .clone()
+        guarded(|| self.inner.kinematics())
     }
 
     fn labels(
@@ -101,20 +73,20 @@ impl Mechanism {
     /// The mechanism's name.
     #[getter]
     fn name(&self) -> String {
-        self.mechanism.name.clone()
+        self.inner.graph().name.clone()
     }
 
     /// The file it was read from, as given.
     #[getter]
     fn path(&self) -> String {
-        self.source.name.clone()
+        self.inner.source().name.clone()
     }
 
     /// What the import of a URDF or MJCF model left out or merged (the CLI's `note:` lines);
     /// empty for a graph file.
     #[getter]
     fn notes(&self) -> Vec<String> {
-        self.notes.clone()
+        self.inner.notes().to_vec()
     }
 
     /// Every freedom's label, in the order of the q/qd/qdd arrays.
@@ -128,7 +100,12 @@ impl Mechanism {
     /// The named points' ids.
     #[getter]
     fn points(&self) -> Vec<String> {
-        self.mechanism.points.iter().map(|p| p.id.clone()).collect()
+        self.inner
+            .graph()
+            .points
+            .iter()
+            .map(|p| p.id.clone())
+            .collect()
     }
 
     /// The input freedoms of the file's `[input]`.
@@ -145,7 +122,8 @@ impl Mechanism {
     /// The params with their resolved values.
     #[getter]
     fn params(&self) -> Vec<(String, f64)> {
-        self.mechanism
+        self.inner
+            .graph()
             .params
             .iter()
             .map(|p| (p.name.clone(), p.value))
@@ -154,25 +132,14 @@ impl Mechanism {
 
     /// The loop-closure equations, as `screwkit loops` prints them.
     fn loops_text(&self) -> String {
-        let topology = Topology::new(&self.mechanism);
-        LoopClosure::new(&self.mechanism, &topology).to_text()
+        self.inner.loop_closure().to_text()
     }
 
     /// The mobility at the reference configuration: the dict of `screwkit mobility --json`.
     #[pyo3(signature = (tolerance=DEFAULT_RANK_TOLERANCE))]
     fn mobility<'py>(&self, py: Python<'py>, tolerance: f64) -> PyResult<Bound<'py, PyAny>> {
         let doc = py
-            .detach(|| {
-                guarded(|| {
-                    check_tolerance(tolerance)?;
-                    let a = screwkit_api::MobilityAnalysis::at_reference(
-                        &self.mechanism,
-                        tolerance,
-                        &self.source,
-                    )?;
-                    Ok(a.to_json())
-                })
-            })
+            .detach(|| guarded(|| Ok(self.inner.mobility(tolerance)?.to_json())))
             .map_err(|e| self.err(py, &e))?;
         to_python(py, &doc)
     }
@@ -195,26 +162,16 @@ impl Mechanism {
         let input = input.unwrap_or_default();
         py.detach(|| {
             guarded(|| {
-                let (sets, rates, accels) = (sets?, rates?, accels?);
-                let mut k = self.kinematics()?;
-                if !input.is_empty() || k.inputs.is_empty() {
-                    let mut chosen = (*k).clone();
-                    choose_inputs(&mut chosen, &input, &sets, &self.source)?;
-                    k = Arc::new(chosen);
-                }
-                let targets = per_input(&k, &sets, "--set", &self.source)?;
-                let input_rates = per_input(&k, &rates, "--rate", &self.source)?;
-                let input_accels = per_input(&k, &accels, "--accel", &self.source)?;
+                let request = SolveRequest {
+                    set: sets?,
+                    rate: rates?,
+                    accel: accels?,
+                    input,
+                };
                 let start = std::time::Instant::now();
-                let solved = screwkit_api::solve::solve(
-                    &k,
-                    &targets,
-                    &input_rates,
-                    &input_accels,
-                    &self.source,
-                )?;
+                let solution = self.inner.solve(&request)?;
                 let elapsed = start.elapsed().as_secs_f64();
-                Ok(Solution::new(k, solved, elapsed))
+                Ok(Solution::new(solution.kinematics, solution.solved, elapsed))
             })
         })
         .map_err(|e| self.err(py, &e))
@@ -247,7 +204,6 @@ impl Mechanism {
                 let duration = sim::value(&texts.2, "--duration", DURATION_HELP)?;
                 let profile = sim::profile(profile)?;
                 sim::check_settings(steps, duration)?;
-                let k = self.kinematics()?;
                 let spec = TrajectorySpec {
                     input: input.clone(),
                     from,
@@ -256,12 +212,8 @@ impl Mechanism {
                     steps,
                     profile,
                 };
-                let traj = screwkit_kinematics::Trajectory::new(&k, spec)
-                    .map_err(|e| sim::invalid(e, &self.source, &input))?;
-                let samples = traj.run(|_| {}).map_err(|e| {
-                    sim::stopped(&e, &traj, &self.source, "no trajectory was returned")
-                })?;
-                Ok(Trajectory::new(&traj.kinematics().model, &samples))
+                let (k, samples) = self.inner.simulate(spec)?;
+                Ok(Trajectory::new(&k.model, &samples))
             })
         })
         .map_err(|e| self.err(py, &e))
@@ -270,10 +222,10 @@ impl Mechanism {
     fn __repr__(&self) -> String {
         format!(
             "<screwkit.Mechanism {:?} from {:?}: {} bodies, {} joints>",
-            self.mechanism.name,
-            self.source.name,
-            self.mechanism.bodies.len(),
-            self.mechanism.joints.len()
+            self.inner.graph().name,
+            self.inner.source().name,
+            self.inner.graph().bodies.len(),
+            self.inner.graph().joints.len()
         )
     }
 
@@ -282,9 +234,9 @@ impl Mechanism {
         let freedoms = self.freedoms(py).unwrap_or_default();
         let inputs = self.inputs(py).unwrap_or_default();
         let rows = [
-            ("file", self.source.name.clone()),
-            ("bodies", self.mechanism.bodies.len().to_string()),
-            ("joints", self.mechanism.joints.len().to_string()),
+            ("file", self.inner.source().name.clone()),
+            ("bodies", self.inner.graph().bodies.len().to_string()),
+            ("joints", self.inner.graph().joints.len().to_string()),
             ("freedoms", freedoms.join(", ")),
             ("inputs", inputs.join(", ")),
             ("points", self.points().join(", ")),
@@ -297,6 +249,6 @@ impl Mechanism {
                     .join(", "),
             ),
         ];
-        Ok(crate::results::html_table(&self.mechanism.name, &rows))
+        Ok(crate::results::html_table(&self.inner.graph().name, &rows))
     }
 }

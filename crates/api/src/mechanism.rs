@@ -1,0 +1,221 @@
+//! [`Mechanism`]: a model loaded from its file, owning everything the commands derive from it.
+//!
+//! The graph crate's `Mechanism` is the resolved file; its `Topology` (spanning tree and cycle
+//! basis) and the kinematics' `Kinematics` (numeric model, geometry, inputs) are built from
+//! it. Call sites used to carry the three side by side; this owns them — the topology built
+//! once on load, the kinematics on first use — and answers the commands' questions with the
+//! same calls, messages and documents as the CLI and the Python package (both are thin faces of
+//! this type).
+//!
+//! ```
+//! use screwkit_api::{Mechanism, SolveRequest};
+//!
+//! let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+//! let m = Mechanism::load(root.join("graphs/four-bar.toml"))?;
+//! assert_eq!(m.mobility(1e-9)?.mobility.mobility, 1);
+//!
+//! // The crank 90° past the reference, turning at 1 rad/s.
+//! let s = m.solve(&SolveRequest::new().set("O2", 90f64.to_radians()).rate("O2", 1.0))?;
+//! assert!(s.solved.config.residual < 1e-12);
+//! # Ok::<(), screwkit_api::Error>(())
+//! ```
+
+use crate::Error;
+use crate::load::{ModelSource, graph_source, kinematics_error, param_overrides, resolve};
+use crate::mobility::MobilityAnalysis;
+use crate::solve::{Solved, choose_inputs, per_input};
+use screwkit_graph::{LoopClosure, Source, Topology};
+use screwkit_kinematics::{Kinematics, Sample, Trajectory, TrajectorySpec};
+use std::path::Path;
+use std::sync::{Arc, OnceLock};
+
+/// A mechanism loaded from a graph file (or a URDF or MJCF model), with its topology and, on
+/// first use, its kinematics.
+pub struct Mechanism {
+    source: Source,
+    notes: Vec<String>,
+    graph: screwkit_graph::Mechanism,
+    topology: Topology,
+    kinematics: OnceLock<Result<Arc<Kinematics>, Error>>,
+}
+
+impl Mechanism {
+    /// Load a graph file, a URDF (without closures: a tree) or an MJCF model with the file's
+    /// own params.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, Error> {
+        Self::load_with(path, &[], None)
+    }
+
+    /// Load with param overrides (`"units=18"`, `"theta=60 deg"`, as `--param`) and, for a
+    /// URDF, its closure file.
+    pub fn load_with(
+        path: impl AsRef<Path>,
+        params: &[String],
+        closures: Option<&Path>,
+    ) -> Result<Self, Error> {
+        let model = graph_source(path.as_ref(), closures)?;
+        Self::from_model(model, params)
+    }
+
+    /// A mechanism from graph-file text already read (and the notes of its import, if any).
+    pub fn from_model(model: ModelSource, params: &[String]) -> Result<Self, Error> {
+        let graph = resolve(&model.source, &param_overrides(params)?)?;
+        let topology = Topology::new(&graph);
+        Ok(Self {
+            source: model.source,
+            notes: model.notes,
+            graph,
+            topology,
+            kinematics: OnceLock::new(),
+        })
+    }
+
+    /// The file's text, named as the user gave it.
+    pub fn source(&self) -> &Source {
+        &self.source
+    }
+
+    /// What the import of a URDF or MJCF model left out or merged (empty for a graph file).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+
+    /// The resolved graph: bodies, joints, params, points, inputs.
+    pub fn graph(&self) -> &screwkit_graph::Mechanism {
+        &self.graph
+    }
+
+    /// The spanning tree and the independent loops.
+    pub fn topology(&self) -> &Topology {
+        &self.topology
+    }
+
+    /// The kinematics with the file's `[input]` (built on first use, then shared).
+    pub fn kinematics(&self) -> Result<Arc<Kinematics>, Error> {
+        self.kinematics
+            .get_or_init(|| {
+                Kinematics::new(&self.graph, &self.topology)
+                    .map(Arc::new)
+                    .map_err(|e| kinematics_error(e, &self.source))
+            })
+            .clone()
+    }
+
+    /// The loop-closure equations of the cycle basis.
+    pub fn loop_closure(&self) -> LoopClosure<'_> {
+        LoopClosure::new(&self.graph, &self.topology)
+    }
+
+    /// The mobility at the reference configuration (`screwkit mobility`), ranks decided at
+    /// `tolerance` relative to the largest singular value.
+    pub fn mobility(&self, tolerance: f64) -> Result<MobilityAnalysis, Error> {
+        crate::load::check_tolerance(tolerance)?;
+        MobilityAnalysis::at_reference(&self.graph, tolerance, &self.source)
+    }
+
+    /// One configuration with its motion (`screwkit solve`).
+    pub fn solve(&self, request: &SolveRequest) -> Result<Solution, Error> {
+        let mut k = self.kinematics()?;
+        if !request.input.is_empty() || k.inputs.is_empty() {
+            let mut chosen = (*k).clone();
+            choose_inputs(&mut chosen, &request.input, &request.set, &self.source)?;
+            k = Arc::new(chosen);
+        }
+        let targets = per_input(&k, &request.set, "--set", &self.source)?;
+        let rates = per_input(&k, &request.rate, "--rate", &self.source)?;
+        let accels = per_input(&k, &request.accel, "--accel", &self.source)?;
+        let solved = crate::solve::solve(&k, &targets, &rates, &accels, &self.source)?;
+        Ok(Solution {
+            kinematics: k,
+            solved,
+        })
+    }
+
+    /// A driven motion (`screwkit simulate`): every sample, or the error where it stopped.
+    pub fn simulate(&self, spec: TrajectorySpec) -> Result<(Arc<Kinematics>, Vec<Sample>), Error> {
+        crate::simulate::check_settings(spec.steps, spec.duration)?;
+        let k = self.kinematics()?;
+        let input = spec.input.clone();
+        let traj = Trajectory::new(&k, spec)
+            .map_err(|e| crate::simulate::invalid(e, &self.source, &input))?;
+        let samples = traj.run(|_| {}).map_err(|e| {
+            crate::simulate::stopped(&e, &traj, &self.source, "no trajectory was returned")
+        })?;
+        let k = Arc::new(traj.kinematics().clone());
+        Ok((k, samples))
+    }
+
+    /// The scatter of the points under the params' errors (`screwkit tolerance`).
+    pub fn tolerance(
+        &self,
+        request: &crate::tolerance::Request,
+    ) -> Result<crate::tolerance::Tolerance, Error> {
+        request.analyse(&self.graph, &self.source)
+    }
+}
+
+/// What [`Mechanism::solve`] is asked: the inputs' values, rates and accelerations by joint
+/// label (SI units), and the inputs when not the file's `[input]`.
+#[derive(Debug, Clone, Default)]
+pub struct SolveRequest {
+    pub set: Vec<(String, f64)>,
+    pub rate: Vec<(String, f64)>,
+    pub accel: Vec<(String, f64)>,
+    pub input: Vec<String>,
+}
+
+impl SolveRequest {
+    /// Nothing set: the reference configuration, at rest.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The value of input `joint` (a displacement from the reference: rad or m).
+    pub fn set(mut self, joint: &str, value: f64) -> Self {
+        self.set.push((joint.to_string(), value));
+        self
+    }
+
+    /// The rate of input `joint` (rad/s or m/s).
+    pub fn rate(mut self, joint: &str, value: f64) -> Self {
+        self.rate.push((joint.to_string(), value));
+        self
+    }
+
+    /// The acceleration of input `joint` (rad/s² or m/s²).
+    pub fn accel(mut self, joint: &str, value: f64) -> Self {
+        self.accel.push((joint.to_string(), value));
+        self
+    }
+
+    /// The inputs, instead of the file's `[input]`.
+    pub fn inputs(mut self, joints: &[&str]) -> Self {
+        self.input = joints.iter().map(|j| j.to_string()).collect();
+        self
+    }
+}
+
+/// A solved configuration and the kinematics (with the inputs) that solved it.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    pub kinematics: Arc<Kinematics>,
+    pub solved: Solved,
+}
+
+impl Solution {
+    /// The document of `screwkit solve --json`.
+    pub fn to_json(&self) -> serde_json::Value {
+        crate::solve::solve_json(&self.kinematics, &self.solved, &[])
+    }
+
+    /// The position, velocity and acceleration of the named point.
+    pub fn point(&self, id: &str) -> Option<&screwkit_kinematics::PointMotion> {
+        let i = self
+            .kinematics
+            .model
+            .point_ids
+            .iter()
+            .position(|p| p == id)?;
+        self.solved.state.points.get(i)
+    }
+}
