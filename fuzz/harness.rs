@@ -200,7 +200,8 @@ pub fn mobility(data: &[u8]) {
     let _ = (mob.gap(), mob.rank_warning());
     // The CLI runs the finite-mobility step only after a dense rank decision (within the
     // bounds above it always is); the harness also bounds its cost.
-    if mob.method != "dense SVD" || mob.mobility > MAX_FINITE_MOBILITY {
+    if mob.method != screwkit_kinematics::RankMethod::DenseSvd || mob.mobility > MAX_FINITE_MOBILITY
+    {
         return;
     }
 

@@ -8,7 +8,7 @@ use crate::Error;
 use crate::load::kinematics_error;
 use screwkit_graph::{Mechanism, Source, Topology};
 use screwkit_kinematics::constraint::ConstraintMatrix;
-use screwkit_kinematics::{FiniteMobility, Mobility, SelfStress};
+use screwkit_kinematics::{FiniteMobility, Mobility, RankMethod, SelfStress};
 use serde_json::{Value, json};
 
 /// Everything `screwkit mobility` reports.
@@ -28,7 +28,7 @@ impl MobilityAnalysis {
         let topology = Topology::new(m);
         let mob = Mobility::at_reference(m, &topology, tolerance)
             .map_err(|e| kinematics_error(e, source))?;
-        let dense = mob.method == "dense SVD";
+        let dense = mob.method == RankMethod::DenseSvd;
         // The finite-mobility analysis steps the dense solver; above the size where the rank
         // itself is decided sparse it would take minutes, so it is reported as not analysed.
         let finite = if dense {
@@ -99,7 +99,7 @@ pub fn mobility_json(
         "largest_dropped_sigma": m.largest_dropped_sigma,
         "singular_values": m.singular_values,
         "length_scale": m.length_scale,
-        "method": m.method,
+        "method": m.method.name(),
     });
     let fields = v.as_object_mut().expect("an object");
     match f {

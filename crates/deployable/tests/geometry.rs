@@ -2,9 +2,8 @@
 //! plane trigonometry of the ring, and the ring file solved by the kinematics engine.
 
 use screwkit_deployable::geometry::{
-    self, Scaling, TABLE1_PRINTED, deployed_phi, measure_closed_form, measure_points,
-    paper_equations, ring_file_at, solve_ring, stowed_phi, table2_column, table2_formula,
-    table2_formulas,
+    Scaling, TABLE1_PRINTED, deployed_phi, measure_closed_form, measure_points, paper_equations,
+    ring_file_at, solve_ring, stowed_phi, table2_column, table2_formula, table2_formulas,
 };
 use std::f64::consts::PI;
 

@@ -44,7 +44,7 @@ pub use dynamics::{
     SpatialInertia,
 };
 pub use error::{Failure, KinematicsError};
-pub use mobility::{DEFAULT_RANK_TOLERANCE, Mobility};
+pub use mobility::{DEFAULT_RANK_TOLERANCE, Mobility, RankMethod};
 pub use motion::{BodyMotion, MotionState, PointMotion};
 pub use position::{CONDITIONING_CUTOFF, Conditioning, Configuration, SolverOptions};
 pub use self_stress::SelfStress;

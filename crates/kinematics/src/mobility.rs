@@ -22,6 +22,34 @@ pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-9;
 /// with a warning rather than silently. Exact geometry gives gaps of 1e12 and more.
 pub const TRUSTED_GAP: f64 = 1e3;
 
+/// How a rank was decided.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum RankMethod {
+    /// A dense SVD: every singular value.
+    #[serde(rename = "dense SVD")]
+    DenseSvd,
+    /// Shift-invert on the sparse normal matrix: the smallest singular values only (see
+    /// [`crate::sparse_rank`]).
+    #[serde(rename = "sparse shift-invert")]
+    SparseShiftInvert,
+}
+
+impl RankMethod {
+    /// The name the CLI prints and the JSON carries.
+    pub fn name(self) -> &'static str {
+        match self {
+            RankMethod::DenseSvd => "dense SVD",
+            RankMethod::SparseShiftInvert => "sparse shift-invert",
+        }
+    }
+}
+
+impl std::fmt::Display for RankMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The mobility analysis of a mechanism at one configuration.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Mobility {
@@ -43,9 +71,8 @@ pub struct Mobility {
     pub singular_values: Vec<f64>,
     /// The length (m) that linear screw parts were divided by before the rank decision.
     pub length_scale: f64,
-    /// How the rank was decided: `dense SVD` (every singular value) or `sparse shift-invert`
-    /// (the smallest singular values only, see [`crate::sparse_rank`]).
-    pub method: &'static str,
+    /// How the rank was decided.
+    pub method: RankMethod,
     /// For the sparse method: why the smallest singular values may not have converged.
     pub unsettled: Option<String>,
 }
@@ -144,7 +171,7 @@ impl Mobility {
             largest_dropped_sigma: r.largest_dropped,
             singular_values: r.smallest.iter().rev().copied().collect(),
             length_scale: model.length_scale,
-            method: "sparse shift-invert",
+            method: RankMethod::SparseShiftInvert,
             unsettled: (!r.settled).then(|| format!(
                 "the sparse iteration did not settle in {} iterations: the smallest kept singular value is at or below ~1e-6, where the normal equations cannot separate it from the null space",
                 r.iterations
@@ -191,7 +218,7 @@ impl Mobility {
             largest_dropped_sigma: relative.get(rank).copied(),
             singular_values: relative,
             length_scale: c.length_scale,
-            method: "dense SVD",
+            method: RankMethod::DenseSvd,
             unsettled: None,
         })
     }

@@ -6,8 +6,8 @@
 //! same configuration, rates and accelerations to 1e-9 relative.
 
 use screwkit_graph::Topology;
-use screwkit_kinematics::Engine;
 use screwkit_kinematics::sparse::{SparseFailure, SparseStructure};
+use screwkit_kinematics::{Engine, RankMethod};
 use screwkit_test_support::{graph_files, kinematics, load_graph};
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {
@@ -219,7 +219,7 @@ fn sparse_rank_matches_the_dense_svd_on_every_graph() {
         // The rank of the world-frame matrix (the dense reference) and of the loop-frame one
         // the sparse solver uses are the same decision.
         assert_eq!((s.rank, s.mobility), (d.rank, d.mobility), "{f}");
-        assert_eq!(s.method, "sparse shift-invert");
+        assert_eq!(s.method, RankMethod::SparseShiftInvert);
         let spectrum = dense_spectrum_of_the_sparse_matrix(f);
         let constrained = spectrum.len();
         let rank = spectrum

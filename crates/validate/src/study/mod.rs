@@ -385,18 +385,19 @@ pub fn run(s: &Study, p: &Prepared) -> Result<Node, RunError> {
                 .map_err(|e| kin(e, &p.source))?;
             // As `screwkit mobility`: the finite analysis steps the dense solver, so above the
             // dense size it is not analysed and its fields are null.
-            let finite = if *finite && mob.method == "dense SVD" {
-                Some(
-                    screwkit_kinematics::singular::at_reference(
-                        &p.mechanism,
-                        &p.topology,
-                        *rank_tolerance,
+            let finite =
+                if *finite && mob.method == screwkit_kinematics::mobility::RankMethod::DenseSvd {
+                    Some(
+                        screwkit_kinematics::singular::at_reference(
+                            &p.mechanism,
+                            &p.topology,
+                            *rank_tolerance,
+                        )
+                        .map_err(|e| kin(e, &p.source))?,
                     )
-                    .map_err(|e| kin(e, &p.source))?,
-                )
-            } else {
-                None
-            };
+                } else {
+                    None
+                };
             Ok(mobility_tree(&mob, finite.as_ref()))
         }
         Task::Solve { .. } => {
