@@ -124,10 +124,20 @@ impl Mechanism {
         let targets = per_input(&k, &request.set, "--set", &self.source)?;
         let rates = per_input(&k, &request.rate, "--rate", &self.source)?;
         let accels = per_input(&k, &request.accel, "--accel", &self.source)?;
+        let params =
+            crate::solve::sensitivity_params(&request.sensitivity, &self.graph, &self.source)?;
         let solved = crate::solve::solve(&k, &targets, &rates, &accels, &self.source)?;
+        let sensitivities = params
+            .iter()
+            .map(|p| {
+                k.sensitivity(&self.graph, &solved.state, p)
+                    .map_err(|e| crate::solve::sensitivity_error(e, &self.source))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(Solution {
             kinematics: k,
             solved,
+            sensitivities,
         })
     }
 
@@ -162,6 +172,8 @@ pub struct SolveRequest {
     pub rate: Vec<(String, f64)>,
     pub accel: Vec<(String, f64)>,
     pub input: Vec<String>,
+    /// Params to take the exact derivatives in (`solve --sensitivity`).
+    pub sensitivity: Vec<String>,
 }
 
 impl SolveRequest {
@@ -188,6 +200,12 @@ impl SolveRequest {
         self
     }
 
+    /// Also the exact derivatives of the state with respect to `param`.
+    pub fn sensitivity(mut self, param: &str) -> Self {
+        self.sensitivity.push(param.to_string());
+        self
+    }
+
     /// The inputs, instead of the file's `[input]`.
     pub fn inputs(mut self, joints: &[&str]) -> Self {
         self.input = joints.iter().map(|j| j.to_string()).collect();
@@ -200,12 +218,14 @@ impl SolveRequest {
 pub struct Solution {
     pub kinematics: Arc<Kinematics>,
     pub solved: Solved,
+    /// One per asked param, in the order asked.
+    pub sensitivities: Vec<screwkit_kinematics::Sensitivity>,
 }
 
 impl Solution {
     /// The document of `screwkit solve --json`.
     pub fn to_json(&self) -> serde_json::Value {
-        crate::solve::solve_json(&self.kinematics, &self.solved, &[])
+        crate::solve::solve_json(&self.kinematics, &self.solved, &self.sensitivities)
     }
 
     /// The position, velocity and acceleration of the named point.

@@ -147,7 +147,11 @@ impl Mechanism {
     /// Position, velocity and acceleration: `set`, `rate`, `accel` map input joints to values
     /// (numbers in SI units or expressions, `"90 deg"`); `input` names the inputs (default: the
     /// file's `[input]`, else the joints set).
-    #[pyo3(signature = (set=None, rate=None, accel=None, input=None))]
+    ///
+    /// `sensitivity` names params to differentiate in (exactly, with dual numbers): the
+    /// solution's `sensitivity(param)` and `to_dict()["sensitivities"]`, as `solve
+    /// --sensitivity`.
+    #[pyo3(signature = (set=None, rate=None, accel=None, input=None, sensitivity=None))]
     fn solve(
         &self,
         py: Python<'_>,
@@ -155,6 +159,7 @@ impl Mechanism {
         rate: Option<&Bound<'_, PyDict>>,
         accel: Option<&Bound<'_, PyDict>>,
         input: Option<Vec<String>>,
+        sensitivity: Option<Vec<String>>,
     ) -> PyResult<Solution> {
         let sets = values(set, "--set")?;
         let rates = values(rate, "--rate")?;
@@ -167,11 +172,12 @@ impl Mechanism {
                     rate: rates?,
                     accel: accels?,
                     input,
+                    sensitivity: sensitivity.unwrap_or_default(),
                 };
                 let start = std::time::Instant::now();
                 let solution = self.inner.solve(&request)?;
                 let elapsed = start.elapsed().as_secs_f64();
-                Ok(Solution::new(solution.kinematics, solution.solved, elapsed))
+                Ok(Solution::new(solution, elapsed))
             })
         })
         .map_err(|e| self.err(py, &e))

@@ -10,9 +10,9 @@ use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use screwkit_api::simulate::{header, row};
-use screwkit_api::solve::{Solved, solve_json};
+use screwkit_api::solve::{Solved, sensitivities_json, solve_json};
 use screwkit_kinematics::model::KinematicModel;
-use screwkit_kinematics::{Kinematics, Sample};
+use screwkit_kinematics::{Kinematics, Sample, Sensitivity};
 use std::sync::Arc;
 
 /// One solved configuration.
@@ -20,16 +20,18 @@ use std::sync::Arc;
 pub struct Solution {
     kinematics: Arc<Kinematics>,
     solved: Solved,
+    sensitivities: Vec<Sensitivity>,
     /// Seconds spent in the Rust position and motion solve.
     #[pyo3(get)]
     elapsed_s: f64,
 }
 
 impl Solution {
-    pub fn new(kinematics: Arc<Kinematics>, solved: Solved, elapsed_s: f64) -> Self {
+    pub fn new(solution: screwkit_api::Solution, elapsed_s: f64) -> Self {
         Solution {
-            kinematics,
-            solved,
+            kinematics: solution.kinematics,
+            solved: solution.solved,
+            sensitivities: solution.sensitivities,
             elapsed_s,
         }
     }
@@ -69,6 +71,28 @@ impl Solution {
         PyArray1::from_slice(py, &self.solved.state.qdd)
     }
 
+    /// The exact derivatives with respect to `param` (one of those `solve(sensitivity=...)`
+    /// named): `{"dependents", "joints", "points"}` as in `solve --json --sensitivity`.
+    fn sensitivity<'py>(&self, py: Python<'py>, param: &str) -> PyResult<Bound<'py, PyAny>> {
+        let Some(s) = self.sensitivities.iter().find(|s| s.param == param) else {
+            let asked: Vec<&str> = self
+                .sensitivities
+                .iter()
+                .map(|s| s.param.as_str())
+                .collect();
+            return Err(PyKeyError::new_err(format!(
+                "no sensitivity to `{param}` (asked for: {}); name it in solve(sensitivity=[...])",
+                if asked.is_empty() {
+                    "none".to_string()
+                } else {
+                    asked.join(", ")
+                }
+            )));
+        };
+        let doc = sensitivities_json(&self.kinematics, std::slice::from_ref(s));
+        to_python(py, &doc[param])
+    }
+
     /// The closure residual of the configuration.
     #[getter]
     fn residual(&self) -> f64 {
@@ -90,7 +114,10 @@ impl Solution {
 
     /// The document `screwkit solve --json` prints.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_python(py, &solve_json(&self.kinematics, &self.solved, &[]))
+        to_python(
+            py,
+            &solve_json(&self.kinematics, &self.solved, &self.sensitivities),
+        )
     }
 
     fn __repr__(&self) -> String {

@@ -118,3 +118,16 @@ def test_sweep_failed_rows_are_the_clis():
     want = __import__("json").loads(r.stdout)
     assert without_times(rows) == without_times(want["rows"])
     assert rows[1]["status"] != "ok" and rows[1]["error"]
+
+
+def test_sensitivities_are_the_cli_ones():
+    m = sk.load("graphs/four-bar.toml")
+    s = m.solve(set={"O2": "90 deg"}, rate={"O2": 1.0}, sensitivity=["a", "c"])
+    cli = cli_json("solve", "graphs/four-bar.toml", "--set", "O2=90deg", "--rate", "O2=1",
+                   "--sensitivity", "a", "--sensitivity", "c", "--json")
+    assert s.to_dict()["sensitivities"] == cli["sensitivities"]
+    assert s.sensitivity("a") == cli["sensitivities"]["a"]
+    with pytest.raises(KeyError):
+        s.sensitivity("b")
+    with pytest.raises(sk.GraphError):
+        m.solve(set={"O2": 1.0}, sensitivity=["nope"])

@@ -123,3 +123,4 @@ def test_html_summaries(m):
     assert "<table" in m._repr_html_() and "O2" in m._repr_html_()
     assert "<table" in m.solve(set={"O2": 0.3})._repr_html_()
     assert "<table" in m.simulate("O2", 0, 1, 1.0, 4)._repr_html_()
+
