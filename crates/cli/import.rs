@@ -17,7 +17,8 @@ pub fn graph_source(file: &Path, closures: Option<&Path>) -> Result<Source, CliE
     Ok(noted(model))
 }
 
-fn noted(model: ModelSource) -> Source {
+/// The model's text, its import's notes said on stderr.
+pub fn noted(model: ModelSource) -> Source {
     for n in &model.notes {
         eprintln!("note: {}: {n}", model.source.name);
     }

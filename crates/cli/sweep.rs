@@ -6,41 +6,15 @@
 //! computed (exit status 2), the progress bar, and where the output goes.
 
 use crate::args::{SweepArgs, SweepFormat, SweepTask};
-use crate::commands::{check_tolerance, param_overrides, read_source};
 use crate::diagnostics::CliError;
 use screwkit_api::sweep::run::plural;
-use screwkit_api::sweep::{Plan, Row, Settings, Task, check_task_options, parse_vary};
-use screwkit_kinematics::DEFAULT_RANK_TOLERANCE;
+use screwkit_api::sweep::{Request, Row, Task};
 use std::io::{IsTerminal, Write as _};
 use std::time::Instant;
 
 // the command
 
 pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
-    // Everything the user typed, before the file is read.
-    let varies = a
-        .vary
-        .iter()
-        .map(|v| parse_vary(v))
-        .collect::<Result<Vec<_>, _>>()?;
-    let task = match a.task {
-        SweepTask::Mobility => Task::Mobility,
-        SweepTask::Solve => Task::Solve,
-    };
-    check_task_options(
-        task,
-        !a.set.is_empty(),
-        !a.input.is_empty(),
-        a.tolerance.is_some(),
-        a.finite,
-    )?;
-    let tolerance = a.tolerance.unwrap_or(DEFAULT_RANK_TOLERANCE);
-    check_tolerance(tolerance)?;
-    let sets = a
-        .set
-        .iter()
-        .map(|s| crate::solve::assignment(s, "--set"))
-        .collect::<Result<Vec<_>, _>>()?;
     if let Some(out) = &a.out {
         let dir = out.parent().filter(|d| !d.as_os_str().is_empty());
         if dir.is_some_and(|d| !d.is_dir()) {
@@ -50,16 +24,23 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
             ));
         }
     }
-    let fixed = param_overrides(&a.graph.params)?;
-    let source = read_source(&a.graph)?;
-    let settings = Settings {
-        task,
-        tolerance,
-        finite: a.finite,
-        sets,
+    let request = Request {
+        vary: a.vary.clone(),
+        task: match a.task {
+            SweepTask::Mobility => Task::Mobility,
+            SweepTask::Solve => Task::Solve,
+        },
+        params: a.graph.params.clone(),
+        set: a.set.clone(),
         input: a.input.clone(),
+        tolerance: a.tolerance,
+        finite: a.finite,
     };
-    let plan = Plan::new(source, fixed, &varies, settings)?;
+    // Everything the user typed is checked before the file is read.
+    let plan = request.plan(|| {
+        screwkit_api::load::graph_source(&a.graph.file, a.graph.closures.as_deref())
+            .map(crate::import::noted)
+    })?;
     let jobs = plan.workers(a.jobs.map(|j| j as usize));
     let start = Instant::now();
     let bar = progress_bar(plan.configs.len());

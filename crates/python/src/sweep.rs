@@ -7,23 +7,8 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use screwkit_api::Error;
-use screwkit_api::load::{check_tolerance, param_overrides, read_text};
-use screwkit_api::solve::assignment;
-use screwkit_api::sweep::{Plan, Settings, Task, check_task_options, parse_vary};
-use screwkit_kinematics::DEFAULT_RANK_TOLERANCE;
-
-const WHAT: &str = "a graph file (TOML), e.g. graphs/tsdam-ring.toml";
-
-/// Everything `sweep` takes besides the path, as the CLI's texts.
-struct Args {
-    vary: Vec<String>,
-    task: String,
-    params: Vec<String>,
-    set: Vec<String>,
-    input: Vec<String>,
-    tolerance: Option<f64>,
-    finite: bool,
-}
+use screwkit_api::load::graph_source;
+use screwkit_api::sweep::{Plan, Request, Task};
 
 /// `{"units": [6, 12, 18]}` or `{"a": "1.0..2.0:11"}` as the CLI's `--vary` texts.
 fn vary_texts(vary: &Bound<'_, PyDict>) -> PyResult<Vec<String>> {
@@ -61,59 +46,25 @@ fn args(
     input: Option<Vec<String>>,
     tolerance: Option<f64>,
     finite: bool,
-) -> PyResult<Args> {
-    Ok(Args {
+) -> PyResult<(Result<Task, Error>, Request)> {
+    let request = Request {
         vary: vary_texts(vary)?,
-        task: task.to_string(),
+        task: Task::Mobility,
         params: assignments(params, "params")?,
         set: assignments(set, "set")?,
         input: input.unwrap_or_default(),
         tolerance,
         finite,
-    })
+    };
+    Ok((Task::parse(task), request))
 }
 
 /// The checks and the plan of `screwkit sweep`, in the CLI's order.
-fn plan(path: &std::path::Path, a: &Args) -> Result<Plan, Error> {
-    let varies = a
-        .vary
-        .iter()
-        .map(|v| parse_vary(v))
-        .collect::<Result<Vec<_>, _>>()?;
-    let task = match a.task.as_str() {
-        "mobility" => Task::Mobility,
-        "solve" => Task::Solve,
-        other => {
-            return Err(Error::input(
-                format!("task {other:?} is not a task of sweep"),
-                "give task=\"mobility\" or task=\"solve\"",
-            ));
-        }
-    };
-    check_task_options(
-        task,
-        !a.set.is_empty(),
-        !a.input.is_empty(),
-        a.tolerance.is_some(),
-        a.finite,
-    )?;
-    let tolerance = a.tolerance.unwrap_or(DEFAULT_RANK_TOLERANCE);
-    check_tolerance(tolerance)?;
-    let sets = a
-        .set
-        .iter()
-        .map(|s| assignment(s, "--set"))
-        .collect::<Result<Vec<_>, _>>()?;
-    let fixed = param_overrides(&a.params)?;
-    let source = read_text(path, WHAT)?;
-    let settings = Settings {
-        task,
-        tolerance,
-        finite: a.finite,
-        sets,
-        input: a.input.clone(),
-    };
-    Plan::new(source, fixed, &varies, settings)
+fn plan(path: &std::path::Path, a: &(Result<Task, Error>, Request)) -> Result<Plan, Error> {
+    let mut request = a.1.clone();
+    request.task = a.0.clone()?;
+    // URDF and MJCF models too, as `sk.load` reads them.
+    request.plan(|| graph_source(path, None).map(|m| m.source))
 }
 
 /// The whole document of `screwkit sweep --format json`, computed on `jobs` threads (default:

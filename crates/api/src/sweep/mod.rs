@@ -22,6 +22,61 @@ use crate::load::resolve;
 use screwkit_graph::{ParamOverride, Source};
 use std::sync::Arc;
 
+/// A sweep as the command line (and the Python package, with the same texts) asks for it.
+#[derive(Debug, Clone)]
+pub struct Request {
+    /// `NAME=FROM..TO[:COUNT|/STEP]` or `NAME=V1,V2,…` per varied param.
+    pub vary: Vec<String>,
+    pub task: Task,
+    /// `NAME=VALUE` params held fixed.
+    pub params: Vec<String>,
+    /// Task solve: `J=V` per input.
+    pub set: Vec<String>,
+    /// Task solve: the inputs (empty: the file's `[input]`).
+    pub input: Vec<String>,
+    /// Task mobility: the relative rank tolerance (None: the default).
+    pub tolerance: Option<f64>,
+    /// Task mobility: also the finite mobility.
+    pub finite: bool,
+}
+
+impl Request {
+    /// Check everything given, in the order the user reads it (the ranges, the options of
+    /// the task, the values), then read the file with `source` and plan the sweep.
+    pub fn plan(&self, source: impl FnOnce() -> Result<Source, Error>) -> Result<Plan, Error> {
+        let varies = self
+            .vary
+            .iter()
+            .map(|v| parse_vary(v))
+            .collect::<Result<Vec<_>, _>>()?;
+        check_task_options(
+            self.task,
+            !self.set.is_empty(),
+            !self.input.is_empty(),
+            self.tolerance.is_some(),
+            self.finite,
+        )?;
+        let tolerance = self
+            .tolerance
+            .unwrap_or(screwkit_kinematics::DEFAULT_RANK_TOLERANCE);
+        crate::load::check_tolerance(tolerance)?;
+        let sets = self
+            .set
+            .iter()
+            .map(|s| crate::solve::assignment(s, "--set"))
+            .collect::<Result<Vec<_>, _>>()?;
+        let fixed = crate::load::param_overrides(&self.params)?;
+        let settings = Settings {
+            task: self.task,
+            tolerance,
+            finite: self.finite,
+            sets,
+            input: self.input.clone(),
+        };
+        Plan::new(source()?, fixed, &varies, settings)
+    }
+}
+
 /// The options that belong to the other task, refused rather than ignored.
 pub fn check_task_options(
     task: Task,

@@ -25,6 +25,18 @@ pub enum Task {
 }
 
 impl Task {
+    /// The task named `name` (`mobility`, `solve`).
+    pub fn parse(name: &str) -> Result<Task, Error> {
+        match name {
+            "mobility" => Ok(Task::Mobility),
+            "solve" => Ok(Task::Solve),
+            other => Err(Error::input(
+                format!("task {other:?} is not a task of sweep"),
+                "give task=\"mobility\" or task=\"solve\"",
+            )),
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Task::Mobility => "mobility",
