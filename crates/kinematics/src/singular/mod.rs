@@ -497,6 +497,7 @@ pub fn finite_mobility(
             }
         }
     }
+    branch_list.sort_by(branch_order);
     let moving = branch_list.iter().map(|b| b.dimension).max().unwrap_or(0);
     let finite = idle.len() + moving;
     let rank_nearby = branch_list.iter().map(|b| b.rank_nearby).max();
@@ -514,6 +515,23 @@ pub fn finite_mobility(
         idle: idle.iter().map(|v| label(&canonical_sign(v))).collect(),
         refuted,
         residual,
+    })
+}
+
+/// The order branches are numbered in (`--branch K` takes the numbers, so they must not depend
+/// on which sample of the cone search found a branch first): by the first freedom, in file
+/// order, that moves along the leading tangent, then by that tangent's components, largest
+/// first. A02 flat: the parallelogram motion (crank 0 turns) first, then cell 1, 2, … folding.
+fn branch_order(a: &Branch, b: &Branch) -> std::cmp::Ordering {
+    const MOVES: f64 = 1e-4;
+    let lead = |x: &Branch| x.tangents.first().map(Tangent::values).unwrap_or_default();
+    let (ta, tb) = (lead(a), lead(b));
+    let first = |t: &[f64]| t.iter().position(|v| v.abs() > MOVES).unwrap_or(t.len());
+    first(&ta).cmp(&first(&tb)).then_with(|| {
+        ta.iter()
+            .zip(&tb)
+            .find(|(x, y)| (*x - *y).abs() > MOVES)
+            .map_or(std::cmp::Ordering::Equal, |(x, y)| y.total_cmp(x))
     })
 }
 
