@@ -119,17 +119,23 @@ pub enum KinematicsError {
     /// A joint or value named on the command line that the mechanism does not have.
     #[error("{0}")]
     BadInput(String),
+    /// A motion branch at a singular configuration could not be chosen or left along.
+    #[error(transparent)]
+    Branch(#[from] crate::branch::BranchError),
 }
 
 impl KinematicsError {
     /// Whether the error is about what the user asked for (exit status 2) rather than a
     /// computation that failed (exit status 1).
     pub fn is_input_error(&self) -> bool {
-        matches!(
-            self,
-            KinematicsError::Graph(_)
-                | KinematicsError::BadInput(_)
-                | KinematicsError::Underactuated { .. }
-        )
+        match self {
+            KinematicsError::Branch(b) => b.is_input_error(),
+            _ => matches!(
+                self,
+                KinematicsError::Graph(_)
+                    | KinematicsError::BadInput(_)
+                    | KinematicsError::Underactuated { .. }
+            ),
+        }
     }
 }

@@ -17,6 +17,7 @@
 //! algebra (the screw crate), or any printing (the CLI and report crates).
 
 pub mod bodies;
+pub mod branch;
 pub mod closure;
 pub mod constraint;
 pub mod dynamics;
@@ -38,6 +39,7 @@ pub mod sparse_rank;
 pub mod study;
 pub mod trajectory;
 
+pub use branch::{BranchDirection, BranchError, Departure};
 pub use constraint::ConstraintMatrix;
 pub use dynamics::{
     DriveState, DynamicsError, InverseDynamics, MassModel, MassProperties, Reactions,

@@ -226,6 +226,7 @@ pub(crate) fn follow<C: Corrector>(
     let mut h = (opts.max_step / span).min(1.0);
     let h_min = opts.min_step / span;
     let mut steps = 0;
+    let mut previous: Option<(Vec<f64>, Vec<f64>, f64)> = None;
     while s < 1.0 {
         let s_new = (s + h).min(1.0);
         let ds = s_new - s;
@@ -264,6 +265,7 @@ pub(crate) fn follow<C: Corrector>(
         };
         match accepted {
             Some((q_new, its, t_new)) => {
+                previous = Some((q.clone(), tangent.clone(), s));
                 q = q_new;
                 tangent = t_new;
                 s = s_new;
@@ -276,6 +278,29 @@ pub(crate) fn follow<C: Corrector>(
             None => {
                 h *= 0.5;
                 if h < h_min {
+                    // From the last configuration, else from the one before it: a step may
+                    // have landed so near the crossing that the tangent there is roundoff.
+                    let path = Path {
+                        inputs,
+                        from: &from,
+                        delta: &delta,
+                        targets,
+                        h_min,
+                    };
+                    let crossed = cross(c, &q, &tangent, s, s, &path).or_else(|| {
+                        let (qp, tp, sp) = previous.as_ref()?;
+                        cross(c, qp, tp, *sp, s, &path)
+                    });
+                    if let Some((q_new, its, t_new, s_new)) = crossed {
+                        previous = None;
+                        q = q_new;
+                        tangent = t_new;
+                        s = s_new;
+                        steps += 1;
+                        iterations = its;
+                        h = h_min;
+                        continue;
+                    }
                     // Find out why from one more corrector at the failing prediction.
                     let failure = c.correct(pred).err().map(|(_, f)| f);
                     return Err(Stopped::Step(q, failure));
@@ -284,6 +309,85 @@ pub(crate) fn follow<C: Corrector>(
         }
     }
     Ok((q, iterations, steps))
+}
+
+/// What a crossing step needs of the path: its inputs, their start values, increments and
+/// targets, and the smallest step (in path parameter).
+#[derive(Clone, Copy)]
+struct Path<'a> {
+    inputs: &'a [usize],
+    from: &'a [f64],
+    delta: &'a [f64],
+    targets: &'a [f64],
+    h_min: f64,
+}
+
+/// Cosine between the tangents on either side of a bifurcation above which the motion counts as
+/// continuing on its branch (a smooth branch's tangents a few smallest steps apart agree to
+/// ~1e-6; the other branch of a crossing, or a fold turning back, is far below).
+const CONTINUITY: f64 = 0.99;
+
+/// Passing through a bifurcation on the branch the path is on, where no ordinary step can be
+/// made small enough: at the crossing the passive Jacobian loses rank and changes orientation
+/// along the branch itself, so every step across it is refused, and the last good configuration
+/// is within a smallest step of it. A step of 8, 64, 512 or 4096 smallest steps along the
+/// current tangent is taken instead, corrected with the inputs held, and accepted only if the
+/// correction is small against the step and the tangent there continues the current one
+/// (cosine ≥ [`CONTINUITY`]). A dead centre fails this (the tangent turns back, or nothing
+/// closes beyond it), and so does landing on the other branch of a crossing (its tangent
+/// differs); a near-change point never gets here (its own branch stays regular, so the ordinary
+/// steps pass once they are small). None when no such step passes.
+/// The step is taken from the configuration `q` at path parameter `s` (with its `tangent`) to
+/// beyond `beyond` (≥ s: the last good configuration's).
+fn cross<C: Corrector>(
+    c: &mut C,
+    q: &[f64],
+    tangent: &[f64],
+    s: f64,
+    beyond: f64,
+    path: &Path<'_>,
+) -> Option<(Vec<f64>, usize, Vec<f64>, f64)> {
+    let Path {
+        inputs,
+        from,
+        delta,
+        targets,
+        h_min,
+    } = *path;
+    let norm = |v: &[f64]| dot(v, v).sqrt();
+    for factor in [8.0, 64.0, 512.0, 4096.0] {
+        let s_new = (beyond + factor * h_min).min(1.0);
+        let ds = s_new - s;
+        // The target itself within the smallest step: the crossing cannot be passed to it.
+        if s_new - beyond <= 2.0 * h_min {
+            return None;
+        }
+        let mut pred: Vec<f64> = q.iter().zip(tangent).map(|(a, t)| a + ds * t).collect();
+        for (k, &f) in inputs.iter().enumerate() {
+            pred[f] = if s_new >= 1.0 {
+                targets[k]
+            } else {
+                from[k] + s_new * delta[k]
+            };
+        }
+        let Ok((q_new, its)) = c.correct(pred.clone()) else {
+            continue;
+        };
+        if dist(&q_new, &pred) > 0.1 * dist(&pred, q) {
+            continue;
+        }
+        let Ok(t_new) = c.tangent(&q_new) else {
+            continue;
+        };
+        let cosine = dot(&t_new, tangent) / (norm(&t_new) * norm(tangent)).max(1e-300);
+        if cosine >= CONTINUITY {
+            return Some((q_new, its, t_new, s_new));
+        }
+        if s_new >= 1.0 {
+            return None;
+        }
+    }
+    None
 }
 
 /// The dense corrector: truncated-SVD Newton and the velocity problem.

@@ -40,6 +40,10 @@ pub struct Kinematics {
     pub inputs: Vec<usize>,
     pub options: SolverOptions,
     pub engine: Engine,
+    /// The motion branch (numbered from 1 as `mobility` lists them) along which a solve leaves
+    /// the reference configuration when it is singular; `None`: the one the inputs single out
+    /// ([`crate::branch`]).
+    pub branch: Option<usize>,
     /// The sparse structure for the inputs it was built for (symbolic analysis is reused
     /// across every solve with the same inputs).
     structure: StructureCache,
@@ -61,6 +65,7 @@ impl Kinematics {
             inputs,
             options: SolverOptions::default(),
             engine: Engine::Auto,
+            branch: None,
             structure: StructureCache::default(),
         })
     }
@@ -185,9 +190,31 @@ impl Kinematics {
         }
     }
 
+    /// The path from `from` to `targets`; from a singular reference configuration its first
+    /// step is along a motion branch ([`crate::branch`]).
+    fn position_with(
+        &self,
+        from: &[f64],
+        targets: &[f64],
+        at_end: impl FnMut(&Converged<'_>) -> Result<(), KinematicsError>,
+    ) -> Result<Configuration, KinematicsError> {
+        let delta: Vec<f64> = (self.inputs.iter().zip(targets))
+            .map(|(&f, t)| t - from.get(f).copied().unwrap_or(0.0))
+            .collect();
+        if from.len() == self.model.freedom_count()
+            && let Some(d) = self.departure(from, &delta)?
+        {
+            let start = self.leave_along(from, targets, &d)?;
+            let mut c = self.follow_path(&start, targets, at_end)?;
+            c.steps += 1;
+            return Ok(c);
+        }
+        self.follow_path(from, targets, at_end)
+    }
+
     /// The path on the sparse solver when it applies, else (or when it cannot answer and the
     /// dense one fits) on the dense one; `at_end` sees the sparse end state.
-    fn position_with(
+    fn follow_path(
         &self,
         from: &[f64],
         targets: &[f64],

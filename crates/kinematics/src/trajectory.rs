@@ -20,6 +20,7 @@
 
 use crate::error::KinematicsError;
 use crate::motion::MotionState;
+use crate::position::Configuration;
 use crate::solve::Kinematics;
 use std::borrow::Cow;
 use std::f64::consts::PI;
@@ -596,7 +597,13 @@ impl<'k> Trajectory<'k> {
         targets.extend(&self.held);
         rates.resize(n, 0.0);
         accels.resize(n, 0.0);
-        let (config, state) = k.position_and_motion(from_q, &targets, &rates, &accels)?;
+        let (config, state) = match k.position_and_motion(from_q, &targets, &rates, &accels) {
+            Ok(r) => r,
+            Err(e) => match self.at_singular_start(from_q, &targets, &rates, &accels)? {
+                Some(r) => r,
+                None => return Err(e.into()),
+            },
+        };
         check_state(k, &state)?;
         if !config.residual.is_finite() {
             return Err(StepFailure::NonFinite {
@@ -613,6 +620,40 @@ impl<'k> Trajectory<'k> {
             residual: config.residual,
             steps: config.steps,
         })
+    }
+}
+
+impl Trajectory<'_> {
+    /// A sample at the singular reference configuration the motion starts from (its input at
+    /// the start value, which the reference has): the state there along the branch the motion
+    /// leaves on ([`crate::branch`]), or None when `from_q` is not such a start.
+    fn at_singular_start(
+        &self,
+        from_q: &[f64],
+        targets: &[f64],
+        rates: &[f64],
+        accels: &[f64],
+    ) -> Result<Option<(Configuration, MotionState)>, KinematicsError> {
+        let k = self.kinematics();
+        let here: Vec<f64> = k.inputs.iter().map(|&f| from_q[f]).collect();
+        if here != targets {
+            return Ok(None);
+        }
+        let mut delta = vec![0.0; k.inputs.len()];
+        delta[0] = self.spec.to - targets[0];
+        let Some(d) = k.departure(from_q, &delta)? else {
+            return Ok(None);
+        };
+        let state = k.state_at_rest(from_q, &d.direction, &delta, rates, accels)?;
+        let config = Configuration {
+            q: from_q.to_vec(),
+            residual: crate::closure::residual_norm(&k.model, &k.geometry, from_q),
+            iterations: 0,
+            steps: 0,
+            sparse: false,
+            conditioning: None,
+        };
+        Ok(Some((config, state)))
     }
 }
 
