@@ -18,7 +18,8 @@
 //! Newton with the inputs held, and accepted when the correction is small against the step and
 //! the rates there point along d rather than along any other candidate branch; the step is halved
 //! until it is. From there the ordinary path following takes over. Only the reference
-//! configuration (where `mobility` numbers the branches) is analysed, on the dense solver.
+//! configuration (where `mobility` numbers the branches) is analysed, on the dense solver, and
+//! above 64 freedoms only when a branch is asked for.
 //!
 //! A branch along which the rank stays deficient (A02's branches on which the first cells stay
 //! flat) cannot be followed: the rate equations along it never fix the motion, so the solver's
@@ -138,7 +139,12 @@ impl Kinematics {
         q: &[f64],
         delta: &[f64],
     ) -> Result<Option<Departure>, KinematicsError> {
-        if q.iter().any(|&x| x != 0.0) || !self.dense_fits() {
+        // Mechanisms the sparse solver takes (above 64 freedoms) are not checked unless a branch
+        // is asked for: the check is a dense SVD, which their solves otherwise never pay.
+        if q.iter().any(|&x| x != 0.0)
+            || !self.dense_fits()
+            || (self.branch.is_none() && self.model.freedom_count() > crate::SPARSE_FROM_FREEDOMS)
+        {
             return Ok(None);
         }
         if self.branch.is_none() {

@@ -73,10 +73,12 @@
 //! decision to the stepping alone, and no third-order jet is formed (a direction killed only at
 //! third order is refuted by the stepping, not by a form). For m′ ≥ 3 the search is by
 //! sampling: a component whose basin no start reaches is missed, and all curved components are
-//! reported as one branch (a lower bound on the branch count). The dimension of a component by
-//! chords assumes ε is small against its curvature. A branch's local dimension is decided one
-//! level deep: a point of a non-reduced branch whose own second-order cone is degenerate is
-//! taken at that cone's dimension. Idle freedoms are taken to be exact symmetries (true of a
+//! reported as one branch (a lower bound on the branch count). A02 flat shows the limit: its
+//! parallelogram motion and first fold have basins of measure about 2^−N, so from N = 8 cells the
+//! default starts miss branches (docs/testing.md); the finite mobility stays right. The
+//! dimension of a component by chords assumes ε is small against its curvature. A branch's
+//! local dimension is decided one level deep: a point of a non-reduced branch whose own
+//! second-order cone is degenerate is taken at that cone's dimension. Idle freedoms are taken to be exact symmetries (true of a
 //! body between two spherical joints); a body that can spin alone only at this one
 //! configuration is counted as idle too.
 //!
