@@ -73,6 +73,9 @@ pub enum Command {
         self-stress loads are marked not determinate. With --json: \"tau\", \"kinetic\", \
         \"potential\", \"power\", \"reactions\" ({\"J\": {\"force\", \"moment\", \"determinate\", \
         \"at\"}}) and \"reactions_rank\" (the rank decision behind them, with its gap).\n\n\
+        At a singular reference (a bifurcation: `screwkit mobility` lists its branches) the solve \
+        leaves along --branch K, or along the only branch that moves the inputs as asked; when \
+        several do it exits 2 and names them.\n\n\
         Example: screwkit solve graphs/four-bar.toml --set O2=90deg --rate O2=1 --json\n  \
         screwkit solve graphs/slider-crank.toml --set O=30deg --rate O=10 --dynamics"
     )]
@@ -110,6 +113,12 @@ pub enum Command {
         is a terminal. A run that cannot proceed (a dead centre, no assembly, a singular \
         configuration) exits 1 and says at which time and why; nothing is written then, to stdout \
         or --out. An input that cannot drive the mechanism on its own exits 2.\n\n\
+        A motion driven through a bifurcation (a four-bar at its change point, a parallelogram \
+        folding flat) stays on its branch: the tangent is continuous across it. A singular \
+        reference is left along --branch K (numbered as `screwkit mobility` lists the branches), \
+        or along the only branch that moves the input as asked; when several do it exits 2 and \
+        names them (screwkit simulate graphs/parallelogram-flat.toml --input O2 --branch 2 \
+        --from -30deg --to 30deg --duration 1 --steps 3).\n\n\
         --dynamics adds the inverse dynamics, after those columns: tau:ID, the generalised force \
         the drive must apply to the input (N·m for a rotation, N for a slide), then kinetic and \
         potential (J) and power (W, tau·qd). They come from the bodies' mass properties — \
@@ -410,6 +419,11 @@ pub struct SolveArgs {
     /// `[dynamics] gravity`, or a `[structure]` table whose members give the masses.
     #[arg(long)]
     pub dynamics: bool,
+    /// At a singular reference configuration (a bifurcation), leave it along motion branch K,
+    /// numbered as `screwkit mobility FILE` lists them. Without it a singular reference is left
+    /// along the only branch that moves the inputs as asked, or refused when several do.
+    #[arg(long, value_name = "K")]
+    pub branch: Option<usize>,
 }
 
 #[derive(Debug, Args)]
@@ -442,6 +456,12 @@ pub struct SimulateArgs {
     /// properties (`[[body]]` tables, or a `[structure]` table); see the long help.
     #[arg(long)]
     pub dynamics: bool,
+    /// At a singular reference configuration (a bifurcation), leave it along motion branch K,
+    /// numbered as `screwkit mobility FILE` lists them. Without it a singular reference is left
+    /// along the only branch that moves the input as asked, or refused when several do; a
+    /// motion driven through a bifurcation stays on its branch either way.
+    #[arg(long, value_name = "K")]
+    pub branch: Option<usize>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -37,8 +37,9 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
         .then(|| crate::dynamics::inverse_dynamics(&m, &source))
         .transpose()?;
     let topology = Topology::new(&m);
-    let k = Kinematics::new(&m, &topology)
+    let mut k = Kinematics::new(&m, &topology)
         .map_err(|e| crate::commands::kinematics_error(e, &source))?;
+    k.branch = a.branch;
     let spec = TrajectorySpec {
         input: a.input.clone(),
         from,

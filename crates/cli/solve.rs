@@ -19,6 +19,7 @@ pub fn solve(a: SolveArgs) -> Result<(), CliError> {
         .transpose()?;
     let topology = Topology::new(&m);
     let mut k = Kinematics::new(&m, &topology).map_err(|e| kinematics_error(e, &source))?;
+    k.branch = a.branch;
     let sets = a
         .set
         .iter()
