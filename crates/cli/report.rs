@@ -3,7 +3,7 @@
 use crate::args::{GraphArgs, ReportArgs};
 use crate::commands::{kinematics_error, load};
 use crate::diagnostics::CliError;
-use screwkit_kinematics::{ReferenceStudy, StudyOptions};
+use screwkit_kinematics::{BranchStudy, ReferenceStudy, StudyOptions};
 use screwkit_report::{ReportError, TsdamError, TsdamOptions, generic_report};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -25,8 +25,17 @@ pub fn report(a: ReportArgs) -> Result<(), CliError> {
         params: a.params,
     };
     let (source, m) = load(&graph)?;
-    let study = ReferenceStudy::compute(&m, &StudyOptions::default())
+    let mut study = ReferenceStudy::compute(&m, &StudyOptions::default())
         .map_err(|e| kinematics_error(e, &source))?;
+    // A family (a module count param) at a singular reference: its branches over the count.
+    if study.mobility.mobility > 0
+        && screwkit_kinematics::branch_study::module_count_param(&source).is_some()
+        && singular_reference(&m)
+    {
+        let overrides = crate::commands::param_overrides(&graph.params)?;
+        study.branches =
+            BranchStudy::compute(&source, &overrides).map_err(|e| kinematics_error(e, &source))?;
+    }
     let files = generic_report(&m, &study)
         .map_err(|e| CliError::compute(format!("{}: {e}", source.name)))?;
     files.write(&out).map_err(|e| {
@@ -41,6 +50,17 @@ pub fn report(a: ReportArgs) -> Result<(), CliError> {
         files.len()
     );
     Ok(())
+}
+
+/// Whether the finite-mobility analysis finds the reference singular (dense mechanisms only; a
+/// mechanism it cannot analyse counts as not).
+fn singular_reference(m: &screwkit_graph::Mechanism) -> bool {
+    let topology = screwkit_graph::Topology::new(m);
+    screwkit_kinematics::Kinematics::new(m, &topology)
+        .ok()
+        .filter(|k| k.dense_fits())
+        .and_then(|k| k.finite_mobility(&k.reference()).ok())
+        .is_some_and(|f| f.singular)
 }
 
 /// `reports/<file stem>/`.

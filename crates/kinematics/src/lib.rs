@@ -18,6 +18,7 @@
 
 pub mod bodies;
 pub mod branch;
+pub mod branch_study;
 pub mod closure;
 pub mod constraint;
 pub mod dynamics;
@@ -40,6 +41,7 @@ pub mod study;
 pub mod trajectory;
 
 pub use branch::{BranchDirection, BranchError, Departure};
+pub use branch_study::BranchStudy;
 pub use constraint::ConstraintMatrix;
 pub use dynamics::{
     DriveState, DynamicsError, InverseDynamics, MassModel, MassProperties, Reactions,

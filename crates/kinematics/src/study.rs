@@ -37,6 +37,9 @@ pub struct ReferenceStudy {
     pub model: Option<KinematicModel>,
     /// The sweep of the first input, or why there is none.
     pub sweep: Result<Sweep, NoSweep>,
+    /// The motion branches over the file's module count, when it has one (set by the caller
+    /// with the file's text: [`crate::BranchStudy::compute`]).
+    pub branches: Option<crate::BranchStudy>,
 }
 
 impl ReferenceStudy {
@@ -56,6 +59,7 @@ impl ReferenceStudy {
             mobility,
             model,
             sweep,
+            branches: None,
         })
     }
 }

@@ -114,6 +114,7 @@ struct Page {
     spectrum_figure: Figure,
     motion: Option<MotionView>,
     motion_missing: String,
+    branches: Option<crate::branches::BranchesView>,
 }
 
 /// `(x, y, z)` to 4 digits, roundoff beside `scale` shown as 0.
@@ -571,6 +572,10 @@ pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFil
         SectionLink::new("mobility", "Mobility"),
     ];
     sections.push(SectionLink::new("motion", "Motion"));
+    let branches = study.branches.as_ref().map(crate::branches::branches_view);
+    if branches.is_some() {
+        sections.push(SectionLink::new("branches", "Motion branches"));
+    }
     let page = Page {
         version: env!("CARGO_PKG_VERSION").to_string(),
         kind: "screwkit mechanism report".to_string(),
@@ -599,6 +604,7 @@ pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFil
         spectrum_figure,
         motion,
         motion_missing,
+        branches,
     };
     let tera = engine(&[])?;
     files.insert("index.html", render(&tera, "generic.html", &page)?);

@@ -26,6 +26,7 @@
 //!
 //! The generic report of any graph file is [`generic::generic_report`].
 
+pub mod branches;
 pub mod chart;
 pub mod format;
 pub mod generic;
