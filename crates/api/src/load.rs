@@ -143,6 +143,11 @@ fn input_help(e: &KinematicsError) -> String {
             "add inputs to the file's [input] or name them with --input (see `screwkit mobility`)"
                 .to_string()
         }
+        KinematicsError::Branch(_) => {
+            "`screwkit mobility FILE` numbers the motion branches through a singular configuration; \
+             choose one with --branch K, or drive an input that only one branch moves"
+                .to_string()
+        }
         _ => "see --help for how inputs are named".to_string(),
     }
 }
