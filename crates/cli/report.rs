@@ -65,7 +65,7 @@ pub fn tsdam(out: Option<PathBuf>) -> Result<(), CliError> {
     let mut progress = |what: &str| {
         stage += 1;
         eprintln!(
-            "[{stage}/7 {:>5.1} s] {what}",
+            "[{stage}/9 {:>5.1} s] {what}",
             start.elapsed().as_secs_f64()
         );
     };

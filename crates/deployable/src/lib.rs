@@ -9,6 +9,7 @@
 //! rendering (the report crate).
 
 pub mod deployment;
+pub mod dynamics;
 pub mod eq9;
 pub mod geometry;
 pub mod lattice;

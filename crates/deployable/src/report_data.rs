@@ -8,6 +8,7 @@ use crate::deployment::{
     Deployment, DeploymentError, DeploymentSpec, KneeSeries, adjacent_units, deploy_ring,
     knee_series, node_stats,
 };
+use crate::dynamics::{DeploymentDynamics, DynamicsSpec, DynamicsStudyError, deployment_dynamics};
 use crate::eq9::{Eq9Check, eq9_from_unit_file};
 use crate::geometry::{
     FormulaRow, GeometryError, MobilityRow, Table2Column, default_graphs_dir, mobility_rows,
@@ -30,6 +31,8 @@ pub struct TsdamOptions {
     pub graphs_dir: PathBuf,
     /// The audit: `papers/tsdam/paper.toml` (the claims, the printed tables, the rule).
     pub paper: PathBuf,
+    /// The deployment dynamics (its `units` follow `ring_units`).
+    pub dynamics: DynamicsSpec,
 }
 
 impl Default for TsdamOptions {
@@ -40,6 +43,7 @@ impl Default for TsdamOptions {
             steps: DeploymentSpec::default().steps,
             graphs_dir: default_graphs_dir(),
             paper: paper.canonicalize().unwrap_or(paper),
+            dynamics: DynamicsSpec::default(),
         }
     }
 }
@@ -53,6 +57,8 @@ pub enum TsdamDataError {
     Deployment(#[from] DeploymentError),
     #[error("the audit (papers/tsdam/paper.toml): {0}")]
     Validate(#[from] screwkit_validate::ValidateError),
+    #[error("deployment dynamics: {0}")]
+    Dynamics(#[from] DynamicsStudyError),
     #[error("eq. 9: {0}")]
     Eq9(String),
 }
@@ -81,6 +87,9 @@ pub struct TsdamData {
     /// The knees under the deployment's profile and under a constant rate, densely sampled.
     pub knee_profile: KneeSeries,
     pub knee_constant: KneeSeries,
+    /// Drive torque, energy and hinge forces over three strokes, space and 1 g (ours: the
+    /// paper gives no dynamics).
+    pub dynamics: DeploymentDynamics,
 }
 
 /// Compute the reproduction, one `progress` line per stage.
@@ -137,7 +146,23 @@ pub fn compute(
         profile: profile.to_string(),
         ..spec.clone()
     };
+    let dyn_spec = DynamicsSpec {
+        units: opts.ring_units,
+        ..opts.dynamics.clone()
+    };
+    progress(&format!(
+        "dynamics: drive torque and hinge forces of the {}-unit ring with tube masses, {} s strokes, space and 1 g",
+        dyn_spec.units,
+        dyn_spec
+            .strokes
+            .iter()
+            .map(|t| t.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    let dynamics = deployment_dynamics(&dyn_spec)?;
     Ok(TsdamData {
+        dynamics,
         adjacent_ring: adjacent_units(&deployment, Frame::Ring),
         adjacent_unit: adjacent_units(&deployment, Frame::Unit),
         knee_profile: knee_series(&dense(&spec.profile))?,

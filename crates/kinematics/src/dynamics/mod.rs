@@ -123,4 +123,15 @@ impl InverseDynamics {
     ) -> Result<Reactions, DynamicsError> {
         reactions::reactions(k, &self.joint_at, state, drive)
     }
+
+    /// The joint wrenches of several load cases at one configuration, one factorisation for
+    /// all ([`reactions::reactions_of_cases`]).
+    pub fn reactions_of_cases(
+        &self,
+        k: &Kinematics,
+        state: &MotionState,
+        drives: &[&DriveState],
+    ) -> Result<Vec<Reactions>, DynamicsError> {
+        reactions::reactions_of_cases(k, &self.joint_at, state, drives)
+    }
 }

@@ -31,6 +31,7 @@ use crate::motion::MotionState;
 use crate::self_stress::CARRIED_THRESHOLD;
 use crate::solve::Kinematics;
 use faer::Mat;
+use faer::linalg::solvers::SolveLstsq;
 use nalgebra::Vector3;
 use screwkit_screw::{Transform, Twist, Wrench};
 
@@ -76,6 +77,20 @@ pub fn reactions(
     state: &MotionState,
     drive: &DriveState,
 ) -> Result<Reactions, DynamicsError> {
+    let mut cases = reactions_of_cases(k, joint_at, state, &[drive])?;
+    Ok(cases.pop().expect("one case"))
+}
+
+/// The joint wrenches of several load cases at one configuration, in the order of `drives`:
+/// the same motion with and without gravity, or motions of different speed through the same
+/// configuration. The reactions depend on the configuration only through the loop-closure
+/// matrix and the states of self-stress, so their two factorisations serve every case.
+pub fn reactions_of_cases(
+    k: &Kinematics,
+    joint_at: &[Vector3<f64>],
+    state: &MotionState,
+    drives: &[&DriveState],
+) -> Result<Vec<Reactions>, DynamicsError> {
     let model = &k.model;
     let (nf, nl, nj) = (
         model.freedom_count(),
@@ -85,27 +100,9 @@ pub fn reactions(
     check_dense_size(nf, 6 * nl)?;
     let poses: Vec<Transform<f64>> = state.bodies.iter().map(|b| b.pose).collect();
     let screws = world_screws(model, &k.geometry, &poses, &state.q);
-    let mut tau = vec![0.0; nf];
-    for (i, &f) in k.inputs.iter().enumerate() {
-        tau[f] = drive.tau[i];
-    }
-
-    let mut w = tree_solution(model, &drive.wrenches);
     let (c, l) = (model.center, model.length_scale);
     let ct = loop_power_matrix(model, &screws);
-    let mut rhs = vec![0.0; nf];
-    let mut size = 0.0f64;
-    for (f, fr) in model.freedoms.iter().enumerate() {
-        let done = screws[f].pairing(&w[fr.joint]);
-        rhs[f] = tau[f] - done;
-        size += tau[f].abs() + done.abs();
-    }
     let lsq = LeastSquares::new(&ct, DEFAULT_RANK_TOLERANCE)?;
-    let y = lsq.solve(&rhs);
-    let residual = relative_residual(&ct, &y, &rhs, size.max(1e-300));
-    if residual > BALANCE_TOLERANCE {
-        return Err(DynamicsError::Unbalanced { residual });
-    }
 
     // Loop wrenches back to world wrenches, and onto the joints with the loops' signs.
     let world = |y: &[f64], lp: usize| {
@@ -133,7 +130,6 @@ pub fn reactions(
             }
         }
     };
-    spread(&y, &mut w);
 
     // Each joint's point now, on its second body; wrenches there as (m_p; L f).
     let points: Vec<Vector3<f64>> = (0..nj)
@@ -144,7 +140,7 @@ pub fn reactions(
         [m.x, m.y, m.z, l * w.f.x, l * w.f.y, l * w.f.z]
     };
 
-    // States of self-stress as joint wrenches; the least-norm member of the family.
+    // States of self-stress as joint wrenches; the least-norm member of each case's family.
     let null = lsq.null_space();
     let mut g = Mat::<f64>::zeros(6 * nj, null.len());
     for (s, n) in null.iter().enumerate() {
@@ -166,33 +162,59 @@ pub fn reactions(
         })
         .collect();
     let most = loaded.iter().fold(0.0f64, |a, &b| a.max(b));
-    if !null.is_empty() {
-        let wp: Vec<f64> = (0..nj).flat_map(|j| local(j, &w[j])).collect();
-        let coef = LeastSquares::new(&g, 1e-12)?.solve(&wp);
-        for (s, n) in null.iter().enumerate() {
-            let scaled: Vec<f64> = n.iter().map(|x| -x * coef[s]).collect();
-            spread(&scaled, &mut w);
-        }
-    }
+    // G has full column rank (each loop's chord joint is in that loop only, so distinct loop
+    // wrenches load the joints differently): a pivoted QR solves its least squares, at a
+    // fraction of an SVD's cost.
+    let g_qr = (!null.is_empty()).then(|| g.col_piv_qr());
 
-    let joints = (0..nj)
-        .map(|j| Reaction {
-            joint: model.joint_ids[j].clone(),
-            point: points[j],
-            force: w[j].f,
-            moment: w[j].m - points[j].cross(&w[j].f),
-            determinate: loaded[j] <= CARRIED_THRESHOLD * most || most == 0.0,
-        })
-        .collect();
-    Ok(Reactions {
-        joints,
-        states: null.len(),
-        rank: lsq.rank,
-        tolerance: DEFAULT_RANK_TOLERANCE,
-        smallest_kept: lsq.smallest_kept(),
-        largest_dropped: lsq.largest_dropped(),
-        residual,
-    })
+    let mut out = Vec::with_capacity(drives.len());
+    for drive in drives {
+        let mut tau = vec![0.0; nf];
+        for (i, &f) in k.inputs.iter().enumerate() {
+            tau[f] = drive.tau[i];
+        }
+        let mut w = tree_solution(model, &drive.wrenches);
+        let mut rhs = vec![0.0; nf];
+        let mut size = 0.0f64;
+        for (f, fr) in model.freedoms.iter().enumerate() {
+            let done = screws[f].pairing(&w[fr.joint]);
+            rhs[f] = tau[f] - done;
+            size += tau[f].abs() + done.abs();
+        }
+        let y = lsq.solve(&rhs);
+        let residual = relative_residual(&ct, &y, &rhs, size.max(1e-300));
+        if residual > BALANCE_TOLERANCE {
+            return Err(DynamicsError::Unbalanced { residual });
+        }
+        spread(&y, &mut w);
+        if let Some(qr) = &g_qr {
+            let wp = Mat::<f64>::from_fn(6 * nj, 1, |r, _| local(r / 6, &w[r / 6])[r % 6]);
+            let coef = qr.solve_lstsq(&wp);
+            for (s, n) in null.iter().enumerate() {
+                let scaled: Vec<f64> = n.iter().map(|x| -x * coef[(s, 0)]).collect();
+                spread(&scaled, &mut w);
+            }
+        }
+        let joints = (0..nj)
+            .map(|j| Reaction {
+                joint: model.joint_ids[j].clone(),
+                point: points[j],
+                force: w[j].f,
+                moment: w[j].m - points[j].cross(&w[j].f),
+                determinate: loaded[j] <= CARRIED_THRESHOLD * most || most == 0.0,
+            })
+            .collect();
+        out.push(Reactions {
+            joints,
+            states: null.len(),
+            rank: lsq.rank,
+            tolerance: DEFAULT_RANK_TOLERANCE,
+            smallest_kept: lsq.smallest_kept(),
+            largest_dropped: lsq.largest_dropped(),
+            residual,
+        });
+    }
+    Ok(out)
 }
 
 /// The spanning tree's particular solution: each tree joint carries the wrenches of the subtree

@@ -74,9 +74,11 @@ pub fn build_tsdam(
 }
 
 mod drawings;
+mod dynamics;
 mod figures;
 mod model;
 use drawings::*;
+use dynamics::*;
 use figures::*;
 use model::*;
 
@@ -154,6 +156,8 @@ pub fn tsdam_report(
     let time_figures = time_charts(dep, &mut files)?;
     let bar_figures = bar_charts(stats, &mut files);
     let adjacent_figures = adjacent_charts(dep, &mut files)?;
+    progress("dynamics: torque and energy charts, hinge forces");
+    let dynamics = dynamics_view(&data.dynamics, &mut files)?;
 
     // --- geometry views (Table 1 and eqs. 1–6 are the audit's rows: geometry_audit)
     let col = |n: usize, s: Scaling| -> Option<&Table2Column> {
@@ -530,6 +534,10 @@ pub fn tsdam_report(
         "the deployment per sample: scissor angle, its rate and acceleration, the measured angle, the closure residual; node positions of unit 1 and the magnitudes of units 1 and 2 in both frames (SI)",
     );
     link(
+        "dynamics.csv",
+        "the deployment dynamics per stroke and sample (ours): time, fraction, scissor angle, input value and rate, drive torque in space and in 1 g, kinetic and potential energy, power and the drive's work (SI)",
+    );
+    link(
         "knee-speed.csv",
         "the knees' closed-form angular speed and acceleration under the quintic and the constant-rate drives",
     );
@@ -546,6 +554,7 @@ pub fn tsdam_report(
         .chain(&time_figures)
         .chain(&bar_figures)
         .chain(&adjacent_figures)
+        .chain(&dynamics.figures)
     {
         link(&f.src, &f.alt);
     }
@@ -557,6 +566,7 @@ pub fn tsdam_report(
         SectionLink::new("mobility", "Mobility"),
         SectionLink::new("kinematics", "Kinematics"),
         SectionLink::new("adjacent", "Adjacent units"),
+        SectionLink::new("dynamics", "Dynamics (ours)"),
         SectionLink::new("audit", "Audit"),
         SectionLink::new("fea", "FEA (Tables 4–5)"),
         SectionLink::new("files", "Files and method"),
@@ -600,6 +610,7 @@ pub fn tsdam_report(
         mse,
         mse_text,
         adjacent_table,
+        dynamics,
         audit_groups: audit_groups_all,
         fea_groups,
         fea_contradictions,

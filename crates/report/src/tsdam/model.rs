@@ -158,6 +158,7 @@ pub(super) struct Page {
     // fea
     pub(super) fea_groups: Vec<AuditGroup>,
     pub(super) fea_contradictions: Vec<String>,
+    pub(super) dynamics: DynamicsView,
 }
 
 // ------------------------------------------------------------------ helpers
