@@ -261,6 +261,36 @@ def rows_for(res, sk_times, sk_notes):
 
 
 STRUCTURE_HEADING = "## Frame models: `screwkit structure` against OpenSees"
+INVERSE_HEADING = "## Inverse dynamics: `screwkit simulate --dynamics` against MuJoCo's `mj_inverse`"
+
+
+def inverse_section(a, peer_env):
+    """inverse_peer.py's suite with the release binary, as a markdown section."""
+    screwkit = ROOT / "target" / "release" / "screwkit"
+    py = peer_python(a)
+    r = subprocess.run([py, str(HERE / "inverse_peer.py"), "--all", str(screwkit)], env=peer_env,
+                       capture_output=True, text=True, timeout=a.peer_timeout)
+    body = r.stdout.strip() if r.stdout.strip() else f"failed: {r.stderr.strip()[-400:]}"
+    flags = " --inverse-only" if a.inverse_only else ""
+    return f"""{INVERSE_HEADING}
+
+`benches/peers/run{flags}` on {datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}: the input's generalised
+force along a quintic motion over 1 s (50 steps), MuJoCo's `mj_inverse` at screwkit's q, q̇, q̈ of every
+freedom on `screwkit export --mjcf` (which carries the bodies' inertias and gravity) against the
+`tau:` column of `screwkit simulate --dynamics` (`inverse_peer.py`).
+
+{body}
+
+- Open chain: MuJoCo's `qfrc_inverse` of the input joint. Closed loops: MuJoCo closes them with welds,
+  whose constraint forces are in `qfrc_inverse` and depend on its soft-constraint model; the input's
+  force is `qfrc_inverse` projected onto the mechanism's velocity space, uᵀ qfrc_inverse with u the joint
+  rates of a unit input rate (screwkit's q̇ / q̇_input), on which the welds do no work (J u = 0). Both
+  less the exported armature × q̈ of the input (a drive inertia screwkit's model does not have).
+- The export gives bodies without mass and the chords' closure bodies 1e-9 kg (MuJoCo refuses a
+  massless moving body): the agreement of the closed loops, 1e-10 to 1e-8, is at that level; the
+  open pendulum agrees to roundoff.
+"""
+
 
 
 def run_structure(a, peer_env):
@@ -367,6 +397,8 @@ def main(argv=None):
     ap.add_argument("--structure-only", action="store_true",
                     help="only the frame models against OpenSees; rewrites only that section of --out")
     ap.add_argument("--no-structure", action="store_true", help="skip the frame models against OpenSees")
+    ap.add_argument("--inverse-only", action="store_true",
+                    help="only the inverse dynamics against MuJoCo's mj_inverse; rewrites only that section of --out")
     ap.add_argument("--python", default=None,
                     help="the interpreter with the peers' packages (default benches/peers/.venv/bin/python, made by run)")
     a = ap.parse_args(argv)
@@ -393,6 +425,19 @@ def main(argv=None):
                 f"{datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}, {machine()}; load average "
                 f"{os.getloadavg()[0]:.2f}; threads: {a.threads or 'default (all cores)'}.")
         return structure_section(res, err, note)
+
+    if a.inverse_only:
+        section = inverse_section(a, peer_env)
+        out = Path(a.out)
+        old = out.read_text() if out.exists() else "# Peers in the same run\n\n"
+        head, _, rest = old.partition(INVERSE_HEADING)
+        # Keep a following section (the frame models) where it is.
+        tail = rest[rest.find(STRUCTURE_HEADING):] if STRUCTURE_HEADING in rest else ""
+        if not rest and STRUCTURE_HEADING in head:
+            head, tail = head.split(STRUCTURE_HEADING)[0], STRUCTURE_HEADING + head.split(STRUCTURE_HEADING, 1)[1]
+        out.write_text(head.rstrip() + "\n\n" + section.rstrip() + "\n" + ("\n" + tail if tail else ""))
+        print(section)
+        return
 
     if a.structure_only:
         section = structure_md()
@@ -469,6 +514,7 @@ Threads: {a.threads or 'default (all cores)'}.
 
 {chr(10).join(notes)}
 """
+    md = md.rstrip() + "\n\n" + inverse_section(a, peer_env)
     if not a.no_structure:
         md = md.rstrip() + "\n\n" + structure_md()
     Path(a.out).write_text(md)

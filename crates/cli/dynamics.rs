@@ -22,6 +22,21 @@ pub const NO_MASS_HELP: &str = "add a [[body]] table for each body that has mass
 /// uniform members of its `[structure]` when it has that table. Exit 2 when neither gives any
 /// body a mass.
 pub fn inverse_dynamics(m: &Mechanism, source: &Source) -> Result<InverseDynamics, CliError> {
+    let Some(mass) = mass_model(m, source)? else {
+        return Err(CliError::input(
+            format!(
+                "{}: --dynamics needs mass properties, and no body of this file has any",
+                source.name
+            ),
+            NO_MASS_HELP,
+        ));
+    };
+    InverseDynamics::with_mass(m, mass).map_err(|e| CliError::graph(e, Some(source)))
+}
+
+/// The mass properties of `m` as [`inverse_dynamics`] takes them, or `None` when no body has
+/// any (the MJCF export then writes its uniform kinematic masses).
+pub fn mass_model(m: &Mechanism, source: &Source) -> Result<Option<MassModel<f64>>, CliError> {
     let params = m.param_values_f64();
     let mut mass =
         MassModel::from_tables(m, &params).map_err(|e| CliError::graph(e, Some(source)))?;
@@ -37,16 +52,7 @@ pub fn inverse_dynamics(m: &Mechanism, source: &Source) -> Result<InverseDynamic
             }
         }
     }
-    if !mass.has_mass() {
-        return Err(CliError::input(
-            format!(
-                "{}: --dynamics needs mass properties, and no body of this file has any",
-                source.name
-            ),
-            NO_MASS_HELP,
-        ));
-    }
-    InverseDynamics::with_mass(m, mass).map_err(|e| CliError::graph(e, Some(source)))
+    Ok(mass.has_mass().then_some(mass))
 }
 
 /// A dynamics failure at a configuration: the joints cannot balance the bodies (exit 1), or the

@@ -1,6 +1,7 @@
 //! Robot and simulation models in: URDF and MJCF files read into screwkit graph files.
 //!
-//! Owns: reading URDF (with the closure file that gives its loops) and MJCF models — their
+//! Owns: writing a mechanism as MJCF ([`mjcf_export`], `screwkit export --mjcf`), with its
+//! mass properties when it has them; reading URDF (with the closure file that gives its loops) and MJCF models — their
 //! XML, pose chains composed into world coordinates at the reference configuration, the
 //! joints, closures, points and inputs screwkit can use — and writing the equivalent graph file
 //! (TOML text that [`screwkit_graph::load`] reads); refusing what cannot be used with the
@@ -10,14 +11,14 @@
 //!
 //! Does not own: the graph format and its checks (the graph crate: the import is checked again
 //! when the graph file is loaded), assembling a model whose loops are open at the reference
-//! (that needs the kinematics; the readers refuse such models), writing MJCF (the CLI's
-//! `export --mjcf`), reading files from disk or printing (the CLI) — callers pass
+//! (that needs the kinematics; the readers refuse such models), reading files from disk or printing (the CLI) — callers pass
 //! [`Source`](screwkit_graph::Source)s.
 
 pub mod closures;
 pub mod error;
 pub mod mjcf;
 mod mjcf_defaults;
+pub mod mjcf_export;
 mod mjcf_groups;
 pub mod model;
 pub mod pose;
