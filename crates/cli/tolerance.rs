@@ -87,14 +87,7 @@ fn text(graph: &GraphArgs, t: &Tolerance, mc: Option<&MonteCarlo>) -> String {
             "point {}: nominal ({:.6}, {:.6}, {:.6}) m",
             p.point, p.position[0], p.position[1], p.position[2]
         );
-        let _ = writeln!(
-            s,
-            "  first order:  std x {:.4} y {:.4} z {:.4} mm, rms distance {:.4} mm",
-            mm(p.std[0]),
-            mm(p.std[1]),
-            mm(p.std[2]),
-            mm(p.rms_distance)
-        );
+        s.push_str(&scatter_line("first order", &p.std, p.rms_distance));
         for (param, c) in t.params.iter().zip(&p.contributions) {
             let _ = writeln!(
                 s,
@@ -107,14 +100,7 @@ fn text(graph: &GraphArgs, t: &Tolerance, mc: Option<&MonteCarlo>) -> String {
         }
         if let Some(mc) = mc {
             let q = &mc.points[i];
-            let _ = writeln!(
-                s,
-                "  monte carlo:  std x {:.4} y {:.4} z {:.4} mm, rms distance {:.4} mm",
-                mm(q.std[0]),
-                mm(q.std[1]),
-                mm(q.std[2]),
-                mm(q.rms_distance)
-            );
+            s.push_str(&scatter_line("monte carlo", &q.std, q.rms_distance));
         }
     }
     if let Some(mc) = mc {
@@ -134,4 +120,16 @@ fn text(graph: &GraphArgs, t: &Tolerance, mc: Option<&MonteCarlo>) -> String {
         }
     }
     s
+}
+
+/// `  LABEL:  std x … y … z … mm, rms distance … mm`.
+fn scatter_line(label: &str, std: &[f64; 3], rms: f64) -> String {
+    format!(
+        "  {:<13} std x {:.4} y {:.4} z {:.4} mm, rms distance {:.4} mm\n",
+        format!("{label}:"),
+        std[0] * 1e3,
+        std[1] * 1e3,
+        std[2] * 1e3,
+        rms * 1e3
+    )
 }

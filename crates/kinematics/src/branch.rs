@@ -28,7 +28,7 @@
 use crate::error::KinematicsError;
 use crate::lsq::LeastSquares;
 use crate::motion::VelocityProblem;
-use crate::position::newton;
+use crate::position::{dist, newton};
 use crate::singular::FiniteMobility;
 use crate::solve::Kinematics;
 use faer::Mat;
@@ -415,14 +415,6 @@ impl Kinematics {
         }
         Ok(())
     }
-}
-
-fn dist(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt()
 }
 
 fn cosine(a: &[f64], b: &[f64]) -> f64 {

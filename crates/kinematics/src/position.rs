@@ -602,7 +602,8 @@ fn smallest_sigma(
         .unwrap_or(0.0)
 }
 
-fn dist(a: &[f64], b: &[f64]) -> f64 {
+/// Euclidean distance of two configurations.
+pub(crate) fn dist(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).powi(2))
