@@ -116,9 +116,10 @@ impl Mechanism {
     /// One configuration with its motion (`screwkit solve`).
     pub fn solve(&self, request: &SolveRequest) -> Result<Solution, Error> {
         let mut k = self.kinematics()?;
-        if !request.input.is_empty() || k.inputs.is_empty() {
+        if !request.input.is_empty() || k.inputs.is_empty() || request.branch.is_some() {
             let mut chosen = (*k).clone();
             choose_inputs(&mut chosen, &request.input, &request.set, &self.source)?;
+            chosen.branch = request.branch;
             k = Arc::new(chosen);
         }
         let targets = per_input(&k, &request.set, "--set", &self.source)?;
@@ -174,6 +175,9 @@ pub struct SolveRequest {
     pub input: Vec<String>,
     /// Params to take the exact derivatives in (`solve --sensitivity`).
     pub sensitivity: Vec<String>,
+    /// At a singular reference, the motion branch to leave along (`--branch K`, numbered
+    /// from 1 as `mobility` lists them).
+    pub branch: Option<usize>,
 }
 
 impl SolveRequest {
@@ -203,6 +207,13 @@ impl SolveRequest {
     /// Also the exact derivatives of the state with respect to `param`.
     pub fn sensitivity(mut self, param: &str) -> Self {
         self.sensitivity.push(param.to_string());
+        self
+    }
+
+    /// Leave a singular reference along motion branch `k` (numbered from 1 as `mobility`
+    /// lists them).
+    pub fn branch(mut self, k: usize) -> Self {
+        self.branch = Some(k);
         self
     }
 

@@ -150,8 +150,10 @@ impl Mechanism {
     ///
     /// `sensitivity` names params to differentiate in (exactly, with dual numbers): the
     /// solution's `sensitivity(param)` and `to_dict()["sensitivities"]`, as `solve
-    /// --sensitivity`.
-    #[pyo3(signature = (set=None, rate=None, accel=None, input=None, sensitivity=None))]
+    /// --sensitivity`. At a singular reference, `branch` (numbered from 1 as `mobility()`'s
+    /// `branch_list`) is the motion branch to leave along, as `solve --branch`.
+    #[pyo3(signature = (set=None, rate=None, accel=None, input=None, sensitivity=None, branch=None))]
+    #[allow(clippy::too_many_arguments)]
     fn solve(
         &self,
         py: Python<'_>,
@@ -160,6 +162,7 @@ impl Mechanism {
         accel: Option<&Bound<'_, PyDict>>,
         input: Option<Vec<String>>,
         sensitivity: Option<Vec<String>>,
+        branch: Option<usize>,
     ) -> PyResult<Solution> {
         let sets = values(set, "--set")?;
         let rates = values(rate, "--rate")?;
@@ -173,6 +176,7 @@ impl Mechanism {
                     accel: accels?,
                     input,
                     sensitivity: sensitivity.unwrap_or_default(),
+                    branch,
                 };
                 let start = std::time::Instant::now();
                 let solution = self.inner.solve(&request)?;

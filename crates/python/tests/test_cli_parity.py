@@ -131,3 +131,21 @@ def test_sensitivities_are_the_cli_ones():
         s.sensitivity("b")
     with pytest.raises(sk.GraphError):
         m.solve(set={"O2": 1.0}, sensitivity=["nope"])
+
+
+def test_branch_is_the_cli_branch():
+    # The flat parallelogram: two motion branches cross at the reference, and the crank alone
+    # cannot tell them apart.
+    path = "graphs/parallelogram-flat.toml"
+    m = sk.load(path)
+    branches = m.mobility()["branch_list"]
+    assert len(branches) == 2
+    with pytest.raises(sk.GraphError) as e:
+        m.solve(set={"O2": 0.3})
+    assert "cannot tell the motion branches apart" in str(e.value)
+    for k in (1, 2):
+        s = m.solve(set={"O2": 0.3}, branch=k)
+        cli = cli_json("solve", path, "--set", "O2=0.3", "--branch", str(k), "--json")
+        assert s.to_dict() == cli
+    with pytest.raises(sk.GraphError):
+        m.solve(set={"O2": 0.3}, branch=3)
