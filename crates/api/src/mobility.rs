@@ -9,7 +9,8 @@ use crate::load::kinematics_error;
 use screwkit_graph::{Mechanism, Source, Topology};
 use screwkit_kinematics::constraint::ConstraintMatrix;
 use screwkit_kinematics::{FiniteMobility, Mobility, RankMethod, SelfStress};
-use serde_json::{Value, json};
+use serde::Serialize;
+use serde_json::Value;
 
 /// Everything `screwkit mobility` reports.
 #[derive(Debug, Clone)]
@@ -58,6 +59,11 @@ impl MobilityAnalysis {
         })
     }
 
+    /// The document `screwkit mobility --json` prints.
+    pub fn document(&self) -> MobilityDocument<'_> {
+        MobilityDocument::new(&self.mobility, self.finite.as_ref(), self.stress.as_ref())
+    }
+
     /// The object `screwkit mobility --json` prints.
     pub fn to_json(&self) -> Value {
         mobility_json(&self.mobility, self.finite.as_ref(), self.stress.as_ref())
@@ -74,83 +80,144 @@ pub fn finite_not_analysed(m: &Mobility) -> String {
     )
 }
 
-/// The contract's fields (in its order), then ours. Without a finite-mobility analysis its
-/// fields are null and `finite_mobility_note` says why.
+/// The object `screwkit mobility --json` prints (docs/mobility-json.md): the contract's fields
+/// in its order, then ours. A typed document, so the JSON's shape is checked by the compiler
+/// and `serde` writes it; without a finite-mobility analysis its fields are null and
+/// `finite_mobility_note` says why, and without a self-stress basis `self_stress_note` does.
+#[derive(Debug, Clone, Serialize)]
+pub struct MobilityDocument<'a> {
+    pub mechanism: &'a str,
+    pub bodies: usize,
+    pub joints: usize,
+    pub freedoms: usize,
+    pub loops: usize,
+    pub rank: usize,
+    pub mobility: usize,
+    pub redundant_constraints: usize,
+    pub gruebler_kutzbach: i64,
+    pub singular: Option<bool>,
+    pub finite_mobility: Option<usize>,
+    pub idle_freedoms: Option<usize>,
+    pub tolerance: f64,
+    pub smallest_kept_sigma: Option<f64>,
+    pub largest_dropped_sigma: Option<f64>,
+    pub singular_values: &'a [f64],
+    pub length_scale: f64,
+    pub method: &'static str,
+    #[serde(flatten)]
+    pub finite_detail: FiniteDetail<'a>,
+    pub rank_warning: Option<String>,
+    pub self_stress: Option<&'a SelfStress>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub self_stress_note: Option<&'static str>,
+}
+
+/// The finite-mobility fields beyond the contract's: the branches when analysed, else why not.
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+pub enum FiniteDetail<'a> {
+    Analysed {
+        branches: usize,
+        rank_nearby: Option<usize>,
+        branch_list: Vec<BranchDocument<'a>>,
+    },
+    NotAnalysed {
+        finite_mobility_note: String,
+    },
+}
+
+/// One branch through the configuration, numbered from 1 as `--branch K` takes it.
+#[derive(Debug, Clone, Serialize)]
+pub struct BranchDocument<'a> {
+    pub branch: usize,
+    pub dimension: usize,
+    pub rank_deficient: bool,
+    pub rank_nearby: usize,
+    pub first_order_nearby: usize,
+    pub cone_dimension: usize,
+    /// Each tangent as an object of freedom label → component, in the freedoms' order.
+    pub tangents: Vec<TangentDocument<'a>>,
+}
+
+/// A tangent's components, written as a JSON object keyed by freedom label.
+#[derive(Debug, Clone)]
+pub struct TangentDocument<'a>(pub &'a [(String, f64)]);
+
+impl Serialize for TangentDocument<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_map(self.0.iter().map(|(label, x)| (label, x)))
+    }
+}
+
+const SELF_STRESS_NOT_ANALYSED: &str = "not analysed: the rank was decided by the sparse iteration, which finds no basis of the states";
+
+impl<'a> MobilityDocument<'a> {
+    /// The document of a mobility, its finite-mobility analysis and its states of self-stress.
+    pub fn new(
+        m: &'a Mobility,
+        f: Option<&'a FiniteMobility>,
+        stress: Option<&'a SelfStress>,
+    ) -> Self {
+        let finite_detail = match f {
+            Some(f) => FiniteDetail::Analysed {
+                branches: f.branches,
+                rank_nearby: f.rank_nearby,
+                branch_list: f
+                    .branch_list
+                    .iter()
+                    .enumerate()
+                    .map(|(i, b)| BranchDocument {
+                        branch: i + 1,
+                        dimension: b.dimension,
+                        rank_deficient: b.rank_deficient,
+                        rank_nearby: b.rank_nearby,
+                        first_order_nearby: b.first_order_nearby,
+                        cone_dimension: b.cone_dimension,
+                        tangents: b
+                            .tangents
+                            .iter()
+                            .map(|t| TangentDocument(&t.components))
+                            .collect(),
+                    })
+                    .collect(),
+            },
+            None => FiniteDetail::NotAnalysed {
+                finite_mobility_note: finite_not_analysed(m),
+            },
+        };
+        MobilityDocument {
+            mechanism: &m.mechanism,
+            bodies: m.bodies,
+            joints: m.joints,
+            freedoms: m.freedoms,
+            loops: m.loops,
+            rank: m.rank,
+            mobility: m.mobility,
+            redundant_constraints: m.redundant_constraints,
+            gruebler_kutzbach: m.gruebler_kutzbach,
+            singular: f.map(|f| f.singular),
+            finite_mobility: f.map(|f| f.finite),
+            idle_freedoms: f.map(|f| f.idle_freedoms),
+            tolerance: m.tolerance,
+            smallest_kept_sigma: m.smallest_kept_sigma,
+            largest_dropped_sigma: m.largest_dropped_sigma,
+            singular_values: &m.singular_values,
+            length_scale: m.length_scale,
+            method: m.method.name(),
+            finite_detail,
+            rank_warning: m.rank_warning(),
+            self_stress: stress,
+            self_stress_note: stress.is_none().then_some(SELF_STRESS_NOT_ANALYSED),
+        }
+    }
+}
+
+/// The JSON value of [`MobilityDocument`].
 pub fn mobility_json(
     m: &Mobility,
     f: Option<&FiniteMobility>,
     stress: Option<&SelfStress>,
 ) -> Value {
-    let mut v = json!({
-        "mechanism": m.mechanism,
-        "bodies": m.bodies,
-        "joints": m.joints,
-        "freedoms": m.freedoms,
-        "loops": m.loops,
-        "rank": m.rank,
-        "mobility": m.mobility,
-        "redundant_constraints": m.redundant_constraints,
-        "gruebler_kutzbach": m.gruebler_kutzbach,
-        "singular": f.map(|f| f.singular),
-        "finite_mobility": f.map(|f| f.finite),
-        "idle_freedoms": f.map(|f| f.idle_freedoms),
-        "tolerance": m.tolerance,
-        "smallest_kept_sigma": m.smallest_kept_sigma,
-        "largest_dropped_sigma": m.largest_dropped_sigma,
-        "singular_values": m.singular_values,
-        "length_scale": m.length_scale,
-        "method": m.method.name(),
-    });
-    let fields = v.as_object_mut().expect("an object");
-    match f {
-        Some(f) => {
-            fields.insert("branches".into(), json!(f.branches));
-            fields.insert("rank_nearby".into(), json!(f.rank_nearby));
-            fields.insert("branch_list".into(), branch_list_json(f));
-        }
-        None => {
-            fields.insert("finite_mobility_note".into(), finite_not_analysed(m).into());
-        }
-    }
-    fields.insert("rank_warning".into(), json!(m.rank_warning()));
-    fields.insert("self_stress".into(), json!(stress));
-    if stress.is_none() {
-        fields.insert(
-            "self_stress_note".into(),
-            "not analysed: the rank was decided by the sparse iteration, which finds no basis of the states"
-                .into(),
-        );
-    }
-    v
-}
-
-/// The branches through the configuration, numbered from 1 as `--branch K` takes them.
-fn branch_list_json(f: &FiniteMobility) -> Value {
-    let list: Vec<Value> = f
-        .branch_list
-        .iter()
-        .enumerate()
-        .map(|(i, b)| {
-            let tangents: Vec<serde_json::Map<String, Value>> = b
-                .tangents
-                .iter()
-                .map(|t| {
-                    t.components
-                        .iter()
-                        .map(|(l, x)| (l.clone(), json!(x)))
-                        .collect()
-                })
-                .collect();
-            json!({
-                "branch": i + 1,
-                "dimension": b.dimension,
-                "rank_deficient": b.rank_deficient,
-                "rank_nearby": b.rank_nearby,
-                "first_order_nearby": b.first_order_nearby,
-                "cone_dimension": b.cone_dimension,
-                "tangents": tangents,
-            })
-        })
-        .collect();
-    Value::Array(list)
+    serde_json::to_value(MobilityDocument::new(m, f, stress))
+        .expect("a mobility document has string keys and serialisable values")
 }
