@@ -8,7 +8,8 @@
 use crate::expr::{Expr, Func};
 use crate::model::{JointKind, Mechanism, Vec3Expr};
 use crate::topology::{LoopTerm, Topology};
-use serde_json::{Value, json};
+use serde::Serialize;
+use serde_json::Value;
 
 /// One freedom's unit screw `$ = (ω; v)` as six expressions.
 pub type ScrewExpr = [Expr; 6];
@@ -381,55 +382,113 @@ impl<'m> LoopClosure<'m> {
     /// "left", "right"}], "screws": [{"joint", "kind", "freedoms": [{"label", "symbolic",
     /// "value"}]}]}`; `value` is the screw evaluated at the file's params.
     pub fn to_json(&self) -> Value {
+        serde_json::to_value(self.document())
+            .expect("a loop-equations document has string keys and serialisable values")
+    }
+
+    /// The typed document [`Self::to_json`] writes.
+    pub fn document(&self) -> EquationsDocument<'m> {
         let m = self.mechanism;
-        let term = |t: &LoopTerm| json!({"joint": m.joints[t.joint].id, "sign": t.sign});
-        let loops: Vec<Value> = self
+        let term = |t: &LoopTerm| TermDocument {
+            joint: &m.joints[t.joint].id,
+            sign: t.sign,
+        };
+        let loops = self
             .topology
             .loops
             .iter()
             .enumerate()
             .map(|(i, l)| {
                 let (left, right) = l.branches();
-                json!({
-                    "loop": i + 1,
-                    "chord": m.joints[l.chord].id,
-                    "base": m.bodies[l.base],
-                    "terms": l.terms.iter().map(term).collect::<Vec<_>>(),
-                    "left": left.iter().map(term).collect::<Vec<_>>(),
-                    "right": right.iter().map(term).collect::<Vec<_>>(),
-                })
+                LoopDocument {
+                    r#loop: i + 1,
+                    chord: &m.joints[l.chord].id,
+                    base: &m.bodies[l.base],
+                    terms: l.terms.iter().map(term).collect(),
+                    left: left.iter().map(term).collect(),
+                    right: right.iter().map(term).collect(),
+                }
             })
             .collect();
         let values = m.param_values_f64();
         let numeric = m.joint_twists::<f64>(&values).ok();
-        let screws: Vec<Value> = (0..m.joints.len())
+        let screws = (0..m.joints.len())
             .map(|j| {
-                let freedoms: Vec<Value> = freedom_labels(m, j)
+                let freedoms = freedom_labels(m, j)
                     .into_iter()
                     .zip(joint_screws(m, j))
                     .enumerate()
-                    .map(|(f, (label, s))| {
-                        let value = numeric.as_ref().map(|n| {
+                    .map(|(f, (label, s))| FreedomDocument {
+                        label,
+                        symbolic: s.iter().map(|e| e.to_text()).collect(),
+                        value: numeric.as_ref().map(|n| {
                             let t = &n[j][f];
-                            vec![t.w.x, t.w.y, t.w.z, t.v.x, t.v.y, t.v.z]
-                        });
-                        json!({
-                            "label": label,
-                            "symbolic": s.iter().map(|e| e.to_text()).collect::<Vec<_>>(),
-                            "value": value,
-                        })
+                            [t.w.x, t.w.y, t.w.z, t.v.x, t.v.y, t.v.z]
+                        }),
                     })
                     .collect();
-                json!({
-                    "joint": m.joints[j].id,
-                    "kind": m.joints[j].kind.name(),
-                    "bodies": [m.bodies[m.joints[j].bodies[0]], m.bodies[m.joints[j].bodies[1]]],
-                    "freedoms": freedoms,
-                })
+                let joint = &m.joints[j];
+                ScrewDocument {
+                    joint: &joint.id,
+                    kind: joint.kind.name(),
+                    bodies: [&m.bodies[joint.bodies[0]], &m.bodies[joint.bodies[1]]],
+                    freedoms,
+                }
             })
             .collect();
-        json!({"mechanism": m.name, "loops": loops, "screws": screws})
+        EquationsDocument {
+            mechanism: &m.name,
+            loops,
+            screws,
+        }
     }
+}
+
+/// What `screwkit loops --format json` prints: the loops of the cycle basis and every joint's
+/// screws, symbolic and evaluated.
+#[derive(Debug, Clone, Serialize)]
+pub struct EquationsDocument<'a> {
+    pub mechanism: &'a str,
+    pub loops: Vec<LoopDocument<'a>>,
+    pub screws: Vec<ScrewDocument<'a>>,
+}
+
+/// One loop: numbered from 1, its chord, its base body, and its signed terms (all, and the
+/// two branches from the base to the chord).
+#[derive(Debug, Clone, Serialize)]
+pub struct LoopDocument<'a> {
+    #[serde(rename = "loop")]
+    pub r#loop: usize,
+    pub chord: &'a str,
+    pub base: &'a str,
+    pub terms: Vec<TermDocument<'a>>,
+    pub left: Vec<TermDocument<'a>>,
+    pub right: Vec<TermDocument<'a>>,
+}
+
+/// A joint's signed term in a loop.
+#[derive(Debug, Clone, Serialize)]
+pub struct TermDocument<'a> {
+    pub joint: &'a str,
+    pub sign: i8,
+}
+
+/// A joint's screws, one per freedom.
+#[derive(Debug, Clone, Serialize)]
+pub struct ScrewDocument<'a> {
+    pub joint: &'a str,
+    pub kind: &'static str,
+    pub bodies: [&'a str; 2],
+    pub freedoms: Vec<FreedomDocument>,
+}
+
+/// One freedom's screw: symbolic `[ωx, ωy, ωz, vx, vy, vz]`, and its value at the file's
+/// params (null when the geometry does not evaluate).
+#[derive(Debug, Clone, Serialize)]
+pub struct FreedomDocument {
+    pub label: String,
+    pub symbolic: Vec<String>,
+    pub value: Option<[f64; 6]>,
 }
 
 /// Escape user text for LaTeX, in text or in math mode (ids and names may hold `_`, `#`, `&`,
