@@ -7,6 +7,7 @@ use super::grid::{Axis, is_whole};
 use super::run::{Job, Outcome, Row, Task, plural};
 use crate::simulate::{field, number};
 use screwkit_kinematics::trajectory::short;
+use serde::Serialize;
 use serde_json::{Value, json};
 
 pub struct Sweep<'a> {
@@ -258,93 +259,201 @@ impl Sweep<'_> {
     /// One row of the JSON: the configuration's params, its status, and the task's fields or
     /// the error.
     pub fn row_json(&self, r: &Row) -> Value {
-        let params: serde_json::Map<String, Value> = self
-            .axes
-            .iter()
-            .zip(&r.values)
-            .map(|(a, &v)| (a.name.clone(), json_number(v)))
-            .collect();
-        let mut o = json!({"params": params, "status": r.status()});
-        match &r.outcome {
+        serde_json::to_value(self.row_document(r)).expect("a sweep row serialises")
+    }
+
+    /// The typed row [`Self::row_json`] writes.
+    pub fn row_document<'r>(&'r self, r: &'r Row) -> RowDocument<'r> {
+        let outcome = match &r.outcome {
             Outcome::Mobility {
                 mobility: m,
                 finite,
-            } => {
-                o["bodies"] = json!(m.bodies);
-                o["joints"] = json!(m.joints);
-                o["freedoms"] = json!(m.freedoms);
-                o["loops"] = json!(m.loops);
-                o["rank"] = json!(m.rank);
-                o["mobility"] = json!(m.mobility);
-                o["redundant_constraints"] = json!(m.redundant_constraints);
-                o["gruebler_kutzbach"] = json!(m.gruebler_kutzbach);
-                o["smallest_kept_sigma"] = json!(m.smallest_kept_sigma);
-                o["largest_dropped_sigma"] = json!(m.largest_dropped_sigma);
-                o["rank_warning"] = json!(m.rank_warning());
-                if let Some(f) = finite {
-                    o["finite_mobility"] = json!(f.finite);
-                    o["singular"] = json!(f.singular);
-                    o["idle_freedoms"] = json!(f.idle_freedoms);
-                }
-            }
+            } => OutcomeDocument::Mobility {
+                bodies: m.bodies,
+                joints: m.joints,
+                freedoms: m.freedoms,
+                loops: m.loops,
+                rank: m.rank,
+                mobility: m.mobility,
+                redundant_constraints: m.redundant_constraints,
+                gruebler_kutzbach: m.gruebler_kutzbach,
+                smallest_kept_sigma: m.smallest_kept_sigma,
+                largest_dropped_sigma: m.largest_dropped_sigma,
+                rank_warning: m.rank_warning(),
+                finite: finite.as_ref().map(|f| FiniteRow {
+                    finite_mobility: f.finite,
+                    singular: f.singular,
+                    idle_freedoms: f.idle_freedoms,
+                }),
+            },
             Outcome::Solve {
                 residual,
                 iterations,
                 steps,
                 solve_s,
-            } => {
-                o["converged"] = json!(true);
-                o["residual"] = json!(residual);
-                o["iterations"] = json!(iterations);
-                o["steps"] = json!(steps);
-                o["solve_s"] = json!(solve_s);
-            }
-            Outcome::Invalid(e) | Outcome::Failed(e) => {
-                if self.job.task == Task::Solve {
-                    o["converged"] = json!(false);
-                }
-                o["error"] = json!(e);
-            }
+            } => OutcomeDocument::Solve {
+                converged: true,
+                residual: *residual,
+                iterations: *iterations,
+                steps: *steps,
+                solve_s: *solve_s,
+            },
+            Outcome::Invalid(e) | Outcome::Failed(e) => OutcomeDocument::Error {
+                converged: (self.job.task == Task::Solve).then_some(false),
+                error: e,
+            },
+        };
+        RowDocument {
+            params: ParamsDocument(
+                self.axes
+                    .iter()
+                    .zip(&r.values)
+                    .map(|(a, &v)| (a.name.as_str(), v))
+                    .collect(),
+            ),
+            status: r.status(),
+            outcome,
+            time_s: r.time_s,
         }
-        o["time_s"] = json!(r.time_s);
-        o
     }
 
     pub fn json(&self) -> Value {
-        let rows: Vec<Value> = self.rows.iter().map(|r| self.row_json(r)).collect();
+        serde_json::to_value(self.document()).expect("a sweep serialises")
+    }
+
+    /// The typed document [`Self::json`] writes: the plan, the counts and every row.
+    pub fn document(&self) -> SweepDocument<'_> {
         let failed = self.rows.iter().filter(|r| r.error().is_some()).count();
-        let mut out = json!({
-            "mechanism": self.mechanism,
-            "file": self.job.source.name,
-            "task": self.task_name(),
-            "fixed": self
+        SweepDocument {
+            mechanism: self.mechanism,
+            file: &self.job.source.name,
+            task: self.task_name(),
+            fixed: self
                 .job
                 .fixed
                 .iter()
                 .map(|p| (p.name.clone(), Value::from(p.value.clone())))
-                .collect::<serde_json::Map<_, _>>(),
-            "vary": self
+                .collect(),
+            vary: self
                 .axes
                 .iter()
-                .map(|a| json!({"param": a.name, "values": a.values.iter().map(|&v| json_number(v)).collect::<Vec<_>>()}))
-                .collect::<Vec<_>>(),
-            "configurations": self.rows.len(),
-            "ok": self.rows.len() - failed,
-            "failed": failed,
-        });
-        match self.job.task {
-            Task::Mobility => out["tolerance"] = json!(self.job.tolerance),
-            Task::Solve => {
-                out["set"] = self
-                    .job
+                .map(|a| AxisDocument {
+                    param: &a.name,
+                    values: Numbers(&a.values),
+                })
+                .collect(),
+            configurations: self.rows.len(),
+            ok: self.rows.len() - failed,
+            failed,
+            tolerance: (self.job.task == Task::Mobility).then_some(self.job.tolerance),
+            set: (self.job.task == Task::Solve).then(|| {
+                self.job
                     .sets
                     .iter()
                     .map(|(j, v)| (j.clone(), json!(v)))
-                    .collect::<serde_json::Map<_, _>>()
-                    .into()
-            }
+                    .collect()
+            }),
+            rows: self.rows.iter().map(|r| self.row_document(r)).collect(),
         }
-        out["rows"] = Value::Array(rows);
-        out
+    }
+}
+
+/// What `screwkit sweep --format json` prints.
+#[derive(Debug, Serialize)]
+pub struct SweepDocument<'a> {
+    pub mechanism: &'a str,
+    pub file: &'a str,
+    pub task: &'static str,
+    /// The `--param` values held fixed, as given.
+    pub fixed: serde_json::Map<String, Value>,
+    pub vary: Vec<AxisDocument<'a>>,
+    pub configurations: usize,
+    pub ok: usize,
+    pub failed: usize,
+    /// The rank tolerance (mobility sweeps only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+    /// The inputs' values (solve sweeps only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub set: Option<serde_json::Map<String, Value>>,
+    pub rows: Vec<RowDocument<'a>>,
+}
+
+/// A varied param and its values.
+#[derive(Debug, Serialize)]
+pub struct AxisDocument<'a> {
+    pub param: &'a str,
+    pub values: Numbers<'a>,
+}
+
+/// One configuration's row.
+#[derive(Debug, Serialize)]
+pub struct RowDocument<'a> {
+    pub params: ParamsDocument<'a>,
+    pub status: &'static str,
+    #[serde(flatten)]
+    pub outcome: OutcomeDocument<'a>,
+    pub time_s: f64,
+}
+
+/// A row's fields by outcome.
+#[derive(Debug, Serialize)]
+#[serde(untagged)]
+pub enum OutcomeDocument<'a> {
+    Mobility {
+        bodies: usize,
+        joints: usize,
+        freedoms: usize,
+        loops: usize,
+        rank: usize,
+        mobility: usize,
+        redundant_constraints: usize,
+        gruebler_kutzbach: i64,
+        smallest_kept_sigma: Option<f64>,
+        largest_dropped_sigma: Option<f64>,
+        rank_warning: Option<String>,
+        #[serde(flatten)]
+        finite: Option<FiniteRow>,
+    },
+    Solve {
+        converged: bool,
+        residual: f64,
+        iterations: usize,
+        steps: usize,
+        solve_s: f64,
+    },
+    Error {
+        /// `false` in solve sweeps, absent in mobility sweeps.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        converged: Option<bool>,
+        error: &'a str,
+    },
+}
+
+/// The finite-mobility fields of a mobility row, when analysed.
+#[derive(Debug, Serialize)]
+pub struct FiniteRow {
+    pub finite_mobility: usize,
+    pub singular: bool,
+    pub idle_freedoms: usize,
+}
+
+/// A configuration's varied params, as an object of name → number (whole numbers as integers).
+#[derive(Debug)]
+pub struct ParamsDocument<'a>(pub Vec<(&'a str, f64)>);
+
+impl Serialize for ParamsDocument<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_map(self.0.iter().map(|&(n, v)| (n, json_number(v))))
+    }
+}
+
+/// Param values as JSON numbers, whole numbers as integers.
+#[derive(Debug)]
+pub struct Numbers<'a>(pub &'a [f64]);
+
+impl Serialize for Numbers<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(|&v| json_number(v)))
     }
 }
