@@ -363,22 +363,40 @@ pub fn statistics(
     }
 }
 
-/// The JSON of `screwkit tolerance --json` (docs/tolerance.md).
+/// What `screwkit tolerance --json` prints (docs/tolerance.md): the solved inputs, the closure
+/// residual, the toleranced params, the first-order scatter and the Monte Carlo beside it.
+#[derive(Debug, Serialize)]
+pub struct ToleranceDocument<'a> {
+    pub inputs: serde_json::Map<String, serde_json::Value>,
+    pub residual: f64,
+    pub params: &'a [ToleratedParam],
+    pub first_order: &'a [PointTolerance],
+    pub monte_carlo: Option<&'a MonteCarlo>,
+}
+
+impl<'a> ToleranceDocument<'a> {
+    /// The document of a first-order analysis and, if run, its Monte Carlo.
+    pub fn new(t: &'a Tolerance, monte_carlo: Option<&'a MonteCarlo>) -> Self {
+        let k = &t.kinematics;
+        ToleranceDocument {
+            inputs: k
+                .inputs
+                .iter()
+                .zip(&t.targets)
+                .map(|(&f, &v)| (k.model.freedoms[f].label.clone(), serde_json::json!(v)))
+                .collect(),
+            residual: t.residual,
+            params: &t.params,
+            first_order: &t.points,
+            monte_carlo,
+        }
+    }
+}
+
+/// The JSON value of [`ToleranceDocument`].
 pub fn tolerance_json(t: &Tolerance, monte_carlo: Option<&MonteCarlo>) -> serde_json::Value {
-    let k = &t.kinematics;
-    let inputs: serde_json::Map<String, serde_json::Value> = k
-        .inputs
-        .iter()
-        .zip(&t.targets)
-        .map(|(&f, &v)| (k.model.freedoms[f].label.clone(), serde_json::json!(v)))
-        .collect();
-    serde_json::json!({
-        "inputs": inputs,
-        "residual": t.residual,
-        "params": t.params,
-        "first_order": t.points,
-        "monte_carlo": monte_carlo,
-    })
+    serde_json::to_value(ToleranceDocument::new(t, monte_carlo))
+        .expect("a tolerance document serialises")
 }
 
 /// A σ'd param may not follow another σ'd one: the first-order and the sampled model would
