@@ -33,6 +33,8 @@
 //! The examples (`cargo run --example NAME`): `four_bar_motion`, `bennett_mobility`, `sweep`,
 //! `tsdam_ring`.
 
+#![deny(missing_docs)]
+
 pub use screwkit_api as api;
 pub use screwkit_graph as graph;
 pub use screwkit_interop as interop;

@@ -25,10 +25,18 @@ pub enum Error {
     Located(Box<Located>),
     /// Bad usage or input that is not located in a file.
     #[error("{message}")]
-    Input { message: String, help: String },
+    Input {
+        /// What is wrong.
+        message: String,
+        /// How to fix it.
+        help: String,
+    },
     /// A computation that failed.
     #[error("{message}")]
-    Compute { message: String },
+    Compute {
+        /// What failed, and why.
+        message: String,
+    },
 }
 
 /// `file:line:column: message` (the file alone without a span; `command line` without a file).
@@ -48,9 +56,11 @@ pub struct Located {
     pub file: Source,
     /// Byte range of what is wrong.
     pub span: Option<std::ops::Range<usize>>,
+    /// What is wrong.
     pub message: String,
     /// A short label shown under the span.
     pub label: String,
+    /// How to fix it.
     pub help: String,
     /// A short code (`screwkit::CODE` at the CLI).
     pub code: String,
@@ -63,6 +73,7 @@ fn located_at(source: &Source, span: Option<&std::ops::Range<usize>>) -> String 
 }
 
 impl Error {
+    /// Bad usage or input not located in a file: what is wrong and how to fix it.
     pub fn input(message: impl Into<String>, help: impl Into<String>) -> Self {
         Error::Input {
             message: message.into(),
@@ -70,12 +81,14 @@ impl Error {
         }
     }
 
+    /// A computation that failed.
     pub fn compute(message: impl Into<String>) -> Self {
         Error::Compute {
             message: message.into(),
         }
     }
 
+    /// A graph-file error, located in `source` when given (else on the command line).
     pub fn graph(error: GraphError, source: Option<&Source>) -> Self {
         Error::Graph {
             error: Box::new(error),

@@ -7,6 +7,8 @@
 //! numerics (crates/kinematics), no parsing of graph files (crates/graph), and no rendering,
 //! progress bars or files written (the edges).
 
+#![deny(missing_docs)]
+
 pub mod error;
 pub mod load;
 pub mod mechanism;

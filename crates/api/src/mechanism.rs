@@ -169,9 +169,13 @@ impl Mechanism {
 /// label (SI units), and the inputs when not the file's `[input]`.
 #[derive(Debug, Clone, Default)]
 pub struct SolveRequest {
+    /// The inputs' values by joint freedom label (`--set`).
     pub set: Vec<(String, f64)>,
+    /// The inputs' rates (`--rate`; 0 for those not named).
     pub rate: Vec<(String, f64)>,
+    /// The inputs' accelerations (`--accel`; 0 for those not named).
     pub accel: Vec<(String, f64)>,
+    /// The inputs, when not the file's `[input]` (`--input`).
     pub input: Vec<String>,
     /// Params to take the exact derivatives in (`solve --sensitivity`).
     pub sensitivity: Vec<String>,
@@ -227,7 +231,9 @@ impl SolveRequest {
 /// A solved configuration and the kinematics (with the inputs) that solved it.
 #[derive(Debug, Clone)]
 pub struct Solution {
+    /// The kinematics with the inputs chosen, shared with the facade.
     pub kinematics: Arc<Kinematics>,
+    /// The configuration and its motion.
     pub solved: Solved,
     /// One per asked param, in the order asked.
     pub sensitivities: Vec<screwkit_kinematics::Sensitivity>,

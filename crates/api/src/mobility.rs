@@ -15,6 +15,7 @@ use serde_json::Value;
 /// Everything `screwkit mobility` reports.
 #[derive(Debug, Clone)]
 pub struct MobilityAnalysis {
+    /// The rank decision at the reference and its counts.
     pub mobility: Mobility,
     /// None where the rank was decided sparse (see [`finite_not_analysed`]).
     pub finite: Option<FiniteMobility>,
@@ -86,36 +87,36 @@ pub fn finite_not_analysed(m: &Mobility) -> String {
 /// `finite_mobility_note` says why, and without a self-stress basis `self_stress_note` does.
 #[derive(Debug, Clone, Serialize)]
 pub struct MobilityDocument<'a> {
-    pub mechanism: &'a str,
-    pub bodies: usize,
-    pub joints: usize,
-    pub freedoms: usize,
-    pub loops: usize,
-    pub rank: usize,
-    pub mobility: usize,
-    pub redundant_constraints: usize,
-    pub gruebler_kutzbach: i64,
-    pub singular: Option<bool>,
-    pub finite_mobility: Option<usize>,
-    pub idle_freedoms: Option<usize>,
-    pub tolerance: f64,
-    pub smallest_kept_sigma: Option<f64>,
-    pub largest_dropped_sigma: Option<f64>,
-    pub singular_values: &'a [f64],
-    pub length_scale: f64,
-    pub method: &'static str,
+    mechanism: &'a str,
+    bodies: usize,
+    joints: usize,
+    freedoms: usize,
+    loops: usize,
+    rank: usize,
+    mobility: usize,
+    redundant_constraints: usize,
+    gruebler_kutzbach: i64,
+    singular: Option<bool>,
+    finite_mobility: Option<usize>,
+    idle_freedoms: Option<usize>,
+    tolerance: f64,
+    smallest_kept_sigma: Option<f64>,
+    largest_dropped_sigma: Option<f64>,
+    singular_values: &'a [f64],
+    length_scale: f64,
+    method: &'static str,
     #[serde(flatten)]
-    pub finite_detail: FiniteDetail<'a>,
-    pub rank_warning: Option<String>,
-    pub self_stress: Option<&'a SelfStress>,
+    finite_detail: FiniteDetail<'a>,
+    rank_warning: Option<String>,
+    self_stress: Option<&'a SelfStress>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub self_stress_note: Option<&'static str>,
+    self_stress_note: Option<&'static str>,
 }
 
 /// The finite-mobility fields beyond the contract's: the branches when analysed, else why not.
 #[derive(Debug, Clone, Serialize)]
 #[serde(untagged)]
-pub enum FiniteDetail<'a> {
+enum FiniteDetail<'a> {
     Analysed {
         branches: usize,
         rank_nearby: Option<usize>,
@@ -128,20 +129,20 @@ pub enum FiniteDetail<'a> {
 
 /// One branch through the configuration, numbered from 1 as `--branch K` takes it.
 #[derive(Debug, Clone, Serialize)]
-pub struct BranchDocument<'a> {
-    pub branch: usize,
-    pub dimension: usize,
-    pub rank_deficient: bool,
-    pub rank_nearby: usize,
-    pub first_order_nearby: usize,
-    pub cone_dimension: usize,
+struct BranchDocument<'a> {
+    branch: usize,
+    dimension: usize,
+    rank_deficient: bool,
+    rank_nearby: usize,
+    first_order_nearby: usize,
+    cone_dimension: usize,
     /// Each tangent as an object of freedom label → component, in the freedoms' order.
-    pub tangents: Vec<TangentDocument<'a>>,
+    tangents: Vec<TangentDocument<'a>>,
 }
 
 /// A tangent's components, written as a JSON object keyed by freedom label.
 #[derive(Debug, Clone)]
-pub struct TangentDocument<'a>(pub &'a [(String, f64)]);
+struct TangentDocument<'a>(&'a [(String, f64)]);
 
 impl Serialize for TangentDocument<'_> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {

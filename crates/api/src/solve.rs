@@ -125,6 +125,7 @@ pub fn sensitivity_params(
     Ok(out)
 }
 
+/// A sensitivity's error, with the params named as the user named them.
 pub fn sensitivity_error(e: KinematicsError, source: &Source) -> Error {
     match e {
         KinematicsError::BadInput(why) => Error::input(
@@ -140,7 +141,9 @@ pub fn sensitivity_error(e: KinematicsError, source: &Source) -> Error {
 /// A solved configuration: the position solve's result and the motion through it.
 #[derive(Debug, Clone)]
 pub struct Solved {
+    /// The solved joint values.
     pub config: Configuration,
+    /// Velocities and accelerations at the configuration.
     pub state: MotionState,
 }
 
@@ -207,6 +210,7 @@ pub fn conditioning_json(k: &Kinematics, config: &Configuration) -> Value {
     }
 }
 
+/// The `sensitivity` object of `solve --json --sensitivity` (docs/solve-json.md).
 pub fn sensitivities_json(k: &Kinematics, all: &[Sensitivity]) -> Value {
     let model = &k.model;
     let mut out = serde_json::Map::new();

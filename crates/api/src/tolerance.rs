@@ -309,10 +309,15 @@ pub struct MonteCarlo {
 /// The Monte Carlo statistics of one point.
 #[derive(Debug, Clone, Serialize)]
 pub struct PointSample {
+    /// The point's id.
     pub point: String,
+    /// The sample mean of its position (m).
     pub mean: [f64; 3],
+    /// The sample covariance (m², divisor n − 1).
     pub covariance: [[f64; 3]; 3],
+    /// Standard deviations along x, y, z (m).
     pub std: [f64; 3],
+    /// Root-mean-square distance from the nominal position (m).
     pub rms_distance: f64,
 }
 
@@ -367,11 +372,11 @@ pub fn statistics(
 /// residual, the toleranced params, the first-order scatter and the Monte Carlo beside it.
 #[derive(Debug, Serialize)]
 pub struct ToleranceDocument<'a> {
-    pub inputs: serde_json::Map<String, serde_json::Value>,
-    pub residual: f64,
-    pub params: &'a [ToleratedParam],
-    pub first_order: &'a [PointTolerance],
-    pub monte_carlo: Option<&'a MonteCarlo>,
+    inputs: serde_json::Map<String, serde_json::Value>,
+    residual: f64,
+    params: &'a [ToleratedParam],
+    first_order: &'a [PointTolerance],
+    monte_carlo: Option<&'a MonteCarlo>,
 }
 
 impl<'a> ToleranceDocument<'a> {

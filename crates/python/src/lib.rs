@@ -8,6 +8,8 @@
 //! is computed here. The pure-Python part (`python/screwkit/__init__.py`) adds the Dask path of
 //! `sweep`.
 
+#![deny(missing_docs)]
+
 mod convert;
 mod mechanism;
 mod results;

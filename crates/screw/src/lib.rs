@@ -10,7 +10,7 @@
 //! Conventions: twists are `[ω; v]` (angular first, as in *Modern Robotics*), wrenches are
 //! `[f; m]`, so that the power is f·v + m·ω.
 
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 #[macro_use]
 mod macros;

@@ -6,6 +6,8 @@
 //! end-to-end harness lives in `tests/common/mod.rs` instead, because only the top-level
 //! package's tests know where the built `screwkit` binary is (`CARGO_BIN_EXE_screwkit`).
 
+#![deny(missing_docs)]
+
 pub mod four_bar;
 pub mod graphs;
 pub mod noise;

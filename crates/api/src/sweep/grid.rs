@@ -31,15 +31,27 @@ pub enum Stepping {
 /// One `--vary`, as written (checked for syntax only).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Values {
-    Range { from: f64, to: f64, by: Stepping },
+    /// `FROM..TO`, whole numbers, COUNT values or by STEP.
+    Range {
+        /// The first value.
+        from: f64,
+        /// The last value, or the bound a step does not pass.
+        to: f64,
+        /// Whole numbers, a count of values, or a step.
+        by: Stepping,
+    },
+    /// `V1,V2,…`: the listed values.
     List(Vec<f64>),
 }
 
 #[derive(Debug, Clone, PartialEq)]
+/// One `--vary NAME=…`, parsed.
 pub struct Vary {
     /// The `--vary` text, for messages.
     pub text: String,
+    /// The param's name.
     pub name: String,
+    /// Its values, as written.
     pub values: Values,
 }
 
@@ -143,6 +155,7 @@ fn split_at<'a>(text: &'a str, at: &[usize]) -> Vec<&'a str> {
     out
 }
 
+/// Whether `x` is a whole number that JSON and messages may write without a fraction.
 pub fn is_whole(x: f64) -> bool {
     x.fract() == 0.0 && x.abs() < 9.0e15
 }
@@ -200,7 +213,9 @@ pub fn values(v: &Vary) -> Vec<f64> {
 /// One varied param with its values.
 #[derive(Debug, Clone)]
 pub struct Axis {
+    /// The param's name.
     pub name: String,
+    /// Its values, in sweep order.
     pub values: Vec<f64>,
 }
 

@@ -27,6 +27,7 @@ use std::sync::Arc;
 pub struct Request {
     /// `NAME=FROM..TO[:COUNT|/STEP]` or `NAME=V1,V2,…` per varied param.
     pub vary: Vec<String>,
+    /// What each configuration computes.
     pub task: Task,
     /// `NAME=VALUE` params held fixed.
     pub params: Vec<String>,
@@ -111,7 +112,9 @@ pub fn check_task_options(
 pub struct Plan {
     /// The mechanism's name (of the file with the fixed params).
     pub mechanism: String,
+    /// What every configuration shares.
     pub job: Arc<Job>,
+    /// The varied params and their values.
     pub axes: Vec<Axis>,
     /// Every configuration's values, in sweep order (the first axis changing slowest).
     pub configs: Vec<Vec<f64>>,
@@ -120,6 +123,7 @@ pub struct Plan {
 /// What a sweep computes besides its grid.
 #[derive(Debug, Clone)]
 pub struct Settings {
+    /// What each configuration computes.
     pub task: Task,
     /// Task mobility: the relative rank tolerance (checked by the caller).
     pub tolerance: f64,
@@ -127,6 +131,7 @@ pub struct Settings {
     pub finite: bool,
     /// Task solve: the inputs' values, and the inputs (empty: the file's `[input]`).
     pub sets: Vec<(String, f64)>,
+    /// Task solve: the inputs (empty: the file's `[input]`).
     pub input: Vec<String>,
 }
 

@@ -10,10 +10,15 @@ use screwkit_kinematics::trajectory::short;
 use serde::Serialize;
 use serde_json::{Value, json};
 
+/// A finished sweep, ready to be written as a table, CSV or JSON.
 pub struct Sweep<'a> {
+    /// The mechanism's name.
     pub mechanism: &'a str,
+    /// What every configuration shared.
     pub job: &'a Job,
+    /// The varied params.
     pub axes: &'a [Axis],
+    /// One row per configuration, in sweep order.
     pub rows: &'a [Row],
 }
 
@@ -149,6 +154,7 @@ impl Sweep<'_> {
         }
     }
 
+    /// The aligned table of `--format table`.
     pub fn table(&self) -> String {
         let mut out = format!(
             "{}: {}, {} configuration{} ({})\n",
@@ -217,6 +223,7 @@ impl Sweep<'_> {
         out
     }
 
+    /// The CSV of `--format csv`: a header row, then one row per configuration.
     pub fn csv(&self) -> String {
         let mut cols: Vec<String> = self
             .axes
@@ -317,6 +324,7 @@ impl Sweep<'_> {
         }
     }
 
+    /// The JSON of `--format json`.
     pub fn json(&self) -> Value {
         serde_json::to_value(self.document()).expect("a sweep serialises")
     }
@@ -361,45 +369,45 @@ impl Sweep<'_> {
 /// What `screwkit sweep --format json` prints.
 #[derive(Debug, Serialize)]
 pub struct SweepDocument<'a> {
-    pub mechanism: &'a str,
-    pub file: &'a str,
-    pub task: &'static str,
+    mechanism: &'a str,
+    file: &'a str,
+    task: &'static str,
     /// The `--param` values held fixed, as given.
-    pub fixed: serde_json::Map<String, Value>,
-    pub vary: Vec<AxisDocument<'a>>,
-    pub configurations: usize,
-    pub ok: usize,
-    pub failed: usize,
+    fixed: serde_json::Map<String, Value>,
+    vary: Vec<AxisDocument<'a>>,
+    configurations: usize,
+    ok: usize,
+    failed: usize,
     /// The rank tolerance (mobility sweeps only).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub tolerance: Option<f64>,
+    tolerance: Option<f64>,
     /// The inputs' values (solve sweeps only).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub set: Option<serde_json::Map<String, Value>>,
-    pub rows: Vec<RowDocument<'a>>,
+    set: Option<serde_json::Map<String, Value>>,
+    rows: Vec<RowDocument<'a>>,
 }
 
 /// A varied param and its values.
 #[derive(Debug, Serialize)]
-pub struct AxisDocument<'a> {
-    pub param: &'a str,
-    pub values: Numbers<'a>,
+struct AxisDocument<'a> {
+    param: &'a str,
+    values: Numbers<'a>,
 }
 
 /// One configuration's row.
 #[derive(Debug, Serialize)]
 pub struct RowDocument<'a> {
-    pub params: ParamsDocument<'a>,
-    pub status: &'static str,
+    params: ParamsDocument<'a>,
+    status: &'static str,
     #[serde(flatten)]
-    pub outcome: OutcomeDocument<'a>,
-    pub time_s: f64,
+    outcome: OutcomeDocument<'a>,
+    time_s: f64,
 }
 
 /// A row's fields by outcome.
 #[derive(Debug, Serialize)]
 #[serde(untagged)]
-pub enum OutcomeDocument<'a> {
+enum OutcomeDocument<'a> {
     Mobility {
         bodies: usize,
         joints: usize,
@@ -432,15 +440,15 @@ pub enum OutcomeDocument<'a> {
 
 /// The finite-mobility fields of a mobility row, when analysed.
 #[derive(Debug, Serialize)]
-pub struct FiniteRow {
-    pub finite_mobility: usize,
-    pub singular: bool,
-    pub idle_freedoms: usize,
+struct FiniteRow {
+    finite_mobility: usize,
+    singular: bool,
+    idle_freedoms: usize,
 }
 
 /// A configuration's varied params, as an object of name → number (whole numbers as integers).
 #[derive(Debug)]
-pub struct ParamsDocument<'a>(pub Vec<(&'a str, f64)>);
+struct ParamsDocument<'a>(Vec<(&'a str, f64)>);
 
 impl Serialize for ParamsDocument<'_> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -450,7 +458,7 @@ impl Serialize for ParamsDocument<'_> {
 
 /// Param values as JSON numbers, whole numbers as integers.
 #[derive(Debug)]
-pub struct Numbers<'a>(pub &'a [f64]);
+struct Numbers<'a>(&'a [f64]);
 
 impl Serialize for Numbers<'_> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {

@@ -37,6 +37,7 @@ impl Task {
         }
     }
 
+    /// The task's name, as `--task` takes it.
     pub fn name(self) -> &'static str {
         match self {
             Task::Mobility => "mobility",
@@ -47,38 +48,53 @@ impl Task {
 
 /// What every configuration shares.
 pub struct Job {
+    /// The graph file, as read.
     pub source: Source,
     /// The params fixed for the whole sweep (`--param`).
     pub fixed: Vec<ParamOverride>,
     /// The varied params, in the order of a configuration's values.
     pub names: Vec<String>,
+    /// What each configuration computes.
     pub task: Task,
+    /// Task mobility: the relative rank tolerance.
     pub tolerance: f64,
     /// Task mobility: also the finite mobility.
     pub finite: bool,
     /// Task solve: the inputs' values and the inputs (empty: the file's).
     pub sets: Vec<(String, f64)>,
+    /// Task solve: the inputs (empty: the file's `[input]`).
     pub input: Vec<String>,
 }
 
 /// What a row shows of [`FiniteMobility`] (the rest, probes and tangents, is not kept: a sweep
 /// holds every row until the end).
 pub struct Finite {
+    /// The finite mobility.
     pub finite: usize,
+    /// Whether the configuration is singular.
     pub singular: bool,
+    /// Freedoms that move without moving any body.
     pub idle_freedoms: usize,
 }
 
+/// What one configuration came to.
 pub enum Outcome {
+    /// Task mobility: the rank decision.
     Mobility {
         /// With its `singular_values` dropped, for the same reason.
         mobility: Box<Mobility>,
+        /// With `--finite`: the finite mobility.
         finite: Option<Finite>,
     },
+    /// Task solve: the solve converged.
     Solve {
+        /// The closure residual at the end.
         residual: f64,
+        /// Newton iterations of the last corrector.
         iterations: usize,
+        /// Continuation steps.
         steps: usize,
+        /// Wall time of the solve alone (s).
         solve_s: f64,
     },
     /// The configuration is refused (a param value the file does not accept, an input it does
@@ -88,15 +104,18 @@ pub enum Outcome {
     Failed(String),
 }
 
+/// One configuration's row.
 pub struct Row {
     /// The varied params' values.
     pub values: Vec<f64>,
+    /// What it came to.
     pub outcome: Outcome,
     /// The configuration's wall time (load, resolve, compute).
     pub time_s: f64,
 }
 
 impl Row {
+    /// The error message, if the configuration was refused or failed.
     pub fn error(&self) -> Option<&str> {
         match &self.outcome {
             Outcome::Invalid(e) | Outcome::Failed(e) => Some(e),
@@ -104,6 +123,7 @@ impl Row {
         }
     }
 
+    /// `ok`, `invalid` (refused input, exit 2 alone) or `failed` (exit 1 alone).
     pub fn status(&self) -> &'static str {
         match self.outcome {
             Outcome::Invalid(_) => "invalid",
@@ -114,6 +134,7 @@ impl Row {
 }
 
 impl Job {
+    /// Compute one configuration (the varied params' values in order): never panics, never fails; a failure is a row.
     pub fn run(&self, values: &[f64]) -> Row {
         let start = Instant::now();
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -247,6 +268,7 @@ pub fn run_all(
         })
 }
 
+/// `"s"` unless `n` is 1, for messages.
 pub fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
 }
