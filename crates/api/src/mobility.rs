@@ -93,14 +93,8 @@ pub fn finite_not_analysed(m: &Mobility) -> String {
 #[derive(Debug, Clone, Serialize)]
 pub struct MobilityDocument<'a> {
     mechanism: &'a str,
-    bodies: usize,
-    joints: usize,
-    freedoms: usize,
-    loops: usize,
-    rank: usize,
-    mobility: usize,
-    redundant_constraints: usize,
-    gruebler_kutzbach: i64,
+    #[serde(flatten)]
+    counts: Counts,
     singular: Option<bool>,
     finite_mobility: Option<usize>,
     idle_freedoms: Option<usize>,
@@ -116,6 +110,34 @@ pub struct MobilityDocument<'a> {
     self_stress: Option<&'a SelfStress>,
     #[serde(skip_serializing_if = "Option::is_none")]
     self_stress_note: Option<&'static str>,
+}
+
+/// The counts every mobility document starts with (`mobility --json`, a sweep's rows).
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct Counts {
+    bodies: usize,
+    joints: usize,
+    freedoms: usize,
+    loops: usize,
+    rank: usize,
+    mobility: usize,
+    redundant_constraints: usize,
+    gruebler_kutzbach: i64,
+}
+
+impl Counts {
+    pub(crate) fn of(m: &Mobility) -> Self {
+        Counts {
+            bodies: m.bodies,
+            joints: m.joints,
+            freedoms: m.freedoms,
+            loops: m.loops,
+            rank: m.rank,
+            mobility: m.mobility,
+            redundant_constraints: m.redundant_constraints,
+            gruebler_kutzbach: m.gruebler_kutzbach,
+        }
+    }
 }
 
 /// The finite-mobility fields beyond the contract's: the branches when analysed, else why not.
@@ -193,14 +215,7 @@ impl<'a> MobilityDocument<'a> {
         };
         MobilityDocument {
             mechanism: &m.mechanism,
-            bodies: m.bodies,
-            joints: m.joints,
-            freedoms: m.freedoms,
-            loops: m.loops,
-            rank: m.rank,
-            mobility: m.mobility,
-            redundant_constraints: m.redundant_constraints,
-            gruebler_kutzbach: m.gruebler_kutzbach,
+            counts: Counts::of(m),
             singular: f.map(|f| f.singular),
             finite_mobility: f.map(|f| f.finite),
             idle_freedoms: f.map(|f| f.idle_freedoms),

@@ -5,6 +5,7 @@
 
 use super::grid::{Axis, is_whole};
 use super::run::{Job, Outcome, Row, Task, plural};
+use crate::mobility::Counts;
 use crate::simulate::{field, number};
 use screwkit_kinematics::trajectory::short;
 use serde::Serialize;
@@ -276,14 +277,7 @@ impl Sweep<'_> {
                 mobility: m,
                 finite,
             } => OutcomeDocument::Mobility {
-                bodies: m.bodies,
-                joints: m.joints,
-                freedoms: m.freedoms,
-                loops: m.loops,
-                rank: m.rank,
-                mobility: m.mobility,
-                redundant_constraints: m.redundant_constraints,
-                gruebler_kutzbach: m.gruebler_kutzbach,
+                counts: Counts::of(m),
                 smallest_kept_sigma: m.smallest_kept_sigma,
                 largest_dropped_sigma: m.largest_dropped_sigma,
                 rank_warning: m.rank_warning(),
@@ -409,14 +403,8 @@ pub struct RowDocument<'a> {
 #[serde(untagged)]
 enum OutcomeDocument<'a> {
     Mobility {
-        bodies: usize,
-        joints: usize,
-        freedoms: usize,
-        loops: usize,
-        rank: usize,
-        mobility: usize,
-        redundant_constraints: usize,
-        gruebler_kutzbach: i64,
+        #[serde(flatten)]
+        counts: Counts,
         smallest_kept_sigma: Option<f64>,
         largest_dropped_sigma: Option<f64>,
         rank_warning: Option<String>,
