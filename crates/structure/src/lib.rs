@@ -6,7 +6,8 @@
 //! load cases ([`model`]); sparse assembly with faer ([`assembly`]); linear static and modal
 //! analysis with mechanism detection ([`analysis`]); and the equilibrium-matrix analysis of
 //! Pellegrino & Calladine — mechanisms and states of self-stress ([`equilibrium`]); and the mass
-//! properties of bodies built of uniform members, for the inverse dynamics ([`mass`]).
+//! properties of bodies built of uniform members, for the inverse dynamics ([`mass`]);
+//! and the compliant joint wrenches of a moving overconstrained mechanism ([`reactions`]).
 //!
 //! **Does not own**: graph files, bodies, anchors and joint kinds (the graph integration turns
 //! those into nodes, elements and links), configurations (the kinematics solves them), the CLI,
@@ -25,6 +26,7 @@ pub mod mass;
 pub mod material;
 pub mod model;
 pub mod opensees;
+pub mod reactions;
 pub mod results;
 pub mod section;
 
