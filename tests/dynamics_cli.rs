@@ -171,6 +171,56 @@ fn solve_json_has_tau_and_reactions() {
     }
 }
 
+/// The three components of a JSON vector.
+fn vec3(v: &serde_json::Value) -> [f64; 3] {
+    let a = v.as_array().expect("a vector");
+    std::array::from_fn(|i| a[i].as_f64().unwrap())
+}
+
+#[test]
+fn with_a_structure_indeterminate_joints_get_the_compliant_wrench_and_keep_the_minimum_norm() {
+    let dir = TempDir::new("compliant");
+    let text = std::fs::read_to_string("graphs/bennett.toml").unwrap()
+        + "\n[dynamics]\ngravity = [0, 0, -9.80665]\n\n[structure]\n";
+    let file = dir.write("bennett.toml", &text);
+    let v = json_of(&[
+        "solve",
+        &file,
+        "--set",
+        "J1=2",
+        "--rate",
+        "J1=1.5",
+        "--dynamics",
+        "--json",
+    ]);
+    let rank = field(&v, "reactions_rank");
+    assert_eq!(rank["states_of_self_stress"], 3);
+    assert!(
+        rank["compliant"]["residual"].as_f64().unwrap() < 1e-9,
+        "{rank}"
+    );
+    let mut differs = 0.0f64;
+    for j in ["J1", "J2", "J3", "J4"] {
+        let r = field(field(&v, "reactions"), j);
+        assert_eq!(r["determinate"], false, "{j}");
+        assert_eq!(r["method"], "compliant", "{j}");
+        let (c, n) = (vec3(&r["force"]), vec3(&r["minimum_norm"]["force"]));
+        differs = differs.max((0..3).map(|i| (c[i] - n[i]).abs()).fold(0.0, f64::max));
+    }
+    assert!(differs > 1e-6, "the two solutions coincide: {differs:e}");
+    let text = stdout_of(&["solve", &file, "--set", "J1=2", "--dynamics"]);
+    assert!(text.contains("compliant solution"), "{text}");
+
+    // Determinate (no loop): the same wrench either way, and no compliant solve.
+    let text = std::fs::read_to_string(PENDULUM).unwrap() + "\n[structure]\n";
+    let file = dir.write("pendulum.toml", &text);
+    let v = json_of(&["solve", &file, "--set", "O=1", "--dynamics", "--json"]);
+    let o = field(field(&v, "reactions"), "O");
+    assert_eq!(o["method"], "exact");
+    assert!(o.get("minimum_norm").is_none());
+    assert!(field(&v, "reactions_rank").get("compliant").is_none());
+}
+
 #[test]
 fn solve_text_shows_the_drive_and_the_joints() {
     let out = stdout_of(&[

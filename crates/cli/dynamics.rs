@@ -5,8 +5,9 @@
 use crate::diagnostics::CliError;
 use screwkit_graph::{Mechanism, Source};
 use screwkit_kinematics::dynamics::{DriveState, DynamicsError, Reactions};
-use screwkit_kinematics::{InverseDynamics, Kinematics, MassModel};
+use screwkit_kinematics::{InverseDynamics, Kinematics, MassModel, MotionState};
 use screwkit_structure::from_mechanism::BuildError;
+use screwkit_structure::reactions::{CompliantReactions, compliant_reactions};
 use serde_json::{Value, json};
 
 /// How to give a file mass properties, for the message when it has none.
@@ -68,28 +69,86 @@ pub fn dynamics_error(e: DynamicsError, source: &Source, at: &str) -> CliError {
     }
 }
 
+/// The compliant joint wrenches from the file's `[structure]` where they differ from the
+/// rigid-body ones: `None` without a `[structure]` or without states of self-stress (every
+/// joint determinate, the two agree); the message when the frame model cannot give them (a
+/// loop of rigid bodies, an idle freedom the held inputs leave free), so that the minimum-norm
+/// wrenches are still reported.
+pub fn compliant(
+    m: &Mechanism,
+    k: &Kinematics,
+    inv: &InverseDynamics,
+    state: &MotionState,
+    drive: &DriveState,
+    reactions: &Reactions,
+) -> Option<Result<CompliantReactions, String>> {
+    (m.structure.is_some() && reactions.states > 0).then(|| {
+        compliant_reactions(m, k, inv, state, drive, reactions).map_err(|e| match e {
+            BuildError::Input(g) => g.message,
+            other => other.to_string(),
+        })
+    })
+}
+
+/// How a joint's reported wrench was found (`"method"` in the JSON).
+fn method(determinate: bool, compliant: bool) -> &'static str {
+    match (determinate, compliant) {
+        (true, _) => "exact",
+        (false, true) => "compliant",
+        (false, false) => "minimum_norm",
+    }
+}
+
 /// `"tau"`, `"kinetic"`, `"potential"`, `"power"` and `"reactions"` for `solve --json`.
 pub fn json_fields(
     k: &Kinematics,
     drive: &DriveState,
     reactions: &Reactions,
+    compliant: Option<&Result<CompliantReactions, String>>,
 ) -> Vec<(String, Value)> {
     let model = &k.model;
     let mut tau = serde_json::Map::new();
     for (i, &f) in k.inputs.iter().enumerate() {
         tau.insert(model.freedoms[f].label.clone(), json!(drive.tau[i]));
     }
+    let solved = compliant.and_then(|c| c.as_ref().ok());
+    let v = |x: &nalgebra::Vector3<f64>| json!([x.x, x.y, x.z]);
     let mut joints = serde_json::Map::new();
-    for r in &reactions.joints {
-        joints.insert(
-            r.joint.clone(),
-            json!({
-                "force": [r.force.x, r.force.y, r.force.z],
-                "moment": [r.moment.x, r.moment.y, r.moment.z],
-                "determinate": r.determinate,
-                "at": [r.point.x, r.point.y, r.point.z],
-            }),
-        );
+    for (j, r) in reactions.joints.iter().enumerate() {
+        let by_stiffness = solved.filter(|_| !r.determinate).map(|c| &c.joints[j]);
+        let mut o = json!({
+            "force": v(&by_stiffness.map_or(r.force, |c| c.force)),
+            "moment": v(&by_stiffness.map_or(r.moment, |c| c.moment)),
+            "determinate": r.determinate,
+            "at": v(&r.point),
+            "method": method(r.determinate, by_stiffness.is_some()),
+        });
+        if by_stiffness.is_some() {
+            o["minimum_norm"] = json!({"force": v(&r.force), "moment": v(&r.moment)});
+        }
+        joints.insert(r.joint.clone(), o);
+    }
+    let mut rank = json!({
+        "rank": reactions.rank,
+        "states_of_self_stress": reactions.states,
+        "tolerance": reactions.tolerance,
+        "smallest_kept_sigma": reactions.smallest_kept,
+        "largest_dropped_sigma": reactions.largest_dropped,
+        "residual": reactions.residual,
+    });
+    match compliant {
+        Some(Ok(c)) => {
+            rank["compliant"] = json!({
+                "residual": c.residual,
+                "release_residual": c.release_residual,
+                "smallest_relative_eigenvalue": c.smallest_relative_eigenvalue,
+                "nodes": c.size[0],
+                "elements": c.size[1],
+                "links": c.size[2],
+            });
+        }
+        Some(Err(e)) => rank["compliant_error"] = json!(e),
+        None => {}
     }
     vec![
         ("tau".to_string(), Value::Object(tau)),
@@ -97,22 +156,17 @@ pub fn json_fields(
         ("potential".to_string(), json!(drive.potential)),
         ("power".to_string(), json!(drive.power)),
         ("reactions".to_string(), Value::Object(joints)),
-        (
-            "reactions_rank".to_string(),
-            json!({
-                "rank": reactions.rank,
-                "states_of_self_stress": reactions.states,
-                "tolerance": reactions.tolerance,
-                "smallest_kept_sigma": reactions.smallest_kept,
-                "largest_dropped_sigma": reactions.largest_dropped,
-                "residual": reactions.residual,
-            }),
-        ),
+        ("reactions_rank".to_string(), rank),
     ]
 }
 
 /// The same as text, after the kinematics of `solve`.
-pub fn text(k: &Kinematics, drive: &DriveState, reactions: &Reactions) -> String {
+pub fn text(
+    k: &Kinematics,
+    drive: &DriveState,
+    reactions: &Reactions,
+    compliant: Option<&Result<CompliantReactions, String>>,
+) -> String {
     let model = &k.model;
     let mut out = String::from("\ninput        tau (N·m or N)\n");
     for (i, &f) in k.inputs.iter().enumerate() {
@@ -129,27 +183,52 @@ pub fn text(k: &Kinematics, drive: &DriveState, reactions: &Reactions) -> String
         "\njoint        force on its second body (N)            moment about its point (N·m)\n",
     );
     let f = |v: &nalgebra::Vector3<f64>| format!("({:>11.6}, {:>11.6}, {:>11.6})", v.x, v.y, v.z);
-    for r in &reactions.joints {
+    let solved = compliant.and_then(|c| c.as_ref().ok());
+    for (j, r) in reactions.joints.iter().enumerate() {
+        let by_stiffness = solved.filter(|_| !r.determinate).map(|c| &c.joints[j]);
         out.push_str(&format!(
             "{:<12} {} {}{}\n",
             r.joint,
-            f(&r.force),
-            f(&r.moment),
-            if r.determinate {
-                ""
-            } else {
-                "  not determinate"
+            f(&by_stiffness.map_or(r.force, |c| c.force)),
+            f(&by_stiffness.map_or(r.moment, |c| c.moment)),
+            match (r.determinate, by_stiffness.is_some()) {
+                (true, _) => "",
+                (false, true) => "  not determinate (compliant)",
+                (false, false) => "  not determinate",
             }
         ));
     }
     if reactions.states > 0 {
-        out.push_str(&format!(
-            "  {} state{} of self-stress: the joints marked carry {}, their wrenches are the \
-             minimum-norm solution of the rigid-body equations\n",
-            reactions.states,
-            if reactions.states == 1 { "" } else { "s" },
-            if reactions.states == 1 { "it" } else { "them" },
-        ));
+        let s = if reactions.states == 1 { "" } else { "s" };
+        let them = if reactions.states == 1 { "it" } else { "them" };
+        out.push_str(&match compliant {
+            Some(Ok(_)) => format!(
+                "  {} state{s} of self-stress: the joints marked carry {them}, their wrenches are \
+                 the compliant solution from the [structure]'s stiffness (inputs held); the \
+                 minimum-norm rigid-body ones:\n",
+                reactions.states
+            ),
+            _ => format!(
+                "  {} state{s} of self-stress: the joints marked carry {them}, their wrenches are \
+                 the minimum-norm solution of the rigid-body equations\n",
+                reactions.states
+            ),
+        });
+        if solved.is_some() {
+            for r in reactions.joints.iter().filter(|r| !r.determinate) {
+                out.push_str(&format!(
+                    "  {:<10} {} {}\n",
+                    r.joint,
+                    f(&r.force),
+                    f(&r.moment)
+                ));
+            }
+        }
+        if let Some(Err(e)) = compliant {
+            out.push_str(&format!(
+                "  (the [structure] gives no compliant solution here: {e})\n"
+            ));
+        }
     }
     out
 }

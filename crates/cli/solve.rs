@@ -55,14 +55,22 @@ pub fn solve(a: SolveArgs) -> Result<(), CliError> {
             let fail = |e| crate::dynamics::dynamics_error(e, &source, at);
             let drive = inv.at(&k, state).map_err(fail)?;
             let reactions = inv.reactions(&k, state, &drive).map_err(fail)?;
-            Some((drive, reactions))
+            let compliant = crate::dynamics::compliant(&m, &k, inv, state, &drive, &reactions);
+            Some((drive, reactions, compliant))
         }
         None => None,
     };
     if a.json {
         let mut out = solve_json(&k, &solved, &sensitivities);
-        if let (serde_json::Value::Object(o), Some((drive, reactions))) = (&mut out, &dynamics) {
-            o.extend(crate::dynamics::json_fields(&k, drive, reactions));
+        if let (serde_json::Value::Object(o), Some((drive, reactions, compliant))) =
+            (&mut out, &dynamics)
+        {
+            o.extend(crate::dynamics::json_fields(
+                &k,
+                drive,
+                reactions,
+                compliant.as_ref(),
+            ));
         }
         println!("{out}");
     } else {
@@ -70,8 +78,11 @@ pub fn solve(a: SolveArgs) -> Result<(), CliError> {
         for s in &sensitivities {
             print!("{}", sensitivity_text(&k, s));
         }
-        if let Some((drive, reactions)) = &dynamics {
-            print!("{}", crate::dynamics::text(&k, drive, reactions));
+        if let Some((drive, reactions, compliant)) = &dynamics {
+            print!(
+                "{}",
+                crate::dynamics::text(&k, drive, reactions, compliant.as_ref())
+            );
         }
     }
     Ok(())
