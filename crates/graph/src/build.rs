@@ -270,6 +270,8 @@ struct Builder<'a> {
     point_ids: HashMap<String, Span>,
     /// Module copies made so far, counted against [`MAX_GRAPH_ELEMENTS`].
     copies: usize,
+    /// `[[module.body]]` tables, one per copy, placed (checked with the top-level ones).
+    module_bodies: Vec<crate::dynamics::BodyMass>,
 }
 
 impl<'a> Builder<'a> {
@@ -286,6 +288,7 @@ impl<'a> Builder<'a> {
             points: Vec::new(),
             point_ids: HashMap::new(),
             copies: 0,
+            module_bodies: Vec::new(),
         }
     }
 
@@ -335,7 +338,8 @@ impl<'a> Builder<'a> {
             .as_ref()
             .map(|s| self.structure(s))
             .transpose()?;
-        let dynamics = self.dynamics(&raw.body, raw.dynamics.as_ref())?;
+        let module_bodies = std::mem::take(&mut self.module_bodies);
+        let dynamics = self.dynamics(&raw.body, module_bodies, raw.dynamics.as_ref())?;
         let mechanism = Mechanism {
             name: name.get_ref().clone(),
             file: self.src.name.clone(),
@@ -727,6 +731,22 @@ impl<'a> Builder<'a> {
             let next = &placements[k % n];
             for j in &raw.link {
                 self.add_joint(j, &naming, Some(locals), &placements[k - 1], Some(next))?;
+            }
+        }
+        // Mass properties last: every body of every copy exists by now.
+        for k in 1..=n {
+            let locals = Locals { k, n };
+            let naming = Naming {
+                copy: Some(CopyNaming {
+                    k,
+                    n,
+                    shared: &shared,
+                    link: false,
+                }),
+            };
+            for t in &raw.body {
+                let b = self.body_mass(t, Some((&naming, locals, &placements[k - 1])))?;
+                self.module_bodies.push(b);
             }
         }
         Ok(())

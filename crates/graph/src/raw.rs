@@ -107,6 +107,9 @@ pub struct RawModule {
     pub point: Vec<Spanned<RawPoint>>,
     #[serde(default)]
     pub link: Vec<Spanned<RawJoint>>,
+    /// `[[module.body]]`: mass properties of a body of every copy, placed with the copy.
+    #[serde(default)]
+    pub body: Vec<Spanned<RawBody>>,
 }
 
 /// `[params]` in the order written (a map would lose it, and the order is what users read).

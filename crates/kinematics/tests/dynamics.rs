@@ -678,3 +678,87 @@ fn an_unbalanced_rotor_loads_its_bearing_with_the_gyroscopic_moment() {
         assert!(bearing.force.norm() <= 1e-12, "{}", bearing.force);
     }
 }
+
+/// One body's `[[body]]`-style fields: mass, com, `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]`.
+fn body_fields(mass: f64, com: Vector3<f64>, i: &Matrix3<f64>) -> String {
+    format!(
+        "mass = {mass}\ncom = [{}, {}, {}]\ninertia = [{}, {}, {}, {}, {}, {}]\n",
+        com.x,
+        com.y,
+        com.z,
+        i[(0, 0)],
+        i[(1, 1)],
+        i[(2, 2)],
+        -i[(0, 1)],
+        -i[(0, 2)],
+        -i[(1, 2)],
+    )
+}
+
+#[test]
+fn module_bodies_drive_the_ring_as_per_copy_tables_written_out_by_hand() {
+    let units = 6;
+    let over = [format!("units={units}")];
+    let plain = load_graph("tsdam-ring.toml", &[over[0].as_str()]);
+    let at = plain
+        .joint_positions::<f64>(&plain.param_values_f64())
+        .unwrap();
+    let base = read_graph("tsdam-ring.toml");
+    let (mut module, mut copies) = (String::new(), String::new());
+    for (n, body) in ["L2", "L3", "L7", "L11", "hubT"].iter().enumerate() {
+        // Unit 1's body: a centre of mass off its joints, a full inertia tensor.
+        let own = format!("{body}#1");
+        let b = plain.body_index(&own).unwrap();
+        let on: Vec<&Vector3<f64>> = (plain.joints.iter().zip(&at))
+            .filter(|(j, _)| j.bodies.contains(&b))
+            .map(|(_, p)| p)
+            .collect();
+        let k = n as f64;
+        let com = on.iter().copied().sum::<Vector3<f64>>() / on.len() as f64
+            + Vector3::new(0.01, -0.02 * k, 0.03);
+        let a = Matrix3::new(0.3, 0.05, 0.0, 0.02, 0.2 + 0.1 * k, 0.04, -0.03, 0.01, 0.25);
+        let sigma = a * a.transpose();
+        let i = Matrix3::identity() * sigma.trace() - sigma;
+        let mass = 2.0 + k;
+        module.push_str(&format!(
+            "\n[[module.body]]\nid = \"{body}\"\n{}",
+            body_fields(mass, com, &i)
+        ));
+        // Copy c is unit 1 turned by (c − 1) 360°/N about z (the module's placement).
+        for c in 1..=units {
+            let r = nalgebra::Rotation3::from_axis_angle(
+                &Vector3::z_axis(),
+                (c - 1) as f64 * std::f64::consts::TAU / units as f64,
+            );
+            let turned = r.matrix() * i * r.matrix().transpose();
+            copies.push_str(&format!(
+                "\n[[body]]\nid = \"{body}#{c}\"\n{}",
+                body_fields(mass, r * com, &turned)
+            ));
+        }
+    }
+    let gravity = "\n[dynamics]\ngravity = [0.5, -2.0, -9.80665]\n";
+    let with = |extra: &str| {
+        let text = format!("{base}{gravity}{extra}");
+        load(
+            &Source::new("tsdam-ring+mass.toml", text),
+            &screwkit_test_support::graphs::overrides(&[over[0].as_str()]),
+        )
+        .unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (by_module, by_copy) = (with(&module), with(&copies));
+    let k = kinematics_of(&by_module);
+    let s = state_at(&k, 0.2, 0.05, -0.01);
+    let tau = |m: &Mechanism| InverseDynamics::new(m).unwrap().at(&k, &s).unwrap();
+    let (a, b) = (tau(&by_module), tau(&by_copy));
+    assert!(a.tau[0].abs() > 1e-3, "a torque to compare: {}", a.tau[0]);
+    assert_close(a.tau[0], b.tau[0], b.tau[0].abs(), 1e-12, "tau");
+    assert_close(a.kinetic, b.kinetic, b.kinetic, 1e-12, "kinetic");
+    assert_close(
+        a.potential,
+        b.potential,
+        b.potential.abs(),
+        1e-12,
+        "potential",
+    );
+}

@@ -2,7 +2,7 @@
 //! and checked against what a real mass distribution can have, each error at the value it is
 //! about (see [`crate::dynamics`]).
 
-use super::{Builder, list, required_in};
+use super::{Builder, Locals, Naming, Placement, list, required_in};
 use crate::dynamics::{BodyMass, DynamicsSpec, inertia_tensor};
 use crate::error::{ErrorKind, GraphError, Result, Span};
 use crate::expr::Expr;
@@ -25,16 +25,22 @@ const INERTIA_HELP: &str = "write `inertia = [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` in 
     (not their negatives); a uniform rod of mass m and length l along x has \
     [0, m*l^2/12, m*l^2/12, 0, 0, 0]";
 
+/// A module copy's naming, variables and placement, for a `[[module.body]]` table.
+pub(super) type CopyOf<'n, 'a> = (&'n Naming<'a>, Locals, &'n Placement);
+
 impl Builder<'_> {
     pub(super) fn dynamics(
         &self,
         bodies: &[Spanned<RawBody>],
+        module_bodies: Vec<BodyMass>,
         table: Option<&Spanned<RawDynamics>>,
     ) -> Result<DynamicsSpec> {
         let mut spec = DynamicsSpec::default();
         let mut seen: HashMap<usize, Span> = HashMap::new();
-        for t in bodies {
-            let b = self.body_mass(t)?;
+        let top = (bodies.iter())
+            .map(|t| self.body_mass(t, None))
+            .collect::<Result<Vec<_>>>()?;
+        for b in top.into_iter().chain(module_bodies) {
             if let Some(first) = seen.get(&b.body) {
                 let (line, _) = self.src.line_col(first.start);
                 return Err(GraphError::new(
@@ -43,7 +49,8 @@ impl Builder<'_> {
                 )
                 .at(b.span.clone(), "given again here")
                 .help(format!(
-                    "give each body's mass properties once; the first table is on line {line}"
+                    "give each body's mass properties once (a `[[module.body]]` table gives \
+                     them for every copy); the first table is on line {line}"
                 )));
             }
             seen.insert(b.body, b.span.clone());
@@ -59,15 +66,49 @@ impl Builder<'_> {
         Ok(spec)
     }
 
-    fn body_mass(&self, table: &Spanned<RawBody>) -> Result<BodyMass> {
+    /// A `[[body]]` table, or with `copy` a `[[module.body]]` table for one copy: its id names
+    /// the copy's body, `k` and `N` are the copy's, and the centre of mass and the inertia are
+    /// placed with the copy's transform (c ↦ R (c − c₀) + c₀ + t, I ↦ R I Rᵀ).
+    pub(super) fn body_mass(
+        &self,
+        table: &Spanned<RawBody>,
+        copy: Option<CopyOf<'_, '_>>,
+    ) -> Result<BodyMass> {
         let span = table.span();
         let raw = table.get_ref();
-        let id = required_in(&raw.id, "id", &span, "[[body]]", "id = \"crank\"")?;
-        let ctx = format!("[[body]] `{}`", id.get_ref());
-        let Some(&body) = self.body_index.get(id.get_ref()) else {
+        let what = if copy.is_some() {
+            "[[module.body]]"
+        } else {
+            "[[body]]"
+        };
+        let id = required_in(&raw.id, "id", &span, what, "id = \"crank\"")?;
+        let locals = copy.map(|c| c.1);
+        let name = match copy {
+            None => id.get_ref().clone(),
+            Some((naming, _, _)) => {
+                if let Some(c) = &naming.copy
+                    && c.shared.contains(id.get_ref())
+                {
+                    return Err(GraphError::new(
+                        ErrorKind::BadModule,
+                        format!(
+                            "{what} `{}`: a shared body is one body for every copy",
+                            id.get_ref()
+                        ),
+                    )
+                    .at(id.span(), "shared body")
+                    .help(
+                        "give a shared body's mass properties once, in a top-level [[body]] table",
+                    ));
+                }
+                naming.body(id)?
+            }
+        };
+        let ctx = format!("{what} `{name}`");
+        let Some(&body) = self.body_index.get(&name) else {
             return Err(GraphError::new(
                 ErrorKind::UnknownBody,
-                format!("{ctx}: no joint names a body `{}`", id.get_ref()),
+                format!("{ctx}: no joint names a body `{name}`"),
             )
             .at(id.span(), "unknown body")
             .help(format!(
@@ -75,9 +116,13 @@ impl Builder<'_> {
                 list(&self.bodies)
             )));
         };
+        let local = |e: Expr| match locals {
+            Some(l) => l.substitute(&e),
+            None => e,
+        };
         let mass_raw = required_in(&raw.mass, "mass", &span, &ctx, "mass = 0.5")?;
         let mass = self.expr(mass_raw)?;
-        let m = self.eval(&mass, None)?;
+        let m = self.eval(&mass, locals)?;
         if !(m.is_finite() && m >= 0.0) {
             return Err(bad(
                 mass_raw.span(),
@@ -88,10 +133,15 @@ impl Builder<'_> {
         }
         let com_raw = required_in(&raw.com, "com", &span, &ctx, "com = [x, y, z]")?;
         let com = self.expr3(com_raw, "com")?;
-        self.eval3(&com, None)?;
+        self.eval3(&com, locals)?;
         let inertia = match &raw.inertia {
-            Some(v) => self.inertia(v, &ctx)?,
+            Some(v) => self.inertia(v, &ctx, locals)?,
             None => std::array::from_fn(|_| Expr::number(0.0)),
+        };
+        let (mass, com, inertia) = (local(mass), com.map(local), inertia.map(local));
+        let (com, inertia) = match copy {
+            None => (com, inertia),
+            Some((_, _, placement)) => (placement.point(com), rotated(placement, inertia)),
         };
         Ok(BodyMass {
             body,
@@ -103,7 +153,7 @@ impl Builder<'_> {
     }
 
     /// Six expressions whose values form a physical inertia tensor.
-    fn inertia(&self, v: &SVec, ctx: &str) -> Result<[Expr; 6]> {
+    fn inertia(&self, v: &SVec, ctx: &str, locals: Option<Locals>) -> Result<[Expr; 6]> {
         let items = v.get_ref();
         if items.len() != 6 {
             return Err(bad(
@@ -117,7 +167,7 @@ impl Builder<'_> {
         let mut values = [0.0; 6];
         for (k, n) in items.iter().enumerate() {
             let e = self.expr(n)?;
-            values[k] = self.eval(&e, None)?;
+            values[k] = self.eval(&e, locals)?;
             exprs.push(e);
         }
         if let Some(why) = inertia_problem(&values) {
@@ -130,6 +180,39 @@ impl Builder<'_> {
         }
         Ok(exprs.try_into().expect("six expressions"))
     }
+}
+
+/// `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` of R I Rᵀ, symbolically (the check of the unrotated
+/// values holds for it: rotation keeps the principal moments).
+fn rotated(placement: &Placement, i: [Expr; 6]) -> [Expr; 6] {
+    let Some(r) = &placement.rotation else {
+        return i;
+    };
+    let [xx, yy, zz, xy, xz, yz] = i;
+    let neg = Expr::neg;
+    let t = [
+        [xx, neg(xy.clone()), neg(xz.clone())],
+        [neg(xy), yy, neg(yz.clone())],
+        [neg(xz), neg(yz), zz],
+    ];
+    let entry = |a: usize, b: usize| {
+        let mut acc = Expr::number(0.0);
+        for (k, row) in t.iter().enumerate() {
+            for (l, tkl) in row.iter().enumerate() {
+                let term = Expr::mul(r[a][k].clone(), Expr::mul(tkl.clone(), r[b][l].clone()));
+                acc = Expr::add(acc, term);
+            }
+        }
+        acc
+    };
+    [
+        entry(0, 0),
+        entry(1, 1),
+        entry(2, 2),
+        neg(entry(0, 1)),
+        neg(entry(0, 2)),
+        neg(entry(1, 2)),
+    ]
 }
 
 /// Why six values are not the inertia of a real mass distribution about its centre of mass,
