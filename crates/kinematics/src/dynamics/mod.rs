@@ -9,6 +9,8 @@
 //! the Newton–Euler wrench body b needs ([`SpatialInertia::wrench`]). The u_i are one velocity
 //! solve per input with the factorisation of the configuration (sparse above the solver's
 //! threshold), so τ costs what a velocity solve costs: no mass matrix is formed or factored.
+//! With a single input that moves, the state's own twists are q̇ times its unit-rate ones, and
+//! τ = Σ_b V_b · W_b / q̇ costs no solve at all ([`InverseDynamics::at`]).
 //! Because the actual rates are Σ_i q̇_i u_i, Σ_i τ_i q̇_i = Σ_b V_b · W_b = d(T + V)/dt:
 //! the energy balance holds by construction, and the tests check it by differences of T + V.
 //!
@@ -91,17 +93,29 @@ impl InverseDynamics {
 
     /// Drive forces, energies and power at a motion state of `k` (the state's inputs are
     /// `k.inputs`).
+    ///
+    /// With one input moving (q̇ ≠ 0, a normal float), the state's own body twists are that
+    /// input's unit-rate twists scaled by q̇ (the velocity solve is linear and the passive rates
+    /// are its solution), so τ = Σ_b V_b · W_b / q̇ needs no further solve: the trajectory's
+    /// factorisation has already paid for the basis. Otherwise (several inputs, or the input at
+    /// rest) one velocity solve per input ([`Kinematics::velocity_basis`]).
     pub fn at(&self, k: &Kinematics, state: &MotionState) -> Result<DriveState, DynamicsError> {
-        let basis = k.velocity_basis(&state.q)?;
         let poses: Vec<Transform<f64>> = state.bodies.iter().map(|b| b.pose).collect();
         let twists: Vec<Twist<f64>> = state.bodies.iter().map(|b| b.twist).collect();
         let accels: Vec<Twist<f64>> = state.bodies.iter().map(|b| b.acceleration).collect();
         let wrenches = self.mass.wrenches(&poses, &twists, &accels);
-        let screws = world_screws(&k.model, &k.geometry, &poses, &state.q);
-        let tau: Vec<f64> = basis
-            .iter()
-            .map(|u| virtual_power(&body_twists(&k.model, &screws, u), &wrenches))
-            .collect();
+        let tau: Vec<f64> = match k.inputs.as_slice() {
+            [f] if state.qd[*f].is_normal() => {
+                vec![virtual_power(&twists, &wrenches) / state.qd[*f]]
+            }
+            _ => {
+                let basis = k.velocity_basis(&state.q)?;
+                let screws = world_screws(&k.model, &k.geometry, &poses, &state.q);
+                (basis.iter())
+                    .map(|u| virtual_power(&body_twists(&k.model, &screws, u), &wrenches))
+                    .collect()
+            }
+        };
         let power = (k.inputs.iter().zip(&tau))
             .map(|(&f, t)| t * state.qd[f])
             .sum();
