@@ -125,7 +125,8 @@ fn export_requires_a_format() {
 // evaluated here with MuJoCo's documented semantics: a body's frame is its parent's moved by
 // `pos`; its joints act in order, each in the body frame as moved by the ones before it (a
 // hinge rotates about `axis` through `pos`, a slide translates along `axis`); a weld holds
-// body2 at `relpose` in body1's frame. The counts are checked against the JSON export, the
+// body2 at `relpose` in body1's frame; a connect holds body1's `anchor` (in its frame) on the
+// point of body2 where it is at qpos = 0. The counts are checked against the JSON export, the
 // positions against `screwkit solve` and against the JSON model's own tree and loops.
 
 const IDENTITY: M4 = [
@@ -195,6 +196,8 @@ struct Mjcf {
     sites: Vec<(String, usize, [f64; 3])>,
     /// (name, body1, body2, relpose)
     welds: Vec<(String, usize, usize, Vec<f64>)>,
+    /// (name, body1, body2, anchor in body1's frame)
+    connects: Vec<(String, usize, usize, [f64; 3])>,
     /// (joint1, joint2, polycoef): joint1 = Σ c_i joint2^i
     couplings: Vec<(String, String, Vec<f64>)>,
     /// (name, joint)
@@ -260,6 +263,7 @@ fn parse_mjcf(xml: &str) -> Mjcf {
         ));
     }
     let mut welds = Vec::new();
+    let mut connects = Vec::new();
     let mut couplings = Vec::new();
     for n in section("equality") {
         match n.tag_name().name() {
@@ -268,6 +272,12 @@ fn parse_mjcf(xml: &str) -> Mjcf {
                 body(n.attribute("body1").unwrap()),
                 body(n.attribute("body2").unwrap()),
                 numbers(n.attribute("relpose").unwrap()),
+            )),
+            "connect" => connects.push((
+                n.attribute("name").unwrap().to_string(),
+                body(n.attribute("body1").unwrap()),
+                body(n.attribute("body2").unwrap()),
+                vec3_attr(n, "anchor"),
             )),
             "joint" => couplings.push((
                 n.attribute("joint1").unwrap().to_string(),
@@ -289,6 +299,7 @@ fn parse_mjcf(xml: &str) -> Mjcf {
         .collect();
     out.sites = sites;
     out.welds = welds;
+    out.connects = connects;
     out.couplings = couplings;
     out.actuators = actuators;
     out
@@ -362,6 +373,25 @@ impl Mjcf {
             })
             .collect()
     }
+
+    /// Each connect's violation (m): body1's anchor against its partner on body2, the point of
+    /// body2 where the anchor is at qpos = 0 (MuJoCo's compiler computes it so).
+    fn connect_errors(&self, poses: &[M4]) -> Vec<(String, f64)> {
+        let reference = self.poses(&std::collections::HashMap::new());
+        let point = |g: &M4, p: [f64; 3]| mul(g, &translation(p));
+        self.connects
+            .iter()
+            .map(|(name, b1, b2, anchor)| {
+                let at = point(&reference[*b1], *anchor);
+                let on2 = mul(&inverse(&reference[*b2]), &at);
+                let (x1, x2) = (point(&poses[*b1], *anchor), mul(&poses[*b2], &on2));
+                let e = (0..3)
+                    .map(|i| (x1[i][3] - x2[i][3]).abs())
+                    .fold(0.0, f64::max);
+                (name.clone(), e)
+            })
+            .collect()
+    }
 }
 
 /// What the JSON export says the MJCF must contain.
@@ -369,20 +399,74 @@ struct Expected {
     bodies: usize,
     joints: usize,
     welds: usize,
+    connects: usize,
     couplings: usize,
     sites: usize,
     actuators: usize,
+}
+
+/// The chords (joints whose freedoms no tree entry crosses): (kind, freedoms, carries an input).
+fn chords(model: &Value) -> Vec<(String, usize, bool)> {
+    let in_tree: std::collections::HashSet<u64> = model["tree"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|t| t["factors"].as_array().unwrap())
+        .map(|f| f["freedom"].as_u64().unwrap())
+        .collect();
+    let inputs = model["inputs"].as_array().unwrap();
+    let mut out: Vec<(String, String, usize, bool)> = Vec::new();
+    for (i, f) in model["freedoms"].as_array().unwrap().iter().enumerate() {
+        if in_tree.contains(&(i as u64)) {
+            continue;
+        }
+        let joint = f["joint"].as_str().unwrap().to_string();
+        let input = inputs.iter().any(|x| *x == f["label"]);
+        match out.iter_mut().find(|c| c.0 == joint) {
+            Some(c) => {
+                c.2 += 1;
+                c.3 |= input;
+            }
+            None => out.push((joint, f["kind"].as_str().unwrap().to_string(), 1, input)),
+        }
+    }
+    out.into_iter().map(|(_, k, n, i)| (k, n, i)).collect()
+}
+
+/// A chord is closed by connects (spherical: one, revolute: two) unless it carries an input
+/// or is of another kind: then by a closure body and a weld.
+fn connects_of(kind: &str, input: bool) -> usize {
+    match kind {
+        _ if input => 0,
+        "spherical" => 1,
+        "revolute" => 2,
+        _ => 0,
+    }
 }
 
 fn expected_counts(model: &Value) -> Expected {
     let freedoms = model["freedoms"].as_array().unwrap();
     let helical = freedoms.iter().filter(|f| f["kind"] == "helical").count();
     let loops = model["loops"].as_array().unwrap().len();
+    let chords = chords(model);
+    assert_eq!(chords.len(), loops, "one chord per loop");
+    let welded: Vec<_> = chords
+        .iter()
+        .filter(|(k, _, i)| connects_of(k, *i) == 0)
+        .collect();
+    let connected: usize = chords.iter().map(|(k, _, i)| connects_of(k, *i)).sum();
+    let unjointed: usize = chords
+        .iter()
+        .filter(|(k, _, i)| connects_of(k, *i) > 0)
+        .map(|c| c.1)
+        .sum();
     Expected {
-        // every graph body, plus one closure body per chord (one chord per loop)
-        bodies: model["bodies"].as_array().unwrap().len() + loops,
-        joints: freedoms.len() + helical,
-        welds: loops,
+        // every graph body, plus one closure body per welded chord
+        bodies: model["bodies"].as_array().unwrap().len() + welded.len(),
+        // a connected chord's freedoms have no MuJoCo joint
+        joints: freedoms.len() + helical - unjointed,
+        welds: welded.len(),
+        connects: connected,
         couplings: helical,
         sites: model["points"].as_array().unwrap().len(),
         actuators: model["inputs"].as_array().unwrap().len(),
@@ -395,6 +479,7 @@ fn check_counts(what: &str, mjcf: &Mjcf, model: &Value) {
     assert_eq!(mjcf.bodies.len(), e.bodies, "{what}: bodies");
     assert_eq!(joints, e.joints, "{what}: joints");
     assert_eq!(mjcf.welds.len(), e.welds, "{what}: welds");
+    assert_eq!(mjcf.connects.len(), e.connects, "{what}: connects");
     assert_eq!(
         mjcf.couplings.len(),
         e.couplings,
@@ -499,15 +584,20 @@ fn mjcf_sites_and_welds_match_a_solved_configuration() {
                 "{file}: weld {name} violated: {e:?}"
             );
         }
-        // The same welds are violated away from the closed configuration.
+        for (name, e) in mjcf.connect_errors(&poses) {
+            assert!(e < 1e-9, "{file}: connect {name} violated by {e:e} m");
+        }
+        // The same closures are violated away from the closed configuration.
         let open: std::collections::HashMap<String, f64> =
             q.keys().map(|k| (k.clone(), 0.3)).collect();
+        let poses = mjcf.poses(&open);
         let worst = mjcf
-            .weld_errors(&mjcf.poses(&open))
+            .weld_errors(&poses)
             .iter()
             .map(|(_, e)| max_diff(e, &IDENTITY))
+            .chain(mjcf.connect_errors(&poses).into_iter().map(|(_, e)| e))
             .fold(0.0, f64::max);
-        assert!(worst > 1e-3, "{file}: welds hold everywhere? {worst}");
+        assert!(worst > 1e-3, "{file}: closures hold everywhere? {worst}");
     }
 }
 
@@ -654,7 +744,16 @@ fn mjcf_carries_every_joint_kind_and_escapes_every_name() {
     let xml = stdout_of(&["export", file, "--mjcf"]);
     let mjcf = parse_mjcf(&xml);
     check_counts("all kinds", &mjcf, &model);
-    assert_eq!(mjcf.welds.len(), 7);
+    // Seven chords: the spherical and revolute ones without an input closed by connects (one,
+    // two), the others by welds.
+    let chords = chords(&model);
+    assert_eq!(chords.len(), 7);
+    let connected = chords
+        .iter()
+        .filter(|(k, _, i)| connects_of(k, *i) > 0)
+        .count();
+    assert!(connected >= 1, "{chords:?}");
+    assert_eq!(mjcf.welds.len(), 7 - connected);
     assert_eq!(mjcf.couplings.len(), 2);
 
     // Names survive escaping exactly; `world` (MuJoCo's) and the slide's name are made unique.
@@ -664,16 +763,24 @@ fn mjcf_carries_every_joint_kind_and_escapes_every_name() {
         Some("all <kinds> & \"quotes\" 'here'")
     );
     let names: Vec<&str> = mjcf.bodies.iter().map(|b| b.name.as_str()).collect();
-    for b in [
-        "g<&>\"'",
-        "a&1",
-        "b'2",
-        "c>3",
-        "world~2",
-        "S7~closure",
-        "R14~closure",
-    ] {
+    for b in ["g<&>\"'", "a&1", "b'2", "c>3", "world~2"] {
         assert!(names.contains(&b), "body {b} in {names:?}");
+    }
+    // The spherical chord S7 is one connect, the revolute chords R12 and R14 two each.
+    let mut connects: Vec<&str> = mjcf.connects.iter().map(|c| c.0.as_str()).collect();
+    connects.sort_unstable();
+    assert_eq!(connects, ["R12", "R12~2", "R14", "R14~2", "S7"], "{chords:?}");
+    // A welded chord's closure body is named after it; a connected chord has none.
+    for (name, _, _, _) in &mjcf.welds {
+        let closure = format!("{name}~closure");
+        assert!(names.contains(&closure.as_str()), "{closure} in {names:?}");
+    }
+    for (name, _, _, _) in &mjcf.connects {
+        let id = name.trim_end_matches("~2");
+        assert!(
+            !names.contains(&format!("{id}~closure").as_str()),
+            "{id} has a closure body"
+        );
     }
     assert!(!names.contains(&"world"));
     let joints: Vec<&str> = mjcf
@@ -687,7 +794,6 @@ fn mjcf_carries_every_joint_kind_and_escapes_every_name() {
         "H3",
         "H3~slide",
         "H3~slide~2",
-        "S7.3",
         "U8.2",
         "H10~slide",
     ] {
@@ -771,6 +877,9 @@ fn mjcf_carries_every_joint_kind_and_escapes_every_name() {
             max_diff(&err, &IDENTITY) > 1e-3,
             "weld {name} holds at an open q"
         );
+    }
+    for (name, err) in mjcf.connect_errors(&moved) {
+        assert!(err > 1e-3, "connect {name} holds at an open q: {err:e}");
     }
 }
 

@@ -167,13 +167,46 @@ fn graph_to_mjcf_to_graph_keeps_mobility_and_positions() {
                 "{name}: point {id} at {set:?}: {pa:?} vs {pb:?}"
             );
         }
-        // One MuJoCo joint per freedom, named by its label: the q of every freedom survives.
+        // One MuJoCo joint per freedom, named by its label: the q of every freedom survives,
+        // except those of a revolute or spherical chord the export closes with `connect`s
+        // (no joint: it reads back as spherical joints at the connects' anchors).
+        let model = json_of(&["export", &graph, "--json"]);
+        let connected = connected_chord_freedoms(&model);
         for (label, q) in a["joints"].as_object().expect("joints") {
             let back = &b["joints"][label]["q"];
+            if back.is_null() && connected.contains(label) {
+                continue;
+            }
             let (x, y) = (q["q"].as_f64().unwrap(), back.as_f64().unwrap_or(f64::NAN));
             assert!((x - y).abs() < 1e-9, "{name}: {label} = {x} vs {y}");
         }
     }
+}
+
+/// The labels of the freedoms of revolute and spherical chords without an input: the joints
+/// outside the spanning tree of `export --json` that `export --mjcf` closes with `connect`s.
+fn connected_chord_freedoms(model: &Value) -> Vec<String> {
+    let in_tree: Vec<u64> = model["tree"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|t| t["factors"].as_array().unwrap())
+        .map(|f| f["freedom"].as_u64().unwrap())
+        .collect();
+    let freedoms = model["freedoms"].as_array().unwrap();
+    let inputs = model["inputs"].as_array().unwrap();
+    freedoms
+        .iter()
+        .enumerate()
+        .filter(|(i, f)| {
+            !in_tree.contains(&(*i as u64))
+                && (f["kind"] == "revolute" || f["kind"] == "spherical")
+                && !freedoms
+                    .iter()
+                    .any(|g| g["joint"] == f["joint"] && inputs.contains(&g["label"]))
+        })
+        .map(|(_, f)| f["label"].as_str().unwrap().to_string())
+        .collect()
 }
 
 #[test]

@@ -9,10 +9,10 @@ qfrc_inverse. What is compared is the input's generalised force:
 - An open chain (no equality constraints): qfrc_inverse of the input joint, less the input's
   armature times its acceleration (the export's drive inertia, which screwkit's model does not
   have), against screwkit's tau.
-- A closed loop: MuJoCo closes the loops with welds, and qfrc_inverse includes their constraint
+- A closed loop: MuJoCo closes the loops with connects and welds, and qfrc_inverse includes their constraint
   forces, which depend on MuJoCo's soft-constraint model. Projected onto the mechanism's velocity
   space they vanish: with u the joint rates of a unit input rate (screwkit's q̇ / q̇_input),
-  J u = 0 for every weld, so uᵀ qfrc_inverse = uᵀ (M q̈ + bias), the virtual power of the bodies'
+  J u = 0 for every connect and weld, so uᵀ qfrc_inverse = uᵀ (M q̈ + bias), the virtual power of the bodies'
   inertia and weight on that motion: the input's generalised force. The armature's share,
   armature · q̈_input, is taken off as above. Samples where the input is at rest (u undefined) are
   skipped.
@@ -54,11 +54,14 @@ def compare(mjcf, csv_path, input_label):
     d = mujoco.MjData(m)
     with open(csv_path, newline="") as f:
         rows = list(csv.DictReader(f))
-    labels = [c[2:] for c in rows[0] if c.startswith("q:")]
+    # The freedoms of chords closed by `connect`s have no MuJoCo joint: the projection below
+    # needs only the joints there are (J u = 0 holds for the connects as for the welds).
+    labels = [c[2:] for c in rows[0] if c.startswith("q:")
+              and mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, c[2:]) >= 0]
     qadr = [m.joint(lab).qposadr[0] for lab in labels]
     vadr = [m.joint(lab).dofadr[0] for lab in labels]
     if m.nq != len(labels) or m.nv != len(labels):
-        sys.exit(f"MuJoCo has {m.nq} qpos / {m.nv} dofs, screwkit {len(labels)} freedoms")
+        sys.exit(f"MuJoCo has {m.nq} qpos / {m.nv} dofs, {len(labels)} of them screwkit freedoms")
     i_in = labels.index(input_label)
     armature = m.dof_armature[vadr[i_in]]
     closed = m.neq > 0
@@ -119,7 +122,7 @@ def run_suite(screwkit, steps):
             r = compare(xml, out, label)
             agree = r["relative"] is not None and r["relative"] <= 1e-6
             ok &= agree
-            lines.append(f"| `{graph}` | `{label}` | {'closed (welds)' if r['closed'] else 'open'} | {r['samples']} | "
+            lines.append(f"| `{graph}` | `{label}` | {'closed (connects, welds)' if r['closed'] else 'open'} | {r['samples']} | "
                          f"{r['max_abs_tau']:.4g} | {r['max_abs_difference']:.2e} | {r['relative']:.1e} | {'yes' if agree else 'NO'} |")
     return "\n".join(lines), ok
 

@@ -6,8 +6,10 @@ else is as exported: no gravity, no contacts, soft welds closing the loops, impl
 timed: the --steps calls of mj_step (the model compiled and the data allocated before).
 
 Reported, besides the time: how far the loops have drifted open (screwkit's loop residuals
-evaluated at MuJoCo's qpos, through numpy_peer's model of the same `--json` export; and MuJoCo's
-own weld violations), how far the input lags its target, and, when the run completes and `--solved` gives the output of
+evaluated at MuJoCo's qpos, through numpy_peer's model of the same `--json` export, when every
+freedom is a MuJoCo joint; when the export closes revolute and spherical chords with `connect`s,
+whose freedoms have no joint, MuJoCo's own equality violation at the sampled qpos; and MuJoCo's
+own weld violations at the end), how far the input lags its target, and, when the run completes and `--solved` gives the output of
 `screwkit solve FILE --set INPUT=TO --json`, the largest distance of a final site from the point
 screwkit puts there. A static check goes with it: qpos set to screwkit's solved configuration,
 the sites must sit on screwkit's points (a check of the export itself, independent of dynamics).
@@ -70,15 +72,21 @@ def main(argv=None):
     d = mujoco.MjData(m)
     load_s = time.perf_counter() - t0
     m.opt.timestep = a.duration / a.steps
-    adr = joint_qpos(m, model.labels)
-    inputs = model.inputs
+    # Freedoms of chords closed by `connect`s have no MuJoCo joint.
+    present = [i for i, lab in enumerate(model.labels)
+               if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, lab) >= 0]
+    full = len(present) == len(model.labels)
+    where = {i: k for k, i in enumerate(present)}
+    labels = [model.labels[i] for i in present]
+    adr = joint_qpos(m, labels)
+    inputs = np.array([where[i] for i in model.inputs], dtype=int)
     assert m.nu == len(inputs), "one actuator per input"
     out = {"nbody": m.nbody, "njnt": m.njnt, "nv": m.nv, "neq": m.neq, "nsite": m.nsite, "nu": m.nu,
            "timestep": m.opt.timestep, "load_s": load_s, "mujoco": mujoco.__version__}
 
     solved = json.load(open(a.solved)) if a.solved else None
     if solved is not None:  # static check of the export: screwkit's configuration in MuJoCo
-        for lab, i in zip(model.labels, adr):
+        for lab, i in zip(labels, adr):
             d.qpos[i] = solved["joints"][lab]["q"]
         apply_couplings(m, d)
         mujoco.mj_kinematics(m, d)
@@ -105,15 +113,24 @@ def main(argv=None):
     out["target_final"] = float(targets[done - 1])
 
     q = d.qpos[adr].copy()
-    drift = []
-    for qs in samples:
-        ev = model.evaluate(qs)
-        drift.append((model.residual_norm(ev), float(np.abs(ev["r"]).max())))
-    ev = model.evaluate(q)
+    if full:
+        drift = [float(np.abs(model.evaluate(qs)["r"]).max()) for qs in samples]
+        final_drift = float(np.abs(model.evaluate(q)["r"]).max())  # raw: rad and m
+    else:
+        probe = mujoco.MjData(m)
+
+        def violation(qs):
+            probe.qpos[:] = d.qpos
+            probe.qpos[adr] = qs
+            return weld_violation(m, probe)
+
+        drift = [violation(qs) for qs in samples]
+        final_drift = violation(q)
+    out["drift_measure"] = "screwkit" if full else "mujoco"
     out["final_input"] = q[inputs].tolist()
     out["input_lag"] = float(np.abs(q[inputs] - targets[done - 1]).max())
-    out["loop_drift_final"] = float(np.abs(ev["r"]).max())  # raw: rad and m
-    out["loop_drift_max"] = max(x[1] for x in drift) if drift else out["loop_drift_final"]
+    out["loop_drift_final"] = final_drift
+    out["loop_drift_max"] = max(drift) if drift else final_drift
     out["weld_violation_final"] = weld_violation(m, d)
     out["points"] = {pid: d.site(pid).xpos.tolist() for pid in model.point_ids}
     if solved is not None and done == a.steps:

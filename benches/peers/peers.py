@@ -41,6 +41,13 @@ TOLERANCE_M = 1e-6
 TASKS = ["mobility", "position", "trajectory1000"]
 
 
+
+# How a MuJoCo run's loop drift was measured (mujoco_peer.py).
+MEASURE = {
+    "screwkit": "screwkit's loop residual at MuJoCo's qpos",
+    "mujoco": "MuJoCo's equality violation efc_pos at its qpos: connects close the chords",
+}
+
 def log(msg):
     print(f"[peers {time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
 
@@ -470,7 +477,8 @@ def main(argv=None):
             notes.append(
                 f"- N = {res['units']}, MuJoCo ({mj['steps_done']} of {mj['steps']} steps; the MJCF compiled in "
                 f"{fmt_time(mj['load_s'])}, not timed): loop residual at the end {mj['loop_drift_final']:.1e} "
-                f"(largest on the way {mj['loop_drift_max']:.1e}; rad and m, screwkit's measure at MuJoCo's qpos), "
+                f"(largest on the way {mj['loop_drift_max']:.1e}; rad and m, "
+                f"{MEASURE[mj.get('drift_measure', 'screwkit')]}), "
                 f"weld violation {mj['weld_violation_final']:.1e}, input {mj['final_input'][0]:.8f} rad for "
                 f"{mj['target_final']:.8f} (lag {mj['input_lag']:.1e}); with screwkit's solved configuration as qpos "
                 f"the sites sit {mj.get('static_site_deviation', float('nan')):.1e} m from screwkit's points "

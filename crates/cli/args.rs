@@ -580,8 +580,11 @@ pub struct ValidateArgs {
         its label (revolute and the rotations of universal, cylindrical, spherical and helical \
         joints are hinges, translations slides; a helical joint's slide LABEL~slide follows its \
         hinge through an <equality><joint> with the pitch); every joint outside the tree (a \
-        chord) on a small body ID~closure of its first body, held to its second body by a <weld> \
-        named ID at their reference relative pose; a <site> per point; a <position> actuator per \
+        chord) closed by the lowest equality that holds exactly that joint: a spherical one by a \
+        <connect> named ID at its centre, a revolute one by two <connect>s ID and ID~2 on its axis \
+        (their freedoms then have no MuJoCo joint), any other (or one carrying an input) on a \
+        small body ID~closure of its first body, held to its second body by a <weld> named ID at \
+        their reference relative pose; a <site> per point; a <position> actuator per \
         input (ctrl = the target value). No gravity, no contacts, thin display capsules, 1 ms step, \
         uniform small masses: a kinematic model to start from, not a dynamic one.\n  \
         --opensees  an OpenSeesPy script of the structure `screwkit structure FILE` analyses \
@@ -610,8 +613,9 @@ pub struct ExportArgs {
     /// Write the numeric model as JSON (screws, loops, tree, points, inputs) on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Write a MuJoCo MJCF model (XML) on stdout: the tree as bodies, a joint per freedom, a
-    /// weld per chord, a site per point, a position actuator per input.
+    /// Write a MuJoCo MJCF model (XML) on stdout: the tree as bodies, a joint per freedom, the
+    /// loops closed by connects (spherical and revolute chords) and welds, a site per point, a
+    /// position actuator per input.
     #[arg(long)]
     pub mjcf: bool,
     /// Write an OpenSeesPy script of the structure that `screwkit structure` analyses (nodes,

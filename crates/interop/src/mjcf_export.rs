@@ -19,6 +19,11 @@ const BODY_MASS: f64 = 0.1;
 const NEGLIGIBLE_MASS: f64 = 1e-9;
 const NEGLIGIBLE_INERTIA: f64 = 1e-12;
 
+/// Half the distance between a revolute chord's two `connect` points, as a multiple of the
+/// bodies' mean arm (the mean distance from a body origin to its joints): long enough that the
+/// pair pins the axis well, short enough to stay near the joint.
+const REVOLUTE_ARM: f64 = 0.5;
+
 /// The natural frequency (Hz) the input servos are tuned for.
 const SERVO_HZ: f64 = 50.0;
 
@@ -53,12 +58,25 @@ const INPUT_ARMATURE: f64 = 10.0;
 ///   x, y, z (screwkit's coordinates, not a quaternion `ball`); helical = a hinge (the
 ///   freedom) and a slide named `LABEL~slide` tied to it by an `<equality><joint>` with
 ///   `polycoef = "0 pitch 0 0 0"`.
-/// - Chords (joints outside the tree): a child body `ID~closure` of the chord's `bodies[0]`
-///   at the joint's `at` point carries the chord's freedoms, and a `<weld>` named after the
-///   chord holds it to `bodies[1]` at their relative pose at the reference (`relpose`: the
-///   pose of `body2` in `body1`'s frame). No `anchor`: the weld point is `body2`'s origin
-///   (MuJoCo reads `relpose`'s position as `body1`'s anchor point, so an anchor would have to
-///   be written into both).
+/// - Chords (joints outside the tree) are closed by the lowest equality that holds exactly that
+///   joint, anchored in `bodies[0]`'s frame (MuJoCo puts the anchor's partner on `bodies[1]`
+///   at `qpos0`, the reference, so every closure holds there by construction):
+///   - a spherical chord is one `<connect>` named after the chord at its `at` point (3
+///     constraints: the joint's three rotations stay free);
+///   - a revolute chord is two `<connect>`s named `ID` and `ID~2` at two points on its axis,
+///     `at` ± h·axis with h [`REVOLUTE_ARM`] times the bodies' mean arm (5 independent
+///     constraints of 6: the rotation about the axis stays free, the redundant row is the
+///     distance between the two points, which both bodies keep anyway);
+///   - any other chord — and a revolute or spherical one carrying an input, which MuJoCo can
+///     only actuate as a joint — is a child body `ID~closure` of `bodies[0]` at the joint's
+///     `at` point carrying the chord's freedoms, held to `bodies[1]` by a `<weld>` named after
+///     the chord at their relative pose at the reference (`relpose`: the pose of `body2` in
+///     `body1`'s frame). No `anchor`: the weld point is `body2`'s origin (MuJoCo reads
+///     `relpose`'s position as `body1`'s anchor point, so an anchor would have to be written
+///     into both).
+///
+///   The freedoms of a chord closed by `connect`s have no MuJoCo joint (their values follow
+///   from the bodies' poses).
 /// - Points: a `<site>` per point, named by its id.
 /// - Inputs: a `<position>` actuator per input freedom, named by its label; `ctrl` is the
 ///   target q. The joint gets an armature (a drive inertia) of `INPUT_ARMATURE` times an
@@ -101,6 +119,11 @@ struct MjcfWriter<'a> {
     origin: Vec<Vector3<f64>>,
     /// Display radius of capsules and sites.
     radius: f64,
+    /// The mean distance from a body origin to its joints (the scale of a revolute chord's
+    /// two `connect` points).
+    arm: f64,
+    /// How each joint outside the tree is closed (`None`: a tree joint).
+    closure: Vec<Option<Closure>>,
     body_name: Vec<String>,
     closure_name: Vec<Option<String>>,
     joint_name: Vec<String>,
@@ -157,17 +180,30 @@ impl<'a> MjcfWriter<'a> {
             })
             .filter(|&l| l > 1e-9 * model.length_scale)
             .collect();
-        let radius = if lengths.is_empty() {
-            0.01 * model.length_scale
+        let arm = if lengths.is_empty() {
+            0.5 * model.length_scale
         } else {
-            0.02 * lengths.iter().sum::<f64>() / lengths.len() as f64
+            lengths.iter().sum::<f64>() / lengths.len() as f64
         };
+        let radius = 0.02 * arm;
+        let input: HashSet<usize> = k.inputs.iter().map(|&f| model.freedoms[f].joint).collect();
+        let closure: Vec<Option<Closure>> = (0..nj)
+            .map(|j| {
+                (!in_tree[j]).then(|| match kinds[j] {
+                    _ if input.contains(&j) => Closure::Weld,
+                    JointKind::Spherical => Closure::Connect,
+                    JointKind::Revolute => Closure::ConnectPair,
+                    _ => Closure::Weld,
+                })
+            })
+            .collect();
 
         let mut bodies = Names::new(&["world"]);
         let body_name = model.body_names.iter().map(|n| bodies.claim(n)).collect();
         let closure_name = (0..nj)
             .map(|j| {
-                (!in_tree[j]).then(|| bodies.claim(&format!("{}~closure", model.joint_ids[j])))
+                (closure[j] == Some(Closure::Weld))
+                    .then(|| bodies.claim(&format!("{}~closure", model.joint_ids[j])))
             })
             .collect();
         let mut joints = Names::new(&[]);
@@ -194,6 +230,8 @@ impl<'a> MjcfWriter<'a> {
             body_anchors,
             origin,
             radius,
+            arm,
+            closure,
             body_name,
             closure_name,
             joint_name,
@@ -249,10 +287,14 @@ impl<'a> MjcfWriter<'a> {
             "  <!-- Written by screwkit export (MJCF). The reference configuration of the graph \
              file\n       is qpos = 0; every joint's qpos is screwkit's joint variable q (rad, m); \
              every body frame is\n       parallel to the world frame at the reference. Graph \
-             bodies {}, freedoms {}, chord welds {}, sites {}. -->\n",
+             bodies {}, freedoms {}, chords {} (spherical: connect {}, revolute: connect pair {}, \
+             weld {}), sites {}. -->\n",
             model.body_names.len(),
             model.freedom_count(),
-            self.chords_of.iter().map(Vec::len).sum::<usize>(),
+            self.closure.iter().flatten().count(),
+            self.closures(Closure::Connect),
+            self.closures(Closure::ConnectPair),
+            self.closures(Closure::Weld),
             model.point_ids.len()
         );
         let _ = writeln!(self.out, "  <compiler angle=\"radian\"/>");
@@ -380,8 +422,39 @@ impl<'a> MjcfWriter<'a> {
         );
     }
 
-    /// A chord `j` on body `b`: its closure body with the chord's freedoms, and the weld.
+    fn closures(&self, kind: Closure) -> usize {
+        self.closure.iter().filter(|c| **c == Some(kind)).count()
+    }
+
+    /// A chord `j` on body `b` (its `bodies[0]`): `connect`s, or a closure body with the
+    /// chord's freedoms and a weld.
     fn chord(&mut self, j: usize, b: usize, depth: usize) {
+        let model = &self.k.model;
+        let at = self.anchors[j];
+        let b1 = model.joint_bodies[j][1];
+        let anchors = match self.closure[j].expect("a chord has a closure") {
+            Closure::Weld => return self.welded_chord(j, b, depth),
+            Closure::Connect => vec![at],
+            Closure::ConnectPair => {
+                let f = model.joint_freedoms(j).start;
+                let h = REVOLUTE_ARM * self.arm * self.k.geometry.screws[f].w;
+                vec![at - h, at + h]
+            }
+        };
+        for p in anchors {
+            let name = self.equalities.claim(&model.joint_ids[j]);
+            self.equality_lines.push(format!(
+                "<connect name=\"{}\" body1=\"{}\" body2=\"{}\" anchor=\"{}\"/>",
+                xml_escape(&name),
+                xml_escape(&self.body_name[b]),
+                xml_escape(&self.body_name[b1]),
+                vec3(&(p - self.origin[b]))
+            ));
+        }
+    }
+
+    /// A chord closed by a weld: its closure body with the chord's freedoms, and the weld.
+    fn welded_chord(&mut self, j: usize, b: usize, depth: usize) {
         let model = &self.k.model;
         let inner = indent(depth + 3);
         let deeper = indent(depth + 4);
@@ -478,6 +551,17 @@ impl<'a> MjcfWriter<'a> {
             );
         }
     }
+}
+
+/// How a joint outside the spanning tree is closed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Closure {
+    /// A spherical joint: one `connect` at its centre.
+    Connect,
+    /// A revolute joint: two `connect`s on its axis.
+    ConnectPair,
+    /// Anything else: the joint on a closure body, welded.
+    Weld,
 }
 
 /// Unique names within one MuJoCo namespace.
