@@ -769,7 +769,11 @@ fn mjcf_carries_every_joint_kind_and_escapes_every_name() {
     // The spherical chord S7 is one connect, the revolute chords R12 and R14 two each.
     let mut connects: Vec<&str> = mjcf.connects.iter().map(|c| c.0.as_str()).collect();
     connects.sort_unstable();
-    assert_eq!(connects, ["R12", "R12~2", "R14", "R14~2", "S7"], "{chords:?}");
+    assert_eq!(
+        connects,
+        ["R12", "R12~2", "R14", "R14~2", "S7"],
+        "{chords:?}"
+    );
     // A welded chord's closure body is named after it; a connected chord has none.
     for (name, _, _, _) in &mjcf.welds {
         let closure = format!("{name}~closure");

@@ -568,7 +568,7 @@ pub struct ValidateArgs {
 
 #[derive(Debug, Args)]
 #[command(
-    group(clap::ArgGroup::new("format").args(["json", "mjcf", "opensees"]).required(true).multiple(false)),
+    group(clap::ArgGroup::new("format").args(["json", "mjcf", "opensees", "gltf"]).required(true).multiple(false)),
     after_long_help = "Formats (give exactly one):\n  \
         --json  the numeric model, for peer implementations: each freedom's label, joint, kind \
         and unit screw [wx, wy, wz, vx, vy, vz]; each loop as its signed factors in product order; \
@@ -587,6 +587,12 @@ pub struct ValidateArgs {
         their reference relative pose; a <site> per point; a <position> actuator per \
         input (ctrl = the target value). No gravity, no contacts, thin display capsules, 1 ms step, \
         uniform small masses: a kinematic model to start from, not a dynamic one.\n  \
+        --gltf OUT.glb  a binary glTF 2.0 file for viewers (Blender, three.js, the Khronos sample \
+        viewer): one node per body, its bars drawn as lines between its anchors (the members of \
+        `screwkit structure`; a rigid body a line between every two of its anchors), at the \
+        reference; with --input J --from V --to V --duration T --steps N [--profile P] (as \
+        `simulate`) the motion as one animation, a rotation and a translation sampler per moving \
+        body over the N + 1 sample times, and the nodes at its first sample (docs/export.md).\n  \
         --opensees  an OpenSeesPy script of the structure `screwkit structure FILE` analyses \
         (same --param and --set, the file's [structure] table), to check a result in a well-known \
         FE code: the nodes at the analysed configuration; every element an ElasticTimoshenkoBeam \
@@ -630,6 +636,28 @@ pub struct ExportArgs {
     /// as `structure`].
     #[arg(long, value_name = "K")]
     pub modes: Option<usize>,
+    /// Write a binary glTF 2.0 file (.glb): a node per body drawn as its bars, and with
+    /// --input/--from/--to/--duration/--steps the motion as an animation.
+    #[arg(long, value_name = "OUT.glb")]
+    pub gltf: Option<PathBuf>,
+    /// With --gltf: the driven joint freedom of the animated motion (as `simulate --input`).
+    #[arg(long, value_name = "J", requires_all = ["gltf", "from", "to", "duration", "steps"])]
+    pub input: Option<String>,
+    /// With --gltf --input: the input's start value (as `simulate --from`).
+    #[arg(long, value_name = "V", allow_hyphen_values = true, requires = "input")]
+    pub from: Option<String>,
+    /// With --gltf --input: the input's end value (as `simulate --to`).
+    #[arg(long, value_name = "V", allow_hyphen_values = true, requires = "input")]
+    pub to: Option<String>,
+    /// With --gltf --input: the motion's duration in seconds (as `simulate --duration`).
+    #[arg(long, value_name = "T", allow_hyphen_values = true, requires = "input")]
+    pub duration: Option<String>,
+    /// With --gltf --input: the number of time steps N; N + 1 samples are animated.
+    #[arg(long, value_name = "N", requires = "input")]
+    pub steps: Option<usize>,
+    /// With --gltf --input: the motion profile (as `simulate --profile`) [default: quintic].
+    #[arg(long, value_name = "P", requires = "input")]
+    pub profile: Option<String>,
     /// Write into this file instead of stdout.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,

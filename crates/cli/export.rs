@@ -11,6 +11,9 @@ use screwkit_structure::opensees::{self, Labels, OpenSeesError};
 use serde_json::{Value, json};
 
 pub fn export(a: ExportArgs) -> Result<(), CliError> {
+    if let Some(out) = &a.gltf {
+        return gltf(&a, out);
+    }
     if a.opensees {
         return emit(&opensees(&a)?, a.out.as_deref());
     }
@@ -35,6 +38,66 @@ pub fn export(a: ExportArgs) -> Result<(), CliError> {
         format!("{}\n", model_json(&k, &kinds))
     };
     emit(&text, a.out.as_deref())
+}
+
+/// The mechanism as binary glTF into `out`, with the motion of `--input …` as an animation.
+fn gltf(a: &ExportArgs, out: &std::path::Path) -> Result<(), CliError> {
+    use screwkit_api::simulate::{self, DURATION_HELP, VALUE_HELP, value};
+    use screwkit_kinematics::model::body_poses;
+    use screwkit_kinematics::{Trajectory, TrajectorySpec, bodies::Bodies};
+    if !a.set.is_empty() || a.modes.is_some() || a.out.is_some() {
+        return Err(CliError::input(
+            "--set, --modes and --out do not go with --gltf",
+            "--gltf names its own output file; drop the others",
+        ));
+    }
+    let (source, m) = load(&a.graph)?;
+    let topology = Topology::new(&m);
+    let k = Kinematics::new(&m, &topology).map_err(|e| kinematics_error(e, &source))?;
+    let members = m
+        .structure
+        .as_ref()
+        .map(|s| s.members.as_slice())
+        .unwrap_or(&[]);
+    let bodies = Bodies::new(&m, members).map_err(|e| kinematics_error(e, &source))?;
+    let motion = match &a.input {
+        None => None,
+        Some(input) => {
+            let text = |x: &Option<String>| x.clone().unwrap_or_default();
+            let duration = value(&text(&a.duration), "--duration", DURATION_HELP)?;
+            let steps = a.steps.unwrap_or(0);
+            simulate::check_settings(steps, duration)?;
+            let spec = TrajectorySpec {
+                input: input.clone(),
+                from: value(&text(&a.from), "--from", VALUE_HELP)?,
+                to: value(&text(&a.to), "--to", VALUE_HELP)?,
+                duration,
+                steps,
+                profile: simulate::profile(a.profile.as_deref().unwrap_or("quintic"))?,
+            };
+            let traj =
+                Trajectory::new(&k, spec).map_err(|e| simulate::invalid(e, &source, input))?;
+            let kin = traj.kinematics();
+            let samples = traj
+                .run(|_| {})
+                .map_err(|e| CliError::compute(format!("{}: {e}", source.name)))?;
+            Some(screwkit_interop::gltf::Motion {
+                times: samples.iter().map(|s| s.t).collect(),
+                poses: samples
+                    .iter()
+                    .map(|s| body_poses(&kin.model, &kin.geometry, &s.state.q))
+                    .collect(),
+            })
+        }
+    };
+    let glb = screwkit_interop::gltf::model_glb(&m.name, &bodies, motion.as_ref())
+        .map_err(|e| CliError::compute(format!("{}: {e}", source.name)))?;
+    std::fs::write(out, glb).map_err(|e| {
+        CliError::input(
+            format!("cannot write `{}`: {e}", out.display()),
+            "give --gltf a path in a directory that exists and that you may write to",
+        )
+    })
 }
 
 /// The text on stdout, or into `out`.

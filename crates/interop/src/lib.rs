@@ -1,7 +1,8 @@
 //! Robot and simulation models in: URDF and MJCF files read into screwkit graph files.
 //!
 //! Owns: writing a mechanism as MJCF ([`mjcf_export`], `screwkit export --mjcf`), with its
-//! mass properties when it has them; reading URDF (with the closure file that gives its loops) and MJCF models — their
+//! mass properties when it has them, and as binary glTF 2.0 with a motion as an animation
+//! ([`gltf`], `screwkit export --gltf`; the bodies' bars come from `kinematics::bodies`); reading URDF (with the closure file that gives its loops) and MJCF models — their
 //! XML, pose chains composed into world coordinates at the reference configuration, the
 //! joints, closures, points and inputs screwkit can use — and writing the equivalent graph file
 //! (TOML text that [`screwkit_graph::load`] reads); refusing what cannot be used with the
@@ -16,6 +17,7 @@
 
 pub mod closures;
 pub mod error;
+pub mod gltf;
 pub mod mjcf;
 mod mjcf_defaults;
 pub mod mjcf_export;
