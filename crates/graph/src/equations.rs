@@ -448,47 +448,47 @@ impl<'m> LoopClosure<'m> {
 /// screws, symbolic and evaluated.
 #[derive(Debug, Clone, Serialize)]
 pub struct EquationsDocument<'a> {
-    pub mechanism: &'a str,
-    pub loops: Vec<LoopDocument<'a>>,
-    pub screws: Vec<ScrewDocument<'a>>,
+    mechanism: &'a str,
+    loops: Vec<LoopDocument<'a>>,
+    screws: Vec<ScrewDocument<'a>>,
 }
 
 /// One loop: numbered from 1, its chord, its base body, and its signed terms (all, and the
 /// two branches from the base to the chord).
 #[derive(Debug, Clone, Serialize)]
-pub struct LoopDocument<'a> {
+struct LoopDocument<'a> {
     #[serde(rename = "loop")]
-    pub r#loop: usize,
-    pub chord: &'a str,
-    pub base: &'a str,
-    pub terms: Vec<TermDocument<'a>>,
-    pub left: Vec<TermDocument<'a>>,
-    pub right: Vec<TermDocument<'a>>,
+    r#loop: usize,
+    chord: &'a str,
+    base: &'a str,
+    terms: Vec<TermDocument<'a>>,
+    left: Vec<TermDocument<'a>>,
+    right: Vec<TermDocument<'a>>,
 }
 
 /// A joint's signed term in a loop.
 #[derive(Debug, Clone, Serialize)]
-pub struct TermDocument<'a> {
-    pub joint: &'a str,
-    pub sign: i8,
+struct TermDocument<'a> {
+    joint: &'a str,
+    sign: i8,
 }
 
 /// A joint's screws, one per freedom.
 #[derive(Debug, Clone, Serialize)]
-pub struct ScrewDocument<'a> {
-    pub joint: &'a str,
-    pub kind: &'static str,
-    pub bodies: [&'a str; 2],
-    pub freedoms: Vec<FreedomDocument>,
+struct ScrewDocument<'a> {
+    joint: &'a str,
+    kind: &'static str,
+    bodies: [&'a str; 2],
+    freedoms: Vec<FreedomDocument>,
 }
 
 /// One freedom's screw: symbolic `[ωx, ωy, ωz, vx, vy, vz]`, and its value at the file's
 /// params (null when the geometry does not evaluate).
 #[derive(Debug, Clone, Serialize)]
-pub struct FreedomDocument {
-    pub label: String,
-    pub symbolic: Vec<String>,
-    pub value: Option<[f64; 6]>,
+struct FreedomDocument {
+    label: String,
+    symbolic: Vec<String>,
+    value: Option<[f64; 6]>,
 }
 
 /// Escape user text for LaTeX, in text or in math mode (ids and names may hold `_`, `#`, `&`,
