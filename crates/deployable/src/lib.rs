@@ -16,5 +16,7 @@ pub mod lattice;
 pub mod measure;
 pub mod report_data;
 pub mod stats;
+pub mod structure_measure;
+pub mod structure_study;
 
 pub use lattice::{BARS, LatticeError, Node, TsdamDimensions};

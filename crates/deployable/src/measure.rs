@@ -392,6 +392,7 @@ impl Measurement for DeploymentMeasure {
 pub struct TsdamMeasurements {
     pub geometry: Geometry,
     pub deployment: DeploymentMeasure,
+    pub structure: crate::structure_measure::StructureMeasure,
 }
 
 impl TsdamMeasurements {
@@ -401,6 +402,6 @@ impl TsdamMeasurements {
 
     /// As the validation engine takes them.
     pub fn list(&self) -> screwkit_validate::Measurements<'_> {
-        screwkit_validate::Measurements(vec![&self.geometry, &self.deployment])
+        screwkit_validate::Measurements(vec![&self.geometry, &self.deployment, &self.structure])
     }
 }

@@ -16,6 +16,8 @@ use crate::geometry::{
 };
 use crate::measure::TsdamMeasurements;
 use crate::stats::{AdjacentUnits, Frame, NodeStat};
+use crate::structure_measure::{StructureStudy, structure_study};
+use crate::structure_study::StructureStudyError;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -63,6 +65,8 @@ pub enum TsdamDataError {
     Dynamics(#[from] DynamicsStudyError),
     #[error("eq. 9: {0}")]
     Eq9(String),
+    #[error("structure: {0}")]
+    Structure(#[from] StructureStudyError),
 }
 
 /// Samples of the closed-form knee series (dense: the constant-rate knee speed is singular at
@@ -92,6 +96,8 @@ pub struct TsdamData {
     /// Drive torque, energy and hinge forces over three strokes, space and 1 g (ours: the
     /// paper gives no dynamics).
     pub dynamics: DeploymentDynamics,
+    /// The latched ring as a frame (ours: Tables 4–5's question), the audit's `fea` study.
+    pub structure: Arc<StructureStudy>,
 }
 
 /// Compute the reproduction, one `progress` line per stage.
@@ -139,6 +145,11 @@ pub fn compute(
         }
     };
 
+    // The structural study the audit judged; a paper file without it: computed here.
+    let structure = match measurements.structure.study() {
+        Some(s) => s,
+        None => Arc::new(structure_study(progress)?),
+    };
     progress("statistics (unit and ring frames) and the knees in closed form");
     let all_units: Vec<usize> = (1..=deployment.units).collect();
     let mut stats = node_stats(&deployment, Frame::Unit, &all_units);
@@ -165,6 +176,7 @@ pub fn compute(
     let dynamics = deployment_dynamics(&dyn_spec)?;
     Ok(TsdamData {
         dynamics,
+        structure,
         adjacent_ring: adjacent_units(&deployment, Frame::Ring),
         adjacent_unit: adjacent_units(&deployment, Frame::Unit),
         knee_profile: knee_series(&dense(&spec.profile))?,

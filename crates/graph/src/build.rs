@@ -755,6 +755,9 @@ impl<'a> Builder<'a> {
     ) -> Result<()> {
         let span = table.span();
         let j = table.get_ref();
+        if !self.present(&j.when, locals)? {
+            return Ok(());
+        }
         let id_raw = required_in(&j.id, "id", &span, "joint", "id = \"J1\"")?;
         if id_raw.get_ref().trim().is_empty() {
             return Err(
@@ -995,6 +998,23 @@ impl<'a> Builder<'a> {
         Ok(())
     }
 
+    /// Whether a joint or point with this `when` exists: the expression is evaluated with the
+    /// params (and the copy's `k`, `N`); zero leaves the table out, anything else keeps it.
+    fn present(&self, when: &Option<SNum>, locals: Option<Locals>) -> Result<bool> {
+        let Some(w) = when else { return Ok(true) };
+        let e = self.expr(w)?;
+        let v = self.eval(&e, locals)?;
+        if !v.is_finite() {
+            return Err(GraphError::new(
+                ErrorKind::BadValue,
+                format!("`when` must be a finite number, got {v}"),
+            )
+            .at(w.span(), "not finite")
+            .help("write an expression of the params that is 0 (leave out) or nonzero (keep), e.g. `when = \"upper_links\"`"));
+        }
+        Ok(v != 0.0)
+    }
+
     fn check_point(&self, p: &Vec3Expr, locals: Option<Locals>) -> Result<()> {
         self.eval3(p, locals).map(|_| ())
     }
@@ -1021,6 +1041,9 @@ impl<'a> Builder<'a> {
     ) -> Result<()> {
         let span = table.span();
         let p: &RawPoint = table.get_ref();
+        if !self.present(&p.when, locals)? {
+            return Ok(());
+        }
         let id_raw = required_in(&p.id, "id", &span, "point", "id = \"P\"")?;
         let id = naming.id(id_raw.get_ref());
         let ctx = format!("point `{id}`");

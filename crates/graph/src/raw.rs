@@ -73,6 +73,8 @@ pub struct RawJoint {
     /// Link joints of a module only: `"this"` (default) or `"next"`, the copy whose placement
     /// the geometry is given in.
     pub placement: Option<SStr>,
+    /// The joint exists when this expression of the params is nonzero (default: always).
+    pub when: Option<SNum>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -81,6 +83,8 @@ pub struct RawPoint {
     pub id: Option<SStr>,
     pub body: Option<SStr>,
     pub at: Option<SVec>,
+    /// The point exists when this expression of the params is nonzero (default: always).
+    pub when: Option<SNum>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -21,6 +21,8 @@ pub struct RawStructure {
     pub beam: Option<SStr>,
     pub elements: Option<SNum>,
     pub latched: Option<Spanned<StrOr<Vec<SStr>>>>,
+    /// The body the structure is held by (default: the mechanism's ground).
+    pub mount: Option<SStr>,
     #[serde(default)]
     pub member: Vec<Spanned<RawMember>>,
     #[serde(default)]

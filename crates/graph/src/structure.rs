@@ -104,6 +104,9 @@ pub struct StructureSpec {
     pub elements: usize,
     /// Joints that transmit everything, in file order.
     pub latched: Vec<usize>,
+    /// The body whose anchors are held, all six freedoms (`mount = "B"`); `None`: the
+    /// mechanism's ground.
+    pub mount: Option<usize>,
     pub members: Vec<MemberSpec>,
     pub supports: Vec<SupportSpec>,
     pub loads: Vec<LoadSpec>,
@@ -130,6 +133,7 @@ impl Default for StructureSpec {
             beam: BeamSpec::Timoshenko,
             elements: DEFAULT_ELEMENTS,
             latched: Vec::new(),
+            mount: None,
             members: Vec::new(),
             supports: Vec::new(),
             loads: Vec::new(),

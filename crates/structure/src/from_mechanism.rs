@@ -206,7 +206,8 @@ pub fn build(
         .iter()
         .map(|s| s.iter().map(|p| model.add_node(*p)).collect())
         .collect();
-    let ground = m.ground;
+    // The held body: the table's `mount`, else the mechanism's ground.
+    let ground = spec.mount.unwrap_or(m.ground);
     let mut fixed: Vec<(NodeId, [bool; 6])> = node[ground].iter().map(|&n| (n, ALL)).collect();
 
     // Members.

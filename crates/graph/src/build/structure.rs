@@ -133,6 +133,9 @@ impl Builder<'_> {
         if let Some(l) = &raw.latched {
             spec.latched = self.latched(l)?;
         }
+        if let Some(b) = &raw.mount {
+            spec.mount = Some(self.structure_body(b)?);
+        }
         for m in &raw.member {
             spec.members.push(self.member(m)?);
         }

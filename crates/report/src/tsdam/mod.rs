@@ -77,10 +77,12 @@ mod drawings;
 mod dynamics;
 mod figures;
 mod model;
+mod structure;
 use drawings::*;
 use dynamics::*;
 use figures::*;
 use model::*;
+use structure::*;
 
 // ------------------------------------------------------------------ the report
 
@@ -158,6 +160,8 @@ pub fn tsdam_report(
     let adjacent_figures = adjacent_charts(dep, &mut files)?;
     progress("dynamics: torque and energy charts, hinge forces");
     let dynamics = dynamics_view(&data.dynamics, &mut files)?;
+    progress("structure: deformation and mode drawings, frequency, deployment and section charts");
+    let structure = structure_view(&data.structure, &mut files)?;
 
     // --- geometry views (Table 1 and eqs. 1–6 are the audit's rows: geometry_audit)
     let col = |n: usize, s: Scaling| -> Option<&Table2Column> {
@@ -555,6 +559,7 @@ pub fn tsdam_report(
         .chain(&bar_figures)
         .chain(&adjacent_figures)
         .chain(&dynamics.figures)
+        .chain(&structure.figures)
     {
         link(&f.src, &f.alt);
     }
@@ -568,7 +573,7 @@ pub fn tsdam_report(
         SectionLink::new("adjacent", "Adjacent units"),
         SectionLink::new("dynamics", "Dynamics (ours)"),
         SectionLink::new("audit", "Audit"),
-        SectionLink::new("fea", "FEA (Tables 4–5)"),
+        SectionLink::new("fea", "Structure (Tables 4–5)"),
         SectionLink::new("files", "Files and method"),
     ];
     let page = Page {
@@ -614,6 +619,7 @@ pub fn tsdam_report(
         audit_groups: audit_groups_all,
         fea_groups,
         fea_contradictions,
+        structure,
     };
     progress("rendering the page");
     let tera = engine(&[TEMPLATE])?;

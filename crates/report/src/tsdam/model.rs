@@ -159,6 +159,7 @@ pub(super) struct Page {
     pub(super) fea_groups: Vec<AuditGroup>,
     pub(super) fea_contradictions: Vec<String>,
     pub(super) dynamics: DynamicsView,
+    pub(super) structure: StructureView,
 }
 
 // ------------------------------------------------------------------ helpers
