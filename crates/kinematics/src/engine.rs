@@ -31,6 +31,9 @@ pub struct LoopState {
     pub local: Vec<Twist<f64>>,
     /// Largest conditioned residual component.
     pub norm: f64,
+    /// Largest raw residual component (radians and metres), what a configuration reports:
+    /// [`crate::closure::residual_norm`] at the same `q`, from the same products.
+    pub raw_norm: f64,
 }
 
 /// Evaluate every loop's product of exponentials, residual and columns at `q`.
@@ -40,6 +43,7 @@ pub fn evaluate(model: &KinematicModel, geo: &Geometry<f64>, q: &[f64]) -> LoopS
     let mut columns = Vec::with_capacity(terms);
     let mut local = Vec::with_capacity(terms);
     let mut norm = 0.0f64;
+    let mut raw_norm = 0.0f64;
     for factors in &model.loops {
         let start = local.len();
         let mut p = Transform::identity();
@@ -48,6 +52,10 @@ pub fn evaluate(model: &KinematicModel, geo: &Geometry<f64>, q: &[f64]) -> LoopS
             p = p.compose(&factor_transform(geo, q, f));
         }
         let r = p.log();
+        raw_norm =
+            r.w.iter()
+                .chain(r.v.iter())
+                .fold(raw_norm, |a, x| a.max(x.abs()));
         let dinv = dexp_inv(&r);
         for t in &local[start..] {
             let mapped = Twist::from_vector(&(dinv * t.to_vector()));
@@ -62,6 +70,7 @@ pub fn evaluate(model: &KinematicModel, geo: &Geometry<f64>, q: &[f64]) -> LoopS
         columns,
         local,
         norm,
+        raw_norm,
     }
 }
 
@@ -195,12 +204,20 @@ fn rate_solve(
     Ok(out)
 }
 
-/// One chord correction of a rate solution `x` (full length; known freedoms as given) whose
-/// factorisation `factor` was taken at a nearby iterate: the residual of the rate equations
-/// with the columns at the configuration itself (`state`), solved with the same factorisation,
-/// is subtracted. The factorisation is one polishing step, O(closure tolerance), away; without
-/// this the rates inherit that difference times the conditioning (measured 2e-11 of the scale
-/// in the TSDAM ring's knees 0.5 s before the lock), with it they are at roundoff.
+/// Chord corrections of a rate solution `x` (full length; known freedoms as given) whose
+/// factorisation `factor` was taken at a nearby configuration: the residual of the rate
+/// equations with the columns at the configuration itself (`state`), solved with the same
+/// factorisation, is subtracted, until a correction is at roundoff of `x` or stops shrinking
+/// (at most [`MAX_CHORD_REFINEMENTS`]). Each correction multiplies the error by about the
+/// distance between the two configurations times the conditioning: the polishing step of
+/// Newton (O(closure tolerance) away) needs one, a time step's predictor (O(h³) away) two or
+/// three, and from x = 0 on the passive freedoms the first correction is the solve itself.
+/// Without them the rates inherit that difference times the conditioning (measured 2e-11 of
+/// the scale in the TSDAM ring's knees 0.5 s before the lock); with them they are at roundoff.
+///
+/// Returns the 2-norms of the rate equations' residual on the exact rows after the
+/// corrections and of their right-hand side (the loop-level vectors minus the known
+/// freedoms' columns times their values): the consistency of the answer.
 pub fn refine(
     structure: &SparseStructure,
     factor: &SparseFactor<'_>,
@@ -208,28 +225,66 @@ pub fn refine(
     state: &LoopState,
     per_loop: Option<&[[f64; 6]]>,
     x: &mut [f64],
-) {
+) -> (f64, f64) {
+    let zeros = vec![0.0; x.len()];
     // Loop level: Σ_t c_t x_f = v_loop (the blocks' auxiliary unknowns telescope out of the
     // sum over a loop), so the residual needs no auxiliary values; placed on each loop's last
     // block it is the right-hand side of the correction.
-    let mut r = Vec::with_capacity(model.loops.len());
-    let mut t = 0;
-    for (l, factors) in model.loops.iter().enumerate() {
-        let mut out = per_loop.map_or([0.0; 6], |v| v[l]);
-        for f in factors {
-            for (o, c) in out.iter_mut().zip(&state.columns[t]) {
-                *o -= c * x[f.freedom];
+    let residual = |x: &[f64], known_only: bool| -> Vec<[f64; 6]> {
+        let mut r = Vec::with_capacity(model.loops.len());
+        let mut t = 0;
+        for (l, factors) in model.loops.iter().enumerate() {
+            let mut out = per_loop.map_or([0.0; 6], |v| v[l]);
+            for f in factors {
+                if !(known_only && structure.unknown_of(f.freedom).is_some()) {
+                    for (o, c) in out.iter_mut().zip(&state.columns[t]) {
+                        *o -= c * x[f.freedom];
+                    }
+                }
+                t += 1;
             }
-            t += 1;
+            r.push(out);
         }
-        r.push(out);
+        r
+    };
+    let norm = |r: &[[f64; 6]]| r.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+    let rhs_norm = norm(&residual(x, true));
+    let mut previous = f64::INFINITY;
+    let mut r = residual(x, false);
+    let mut r_norm = norm(&r);
+    let mut trial = x.to_vec();
+    for _ in 0..MAX_CHORD_REFINEMENTS {
+        // A correction needs only a few digits of its own to contract the error, which the
+        // normal equations give (a sparse QR per correction would cost more than the whole
+        // step); one that does not lower the residual on the exact rows (roundoff reached, or
+        // equations too ill-conditioned for the normal equations) is not taken.
+        let (dx, _) = factor.solve_with(&factor.rhs(Some(&r), &zeros), 1e-300, false);
+        trial.copy_from_slice(x);
+        let mut size = 0.0f64;
+        let mut scale = 0.0f64;
+        for (u, &f) in structure.unknown_freedoms.iter().enumerate() {
+            trial[f] += dx[u];
+            size = size.max(dx[u].abs());
+            scale = scale.max(trial[f].abs());
+        }
+        let r_trial = residual(&trial, false);
+        let trial_norm = norm(&r_trial);
+        // (NaN compares false: not taken either.)
+        if trial_norm.partial_cmp(&r_norm) != Some(std::cmp::Ordering::Less) {
+            break;
+        }
+        x.copy_from_slice(&trial);
+        (r, r_norm) = (r_trial, trial_norm);
+        if size <= 1e-15 * scale || size >= 0.5 * previous {
+            break;
+        }
+        previous = size;
     }
-    let zeros = vec![0.0; x.len()];
-    let (dx, _) = factor.solve_with(&factor.rhs(Some(&r), &zeros), 1e-300, true);
-    for (u, &f) in structure.unknown_freedoms.iter().enumerate() {
-        x[f] += dx[u];
-    }
+    (r_norm, rhs_norm)
 }
+
+/// Chord corrections of a rate solution, at most (see [`refine`]).
+pub const MAX_CHORD_REFINEMENTS: usize = 4;
 
 /// Joint rates from the known freedoms' rates (`known`, full length).
 pub fn velocity(
@@ -271,18 +326,28 @@ pub fn acceleration(
         .iter()
         .map(|b| b.map(|x| -x))
         .collect();
-    // The bias is a sum of brackets of size (Σ|c_i||q̇_i|)² per loop and may cancel to its
-    // roundoff (a linkage at a symmetric pose); measured against itself that roundoff would
-    // look inconsistent, so the brackets' size is the floor of the consistency test.
+    rate_solve(
+        structure,
+        factor,
+        Some(&minus_bias),
+        known,
+        bracket_scale(model, state, qd),
+    )
+}
+
+/// The size of the Lie-bracket bias, (Σ|c_i||q̇_i|)² of the largest loop: the floor of an
+/// acceleration's consistency test. The bias may cancel to its roundoff (a linkage at a
+/// symmetric pose); measured against itself that roundoff would look inconsistent.
+pub fn bracket_scale(model: &KinematicModel, state: &LoopState, qd: &[f64]) -> f64 {
     let mut t = 0;
-    let mut bracket_scale = 0.0f64;
+    let mut scale = 0.0f64;
     for factors in &model.loops {
         let mut s = 0.0;
         for f in factors {
             s += state.columns[t].iter().map(|x| x * x).sum::<f64>().sqrt() * qd[f.freedom].abs();
             t += 1;
         }
-        bracket_scale = bracket_scale.max(s * s);
+        scale = scale.max(s * s);
     }
-    rate_solve(structure, factor, Some(&minus_bias), known, bracket_scale)
+    scale
 }

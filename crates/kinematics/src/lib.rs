@@ -4,7 +4,8 @@
 //! ([`Mobility`], by SVD with a stated relative tolerance and the singular-value gap) and the
 //! states of self-stress it leaves, with the joints that carry them ([`SelfStress`]); the
 //! kinematic model ([`model`]); position kinematics by Newton continuation on the
-//! product-of-exponentials closure ([`position`]); velocity and acceleration — by Lie brackets
+//! product-of-exponentials closure ([`position`]) and the time step of a driven motion from a
+//! full state ([`step`]); velocity and acceleration — by Lie brackets
 //! and, independently, by num-dual — with body and point motion ([`motion`]); finite mobility
 //! and singular configurations ([`singular`]); exact design sensitivities ([`sensitivity`]);
 //! motion profiles and driven trajectories ([`trajectory`], the one driven-motion engine),
@@ -37,6 +38,7 @@ pub mod singular;
 pub mod solve;
 pub mod sparse;
 pub mod sparse_rank;
+pub mod step;
 pub mod study;
 pub mod trajectory;
 
@@ -55,6 +57,7 @@ pub use self_stress::SelfStress;
 pub use sensitivity::{PointSensitivity, Sensitivity};
 pub use singular::{Branch, FiniteMobility, SingularOptions};
 pub use solve::{Engine, Kinematics, SPARSE_FROM_FREEDOMS};
+pub use step::StepFrom;
 pub use study::{ReferenceStudy, StudyOptions};
 pub use trajectory::{
     InvalidTrajectory, Profile, ProfileValue, Sample, SimulationError, Trajectory, TrajectorySpec,

@@ -1,6 +1,5 @@
 //! The solver facade: a mechanism with its inputs, driven to input values and rates.
 
-use crate::closure::residual_norm;
 use crate::engine::{self, Converged, SparseStop};
 use crate::error::{Failure, KinematicsError};
 use crate::model::{Geometry, KinematicModel, body_poses, world_screws};
@@ -109,7 +108,7 @@ impl Kinematics {
         crate::constraint::check_dense_model(&self.model).is_ok()
     }
 
-    fn wants_sparse(&self) -> bool {
+    pub(crate) fn wants_sparse(&self) -> bool {
         match self.engine {
             Engine::Dense => false,
             Engine::Sparse => true,
@@ -275,7 +274,13 @@ impl Kinematics {
                         &self.options,
                     )?,
                 };
-                let residual = residual_norm(&self.model, &self.geometry, &q);
+                // An end state at q itself has the loops evaluated there: its raw residual
+                // is `residual_norm(q)`, from the same products.
+                let residual = if end.q == q {
+                    end.state.raw_norm
+                } else {
+                    crate::closure::residual_norm(&self.model, &self.geometry, &q)
+                };
                 Ok((
                     Configuration {
                         q,
@@ -297,7 +302,7 @@ impl Kinematics {
     }
 
     /// Rates and accelerations on the sparse solver at a converged end state.
-    fn sparse_motion(
+    pub(crate) fn sparse_motion(
         &self,
         end: &Converged<'_>,
         rates: &[f64],
@@ -351,21 +356,27 @@ impl Kinematics {
                 &mut qdd,
             );
         }
-        let poses = body_poses(&self.model, &self.geometry, &end.q);
-        let screws = world_screws(&self.model, &self.geometry, &poses, &end.q);
-        Ok(motion_from(
+        Ok(self.bodies_and_points(&end.q, &qd, &qdd))
+    }
+
+    /// The motion state of every body and point from the joint motion (a sparse solve's: no
+    /// free passive or idle freedoms).
+    pub(crate) fn bodies_and_points(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> MotionState {
+        let poses = body_poses(&self.model, &self.geometry, q);
+        let screws = world_screws(&self.model, &self.geometry, &poses, q);
+        motion_from(
             &self.model,
             &self.geometry,
             &poses,
             &screws,
-            &end.q,
-            &qd,
-            &qdd,
+            q,
+            qd,
+            qdd,
             VelocityInfo {
                 free_passive: 0,
                 idle: 0,
             },
-        ))
+        )
     }
 
     /// The conditioning of the passive freedoms at an assembled configuration `q` by a dense

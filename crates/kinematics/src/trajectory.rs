@@ -22,6 +22,7 @@ use crate::error::KinematicsError;
 use crate::motion::MotionState;
 use crate::position::Configuration;
 use crate::solve::Kinematics;
+use crate::step::StepFrom;
 use std::borrow::Cow;
 use std::f64::consts::PI;
 
@@ -514,7 +515,7 @@ impl<'k> Trajectory<'k> {
         Samples {
             trajectory: self,
             next: 0,
-            q: None,
+            previous: None,
             done: false,
         }
     }
@@ -568,9 +569,16 @@ impl<'k> Trajectory<'k> {
         Ok(c.q)
     }
 
-    fn sample(&self, index: usize, from_q: &[f64]) -> Result<Sample, SampleError> {
+    fn sample(&self, index: usize, from: &Previous) -> Result<Sample, SampleError> {
         let (profile, input) = self.input_at(index);
-        self.solve(index, self.time(index), profile, input, from_q)
+        let t = self.time(index);
+        let step = from.motion.as_ref().map(|(t0, qd, qdd)| StepFrom {
+            q: &from.q,
+            qd,
+            qdd,
+            dt: t - t0,
+        });
+        self.solve(index, t, profile, input, &from.q, step)
             .map_err(|cause| self.fail(index, input[0], false, cause))
     }
 
@@ -580,7 +588,14 @@ impl<'k> Trajectory<'k> {
     pub fn solve_at_fraction(&self, tau: f64, from_q: &[f64]) -> Result<Sample, StepFailure> {
         let (profile, input) = self.input_at_fraction(tau);
         let index = ((tau * self.spec.steps as f64).floor().max(0.0) as usize).min(self.spec.steps);
-        self.solve(index, tau * self.spec.duration, profile, input, from_q)
+        self.solve(
+            index,
+            tau * self.spec.duration,
+            profile,
+            input,
+            from_q,
+            None,
+        )
     }
 
     fn solve(
@@ -590,6 +605,7 @@ impl<'k> Trajectory<'k> {
         profile: ProfileValue,
         input: [f64; 3],
         from_q: &[f64],
+        step: Option<StepFrom<'_>>,
     ) -> Result<Sample, StepFailure> {
         let k = self.kinematics();
         let n = k.inputs.len();
@@ -597,7 +613,13 @@ impl<'k> Trajectory<'k> {
         targets.extend(&self.held);
         rates.resize(n, 0.0);
         accels.resize(n, 0.0);
-        let (config, state) = match k.position_and_motion(from_q, &targets, &rates, &accels) {
+        // From a previous sample's full state, a time step (which hands back to path
+        // following from `from_q` wherever it does not apply).
+        let solved = match step {
+            Some(from) => k.time_step(from, &targets, &rates, &accels),
+            None => k.position_and_motion(from_q, &targets, &rates, &accels),
+        };
+        let (config, state) = match solved {
             Ok(r) => r,
             Err(e) => match self.at_singular_start(from_q, &targets, &rates, &accels)? {
                 Some(r) => r,
@@ -661,9 +683,16 @@ impl Trajectory<'_> {
 pub struct Samples<'a, 'k> {
     trajectory: &'a Trajectory<'k>,
     next: usize,
-    /// The previous sample's configuration (`None` before the approach).
-    q: Option<Vec<f64>>,
+    /// What the next sample continues from (`None` before the approach).
+    previous: Option<Previous>,
     done: bool,
+}
+
+/// What a sample continues from: a configuration, and after the first sample that sample's
+/// time, rates and accelerations (the time step's predictor).
+struct Previous {
+    q: Vec<f64>,
+    motion: Option<(f64, Vec<f64>, Vec<f64>)>,
 }
 
 impl Iterator for Samples<'_, '_> {
@@ -673,19 +702,22 @@ impl Iterator for Samples<'_, '_> {
         if self.done || self.next >= self.trajectory.len() {
             return None;
         }
-        let from_q = match self.q.take() {
-            Some(q) => q,
+        let from = match self.previous.take() {
+            Some(p) => p,
             None => match self.trajectory.approach() {
-                Ok(q) => q,
+                Ok(q) => Previous { q, motion: None },
                 Err(e) => {
                     self.done = true;
                     return Some(Err(e));
                 }
             },
         };
-        match self.trajectory.sample(self.next, &from_q) {
+        match self.trajectory.sample(self.next, &from) {
             Ok(s) => {
-                self.q = Some(s.state.q.clone());
+                self.previous = Some(Previous {
+                    q: s.state.q.clone(),
+                    motion: Some((s.t, s.state.qd.clone(), s.state.qdd.clone())),
+                });
                 self.next += 1;
                 Some(Ok(s))
             }

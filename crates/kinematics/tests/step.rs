@@ -1,0 +1,163 @@
+//! The time step of a driven motion (a Taylor-predicted chord step on one factorisation)
+//! against the reference it replaces: path following with full Newton from the previous
+//! configuration (`Kinematics::position_and_motion`), at every sample of a motion, on the
+//! graphs. The two are different iterations towards the same solution of the same
+//! equations, so configuration, rates and accelerations agree to the solver's accuracy:
+//! 1e-9 relative to each vector's largest entry (or 1, whichever is larger).
+
+use screwkit_kinematics::{Engine, Kinematics, Profile, StepFrom, Trajectory, TrajectorySpec};
+use screwkit_test_support::kinematics;
+
+fn rel(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
+
+/// Every sample k ≥ 1 of the motion: the chord step from sample k − 1's state is taken
+/// (not handed back) and agrees with path following from sample k − 1's configuration.
+fn compare(k: &Kinematics, input: &str, to: f64, steps: usize, profile: Profile) {
+    let spec = TrajectorySpec {
+        input: input.to_string(),
+        from: 0.0,
+        to,
+        duration: 1.0,
+        steps,
+        profile,
+    };
+    let traj = Trajectory::new(k, spec).unwrap();
+    let samples = traj.run(|_| {}).unwrap();
+    let kin = traj.kinematics();
+    let name = &kin.model.name;
+    let mut taken = 0;
+    for pair in samples.windows(2) {
+        let (prev, s) = (&pair[0], &pair[1]);
+        let from = StepFrom {
+            q: &prev.state.q,
+            qd: &prev.state.qd,
+            qdd: &prev.state.qdd,
+            dt: s.t - prev.t,
+        };
+        let (targets, rates, accels) = ([s.input[0]], [s.input[1]], [s.input[2]]);
+        let (reference_config, reference) = kin
+            .position_and_motion(&prev.state.q, &targets, &rates, &accels)
+            .unwrap();
+        let Some((config, state)) = kin.chord_step(from, &targets, &rates, &accels) else {
+            // At rest at either end the step moves O(h³) (the profiles start and stop with
+            // zero acceleration), as much as the predictor's error: the branch test hands it
+            // back to path following. Everywhere else the chord step must be taken.
+            assert!(
+                prev.input[1] == 0.0 || s.input[1] == 0.0,
+                "{name}: sample {} handed back",
+                s.index
+            );
+            continue;
+        };
+        taken += 1;
+        let at = format!("{name}: sample {}", s.index);
+        assert!(config.sparse, "{at}");
+        for (what, a, b) in [
+            ("q", &state.q, &reference.q),
+            ("qd", &state.qd, &reference.qd),
+            ("qdd", &state.qdd, &reference.qdd),
+            ("q of the run", &s.state.q, &reference.q),
+            ("qdd of the run", &s.state.qdd, &reference.qdd),
+        ] {
+            let d = rel(a, b);
+            assert!(d < 1e-9, "{at}: {what} differs by {d:e}");
+        }
+        for (p, r) in state.points.iter().zip(&reference.points) {
+            let d = (p.acceleration - r.acceleration).norm() / r.acceleration.norm().max(1.0);
+            assert!(d < 1e-9, "{at}: a point's acceleration differs by {d:e}");
+        }
+        assert!(
+            config.residual < 1e-12,
+            "{at}: residual {:e}",
+            config.residual
+        );
+        assert!(reference_config.residual < 1e-12);
+    }
+    // The comparison exercised the fast path: all but the two steps from and to rest.
+    assert!(
+        taken + 3 >= samples.len(),
+        "{name}: {taken} chord steps taken"
+    );
+}
+
+fn sparse(file: &str, params: &[&str]) -> Kinematics {
+    let mut k = kinematics(file, params);
+    k.engine = Engine::Sparse;
+    k
+}
+
+#[test]
+fn the_tsdam_ring_steps_as_path_following_does() {
+    // 100 joints: the sparse solver by default, with the long loop round the ring segmented.
+    compare(
+        &kinematics("tsdam-ring.toml", &["units=4"]),
+        "O#1",
+        0.3,
+        40,
+        Profile::Quintic,
+    );
+}
+
+#[test]
+fn the_lazy_tongs_step_as_path_following_does() {
+    compare(
+        &kinematics("lazy-tongs.toml", &["n=30"]),
+        "S",
+        0.02,
+        30,
+        Profile::Cycloidal,
+    );
+}
+
+#[test]
+fn small_loops_step_as_path_following_does_on_the_sparse_solver() {
+    compare(
+        &sparse("four-bar.toml", &[]),
+        "O2",
+        1.0,
+        40,
+        Profile::Quintic,
+    );
+    compare(
+        &sparse("slider-crank.toml", &[]),
+        "O",
+        1.0,
+        40,
+        Profile::Trapezoid,
+    );
+    // Spatial and overconstrained: the rows are dependent, the rates least squares.
+    compare(
+        &sparse("bennett.toml", &[]),
+        "J1",
+        0.5,
+        40,
+        Profile::Quintic,
+    );
+}
+
+#[test]
+fn a_step_longer_than_one_continuation_step_is_handed_back() {
+    let k = sparse("four-bar.toml", &[]);
+    let q = k.reference();
+    let zeros = vec![0.0; q.len()];
+    let from = StepFrom {
+        q: &q,
+        qd: &zeros,
+        qdd: &zeros,
+        dt: 0.01,
+    };
+    let beyond = 2.0 * k.options.max_step;
+    assert!(k.chord_step(from, &[beyond], &[0.0], &[0.0]).is_none());
+    // …and time_step then follows the path: the same answer as path following.
+    let (c, _) = k.time_step(from, &[beyond], &[0.0], &[0.0]).unwrap();
+    let (r, _) = k
+        .position_and_motion(&q, &[beyond], &[0.0], &[0.0])
+        .unwrap();
+    assert!(rel(&c.q, &r.q) < 1e-12);
+}
