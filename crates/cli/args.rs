@@ -474,6 +474,10 @@ pub struct SimulateArgs {
     /// Write the CSV into this file instead of stdout.
     #[arg(long, value_name = "F.csv")]
     pub out: Option<PathBuf>,
+    /// Output format: csv (text, the default) or npy (a NumPy structured array of the same
+    /// columns, exact doubles; for large runs). Without it an --out ending in .npy is npy.
+    #[arg(long, value_name = "csv|npy")]
+    pub format: Option<String>,
     /// Add the inverse dynamics after the other columns: tau:ID, the force the drive must
     /// apply (N·m or N), then kinetic, potential (J) and power (W, τ·q̇). Needs mass
     /// properties (`[[body]]` tables, or a `[structure]` table); see the long help.

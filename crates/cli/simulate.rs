@@ -1,4 +1,5 @@
-//! `screwkit simulate`: a driven motion of one input joint, sampled in time, as CSV.
+//! `screwkit simulate`: a driven motion of one input joint, sampled in time, as CSV (or, with
+//! `--format npy` or an `--out F.npy`, as a NumPy structured array of the same columns).
 //!
 //! The whole table is built in memory and written only when the run has finished: a run that
 //! stops part-way (exit status 1) writes nothing — no partial `--out` file and no partial CSV on
@@ -7,12 +8,10 @@
 use crate::args::SimulateArgs;
 use crate::commands::load;
 use crate::diagnostics::CliError;
-use screwkit_api::simulate::{self, DURATION_HELP, VALUE_HELP, field, header, number, row, value};
+use screwkit_api::simulate::{self, DURATION_HELP, TableFormat, VALUE_HELP, value};
 use screwkit_graph::Topology;
-use screwkit_kinematics::dynamics::DriveState;
 use screwkit_kinematics::trajectory::short;
 use screwkit_kinematics::{Kinematics, Trajectory, TrajectorySpec};
-use std::fmt::Write as _;
 use std::io::{IsTerminal, Write as _};
 
 pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
@@ -50,24 +49,22 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     };
     let traj = Trajectory::new(&k, spec).map_err(|e| simulate::invalid(e, &source, &a.input))?;
 
+    let format = simulate::table_format(a.format.as_deref(), a.out.as_deref())?;
     let model = &traj.kinematics().model;
-    let mut csv = header(
+    let mut names = simulate::columns(
         model.freedoms.iter().map(|f| f.label.as_str()),
         model.point_ids.iter().map(String::as_str),
     );
     if inverse.is_some() {
         // `--dynamics` appends its columns to the contract's (dynamics.md).
-        csv.pop();
-        for c in [
+        names.extend([
             format!("tau:{}", traj.spec().input),
             "kinetic".to_string(),
             "potential".to_string(),
             "power".to_string(),
-        ] {
-            let _ = write!(csv, ",{}", field(&c));
-        }
-        csv.push('\n');
+        ]);
     }
+    let mut values: Vec<f64> = Vec::with_capacity(traj.len() * names.len());
     let bar = progress_bar(traj.len());
     let mut failed: Option<CliError> = None;
     let run = traj.run(|s| {
@@ -86,9 +83,9 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
                 return;
             }
         };
-        row(&mut csv, s);
+        simulate::row_values(&mut values, s);
         if let Some(d) = &drive {
-            drive_columns(&mut csv, d);
+            values.extend(d.tau.iter().chain(&[d.kinetic, d.potential, d.power]));
         }
         if let Some(b) = &bar {
             b.set_position(s.index as u64 + 1);
@@ -112,9 +109,13 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
         return Err(e);
     }
 
+    let bytes = match format {
+        TableFormat::Csv => simulate::csv(&names, &values).into_bytes(),
+        TableFormat::Npy => simulate::npy(&names, &values),
+    };
     match &a.out {
         Some(path) => {
-            std::fs::write(path, csv.as_bytes()).map_err(|e| {
+            std::fs::write(path, &bytes).map_err(|e| {
                 CliError::input(
                     format!("cannot write `{}`: {e}", path.display()),
                     "give a writable file path for --out",
@@ -134,10 +135,7 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
         }
         None => {
             let mut stdout = std::io::stdout().lock();
-            match stdout
-                .write_all(csv.as_bytes())
-                .and_then(|_| stdout.flush())
-            {
+            match stdout.write_all(&bytes).and_then(|_| stdout.flush()) {
                 Ok(()) => {}
                 // `screwkit simulate … | head` is not an error.
                 Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
@@ -163,15 +161,4 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
     }
     bar.set_message("t = 0 s");
     Some(bar)
-}
-
-/// The `--dynamics` values of a row (τ per input, kinetic, potential, power), after the
-/// contract's columns.
-fn drive_columns(csv: &mut String, d: &DriveState) {
-    csv.pop();
-    let energies = [d.kinetic, d.potential, d.power];
-    for v in d.tau.iter().chain(&energies) {
-        let _ = write!(csv, ",{}", number(*v));
-    }
-    csv.push('\n');
 }

@@ -130,52 +130,188 @@ pub fn field(text: &str) -> String {
     }
 }
 
-/// The header row of the contract: t; q:, qd:, qdd: per freedom; x…az: per point.
-pub fn header<'a>(
+/// The column names of the contract: t; q:, qd:, qdd: per freedom; x…az: per point.
+pub fn columns<'a>(
     freedoms: impl Iterator<Item = &'a str>,
     points: impl Iterator<Item = &'a str>,
-) -> String {
+) -> Vec<String> {
     let mut cols = vec!["t".to_string()];
     for f in freedoms {
         for pre in ["q", "qd", "qdd"] {
-            cols.push(field(&format!("{pre}:{f}")));
+            cols.push(format!("{pre}:{f}"));
         }
     }
     for p in points {
         for pre in ["x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"] {
-            cols.push(field(&format!("{pre}:{p}")));
+            cols.push(format!("{pre}:{p}"));
         }
     }
-    let mut line = cols.join(",");
+    cols
+}
+
+/// The header row of the contract: [`columns`] as CSV fields.
+pub fn header<'a>(
+    freedoms: impl Iterator<Item = &'a str>,
+    points: impl Iterator<Item = &'a str>,
+) -> String {
+    header_of(&columns(freedoms, points))
+}
+
+/// A CSV header line of column names.
+pub fn header_of(names: &[String]) -> String {
+    let mut line = names.iter().map(|c| field(c)).collect::<Vec<_>>().join(",");
     line.push('\n');
     line
 }
 
-/// A number as the shortest text that reads back to it; exponent form only for very small or
-/// very large magnitudes.
-pub fn number(x: f64) -> String {
-    let a = x.abs();
-    if x == 0.0 {
-        "0".to_string()
-    } else if (1e-5..1e16).contains(&a) {
-        format!("{x}")
+/// A sample's values in the order of [`columns`], appended to `out`.
+pub fn row_values(out: &mut Vec<f64>, s: &Sample) {
+    let st = &s.state;
+    out.push(s.t);
+    for f in 0..st.q.len() {
+        out.extend([st.q[f], st.qd[f], st.qdd[f]]);
+    }
+    for p in &st.points {
+        out.extend(p.position.iter().chain(&p.velocity).chain(&p.acceleration));
+    }
+}
+
+/// The CSV of a table: the header of `names`, then `values` row by row (`names.len()` per
+/// row) as [`number`]s.
+pub fn csv(names: &[String], values: &[f64]) -> String {
+    let mut text = header_of(names);
+    // About 20 bytes a number.
+    text.reserve(values.len() * 20);
+    for row in values.chunks(names.len().max(1)) {
+        for (i, v) in row.iter().enumerate() {
+            if i > 0 {
+                text.push(',');
+            }
+            push_number(&mut text, *v);
+        }
+        text.push('\n');
+    }
+    text
+}
+
+/// The same table as a NumPy `.npy` file (format 1.0, or 2.0 when the header is longer than
+/// 65,535 bytes, 3.0 when a name is not ASCII): a one-dimensional structured array with one
+/// little-endian float64 field per column, named as the CSV header names it, one record per
+/// sample. `numpy.load(F)["q:O2"]` is a column; `numpy.load(F).view("<f8").reshape(n, -1)`
+/// the whole table as a 2-D array. Numbers are the exact doubles, no text on the way.
+pub fn npy(names: &[String], values: &[f64]) -> Vec<u8> {
+    let fields: Vec<String> = names
+        .iter()
+        .map(|n| {
+            format!(
+                "('{}', '<f8')",
+                n.replace('\\', "\\\\").replace('\'', "\\'")
+            )
+        })
+        .collect();
+    let records = values.len() / names.len().max(1);
+    let mut dict = format!(
+        "{{'descr': [{}], 'fortran_order': False, 'shape': ({records},), }}",
+        fields.join(", ")
+    );
+    let version: u8 = if !dict.is_ascii() {
+        3
+    } else if dict.len() + 11 > 65535 {
+        2
     } else {
-        format!("{x:e}")
+        1
+    };
+    let prefix = if version == 1 { 10 } else { 12 };
+    // Pad with spaces to a multiple of 64 bytes, newline last, as the format asks.
+    let total = (prefix + dict.len() + 1).div_ceil(64) * 64;
+    while prefix + dict.len() + 1 < total {
+        dict.push(' ');
+    }
+    dict.push('\n');
+    let mut out = Vec::with_capacity(total + 8 * values.len());
+    out.extend_from_slice(b"\x93NUMPY");
+    out.extend_from_slice(&[version, 0]);
+    if version == 1 {
+        out.extend_from_slice(&(dict.len() as u16).to_le_bytes());
+    } else {
+        out.extend_from_slice(&(dict.len() as u32).to_le_bytes());
+    }
+    out.extend_from_slice(dict.as_bytes());
+    for v in values {
+        out.extend_from_slice(&v.to_le_bytes());
+    }
+    out
+}
+
+/// Output formats of a table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableFormat {
+    Csv,
+    Npy,
+}
+
+/// `--format NAME`, or without it the format the output file's extension names (`.npy`;
+/// anything else, and stdout, is CSV).
+pub fn table_format(
+    name: Option<&str>,
+    out: Option<&std::path::Path>,
+) -> Result<TableFormat, Error> {
+    match name.map(|n| n.trim().to_ascii_lowercase()) {
+        Some(n) if n == "csv" => Ok(TableFormat::Csv),
+        Some(n) if n == "npy" => Ok(TableFormat::Npy),
+        Some(n) => Err(Error::input(
+            format!("`--format {n}`: unknown output format"),
+            "choose csv (text, the default) or npy (NumPy binary, for large runs)",
+        )),
+        None => Ok(
+            match out.and_then(|p| p.extension()).and_then(|e| e.to_str()) {
+                Some(e) if e.eq_ignore_ascii_case("npy") => TableFormat::Npy,
+                _ => TableFormat::Csv,
+            },
+        ),
+    }
+}
+
+/// A number as the shortest text that reads back to it; exponent form only for very small or
+/// very large magnitudes (below 1e-5 or from 1e16: `1e-20`, `3e17`; `0` for either zero).
+pub fn number(x: f64) -> String {
+    let mut out = String::new();
+    push_number(&mut out, x);
+    out
+}
+
+/// [`number`] appended to `out`, without a temporary string: ryu's shortest digits (as
+/// `format!("{x}")` and `format!("{x:e}")`, the shortest text that reads back; ryu switches to
+/// exponent form at exactly 1e-5 and 1e16 as `number` always has), with ryu's `.0` on whole
+/// numbers dropped as `{x}` drops it. Where several 17-digit texts read back to the same
+/// double the two may pick different last digits.
+pub fn push_number(out: &mut String, x: f64) {
+    if x == 0.0 {
+        out.push('0');
+    } else if !x.is_finite() {
+        // Never in a sample (the trajectory refuses them); as `{x}` writes them.
+        let _ = write!(out, "{x}");
+    } else {
+        let mut buffer = ryu::Buffer::new();
+        let text = buffer.format_finite(x);
+        out.push_str(text.strip_suffix(".0").unwrap_or(text));
     }
 }
 
 /// One CSV row of a sample, appended to `csv`.
 pub fn row(csv: &mut String, s: &Sample) {
     let st = &s.state;
-    csv.push_str(&number(s.t));
+    push_number(csv, s.t);
     for f in 0..st.q.len() {
         for v in [st.q[f], st.qd[f], st.qdd[f]] {
-            let _ = write!(csv, ",{}", number(v));
+            csv.push(',');
+            push_number(csv, v);
         }
     }
     for p in &st.points {
         for v in p.position.iter().chain(&p.velocity).chain(&p.acceleration) {
-            let _ = write!(csv, ",{}", number(*v));
+            csv.push(',');
+            push_number(csv, *v);
         }
     }
     csv.push('\n');
@@ -222,5 +358,105 @@ mod tests {
         }
         assert_eq!(number(-0.0), "0");
         assert_eq!(number(1e-20), "1e-20");
+    }
+
+    #[test]
+    fn the_npy_header_is_aligned_and_names_the_columns() {
+        let names: Vec<String> = ["t", "q:O'2", "x:P"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let values = [0.0, 1.5, -2.0, 0.5, 3.0, 1e-20];
+        let bytes = npy(&names, &values);
+        assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+        let len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+        assert_eq!((10 + len) % 64, 0);
+        let header = std::str::from_utf8(&bytes[10..10 + len]).unwrap();
+        assert!(header.ends_with('\n'));
+        assert!(header.contains("('q:O\\'2', '<f8')"), "{header}");
+        assert!(header.contains("'shape': (2,)"), "{header}");
+        let data = &bytes[10 + len..];
+        assert_eq!(data.len(), 8 * values.len());
+        let back: Vec<f64> = data
+            .chunks(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+            .collect();
+        assert_eq!(back, values);
+    }
+
+    #[test]
+    fn the_csv_of_a_table_is_header_then_rows() {
+        let names: Vec<String> = ["t", "q:a,b"].iter().map(|s| s.to_string()).collect();
+        assert_eq!(
+            csv(&names, &[0.0, 0.25, 1.0, -3.0]),
+            "t,\"q:a,b\"\n0,0.25\n1,-3\n"
+        );
+    }
+
+    /// What `number` wrote before ryu: the reference its text must match exactly.
+    fn fmt_number(x: f64) -> String {
+        let a = x.abs();
+        if x == 0.0 {
+            "0".to_string()
+        } else if (1e-5..1e16).contains(&a) {
+            format!("{x}")
+        } else {
+            format!("{x:e}")
+        }
+    }
+
+    #[test]
+    fn numbers_are_written_as_fmt_writes_them() {
+        // Boundaries of the two forms, whole numbers, and a spread of bit patterns (a fixed
+        // xorshift over the exponents and mantissas of finite doubles).
+        let mut cases = vec![
+            1e-5,
+            9.999999999999999e-6,
+            1e16,
+            9999999999999998.0,
+            1.0,
+            -42.0,
+            123456789012345.0,
+            0.1 + 0.2,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ];
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..200_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let x = f64::from_bits(state);
+            if x.is_finite() {
+                cases.push(x);
+                // Also values of the magnitudes a motion has.
+                cases.push(x.abs().fract() * 10f64.powi((state % 24) as i32 - 12));
+            }
+        }
+        // Both print the shortest digits that read back; where several 17-digit texts do,
+        // each library picks its own (1658206780088562.2 against .3 for the same double), so
+        // what must agree is the value read back, the length and the form.
+        let mut same = 0usize;
+        let total = cases.len();
+        for x in cases {
+            let (ours, theirs) = (number(x), fmt_number(x));
+            assert_eq!(
+                ours.parse::<f64>().unwrap().to_bits(),
+                x.to_bits(),
+                "{ours}"
+            );
+            assert_eq!(ours.len(), theirs.len(), "{ours} against {theirs}");
+            assert_eq!(
+                ours.contains('e'),
+                theirs.contains('e'),
+                "{ours} against {theirs}"
+            );
+            same += usize::from(ours == theirs);
+        }
+        assert!(
+            same as f64 >= 0.999 * total as f64,
+            "{same} of {total} identical"
+        );
     }
 }
