@@ -246,7 +246,9 @@ pub fn npy(names: &[String], values: &[f64]) -> Vec<u8> {
 /// Output formats of a table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TableFormat {
+    /// Comma-separated text with a header row (the contract's CSV).
     Csv,
+    /// A NumPy `.npy` structured array of the same columns (docs/simulate-output.md).
     Npy,
 }
 
