@@ -36,6 +36,12 @@ const STATS_TOL: f64 = 1e-12;
 /// solver's roundoff (closure residual 7e-15 there) is amplified into the accelerations:
 /// measured 8.4e-10 of the scale for their maxima, 4e-12 for their averages.
 const KNEE_ACCEL_TOL: f64 = 2e-9;
+/// The knees' rates (linear and angular velocity) near the same dead centre: the velocity solve
+/// there amplifies roundoff by the closure's conditioning (smallest kept σ/σ_max ≈ 1e-6 at the
+/// last samples), so agreement beyond about 1e-16/1e-6 of the scale cannot be asked. Measured
+/// after the time step of a driven motion (kinematics/src/step.rs, rates on the predictor's
+/// factorisation): 3.2e-12 of the scale for the knee's angular-velocity average.
+const KNEE_RATE_TOL: f64 = 1e-11;
 /// deployment.csv prints positions and magnitudes with 7 significant digits (`%.6e`): half a
 /// unit in the last digit, plus an absolute floor for values that are zero in the closed form
 /// and roundoff (~1e-15 m) in the solver's output.
@@ -381,10 +387,10 @@ fn node_statistics_follow_the_closed_form() {
                 let rel = (got - w).abs() / scale[q];
                 worst[q] = worst[q].max(rel);
                 let knee = key.2 == "B" || key.2 == "H";
-                let tol = if knee && q >= 2 {
-                    KNEE_ACCEL_TOL
-                } else {
-                    STATS_TOL
+                let tol = match (knee, q) {
+                    (true, 2..) => KNEE_ACCEL_TOL,
+                    (true, _) => KNEE_RATE_TOL,
+                    _ => STATS_TOL,
                 };
                 assert!(
                     rel <= tol,
