@@ -700,16 +700,18 @@ impl<'a> Builder<'a> {
         for k in 1..=n {
             placements.push(placement_of(self, k)?);
         }
+        // Copy k's ids: its own (`link: false`) or the link joints' between k and k + 1.
+        let copy_naming = |k: usize, link: bool| Naming {
+            copy: Some(CopyNaming {
+                k,
+                n,
+                shared: &shared,
+                link,
+            }),
+        };
         for k in 1..=n {
             let locals = Locals { k, n };
-            let naming = Naming {
-                copy: Some(CopyNaming {
-                    k,
-                    n,
-                    shared: &shared,
-                    link: false,
-                }),
-            };
+            let naming = copy_naming(k, false);
             for j in &raw.joint {
                 self.add_joint(j, &naming, Some(locals), &placements[k - 1], None)?;
             }
@@ -720,14 +722,7 @@ impl<'a> Builder<'a> {
         let links = if cyclic { n } else { n - 1 };
         for k in 1..=links {
             let locals = Locals { k, n };
-            let naming = Naming {
-                copy: Some(CopyNaming {
-                    k,
-                    n,
-                    shared: &shared,
-                    link: true,
-                }),
-            };
+            let naming = copy_naming(k, true);
             let next = &placements[k % n];
             for j in &raw.link {
                 self.add_joint(j, &naming, Some(locals), &placements[k - 1], Some(next))?;
@@ -736,14 +731,7 @@ impl<'a> Builder<'a> {
         // Mass properties last: every body of every copy exists by now.
         for k in 1..=n {
             let locals = Locals { k, n };
-            let naming = Naming {
-                copy: Some(CopyNaming {
-                    k,
-                    n,
-                    shared: &shared,
-                    link: false,
-                }),
-            };
+            let naming = copy_naming(k, false);
             for t in &raw.body {
                 let b = self.body_mass(t, Some((&naming, locals, &placements[k - 1])))?;
                 self.module_bodies.push(b);
