@@ -305,3 +305,38 @@ fn help_teaches_the_flag() {
         "{s}"
     );
 }
+
+#[test]
+fn a_welded_coupler_needs_the_four_bars_drive_torque() {
+    // four-bar-welded.toml is four-bar.toml with its coupler made of two bodies joined by a
+    // `fixed` joint, the whole coupler's mass on one of them: one rigid body either way, so the
+    // drive torque along the same motion is the same (the four-bar's is checked against
+    // Lagrange's equations in crates/kinematics/tests/dynamics.rs). 1e-12 of the peak torque.
+    let tau = |graph: &str| {
+        let text = stdout_of(&[
+            "simulate",
+            &common::graph(graph),
+            "--input",
+            "O2",
+            "--from",
+            "0",
+            "--to",
+            "2",
+            "--duration",
+            "0.5",
+            "--steps",
+            "40",
+            "--dynamics",
+        ]);
+        let (names, rows) = columns(&text);
+        let c = names.iter().position(|n| n == "tau:O2").unwrap();
+        rows.iter().map(|r| r[c]).collect::<Vec<f64>>()
+    };
+    let (plain, welded) = (tau("four-bar.toml"), tau("four-bar-welded.toml"));
+    assert_eq!(plain.len(), 41);
+    let peak = plain.iter().fold(0.0f64, |m, t| m.max(t.abs()));
+    assert!(peak > 1e-3, "a motion that needs a torque: {peak}");
+    for (i, (a, b)) in plain.iter().zip(&welded).enumerate() {
+        assert!((a - b).abs() <= 1e-12 * peak, "sample {i}: {a} vs {b}");
+    }
+}

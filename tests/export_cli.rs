@@ -405,32 +405,28 @@ struct Expected {
     actuators: usize,
 }
 
-/// The chords (joints whose freedoms no tree entry crosses): (kind, freedoms, carries an input).
+/// The chords (joints no tree entry crosses; a `fixed` chord has no freedom but is one):
+/// (kind, freedoms, carries an input).
 fn chords(model: &Value) -> Vec<(String, usize, bool)> {
-    let in_tree: std::collections::HashSet<u64> = model["tree"]
+    let in_tree: std::collections::HashSet<&str> = model["tree"]
         .as_array()
         .unwrap()
         .iter()
-        .flat_map(|t| t["factors"].as_array().unwrap())
-        .map(|f| f["freedom"].as_u64().unwrap())
+        .map(|t| t["joint"].as_str().unwrap())
         .collect();
     let inputs = model["inputs"].as_array().unwrap();
-    let mut out: Vec<(String, String, usize, bool)> = Vec::new();
-    for (i, f) in model["freedoms"].as_array().unwrap().iter().enumerate() {
-        if in_tree.contains(&(i as u64)) {
-            continue;
-        }
-        let joint = f["joint"].as_str().unwrap().to_string();
-        let input = inputs.iter().any(|x| *x == f["label"]);
-        match out.iter_mut().find(|c| c.0 == joint) {
-            Some(c) => {
-                c.2 += 1;
-                c.3 |= input;
-            }
-            None => out.push((joint, f["kind"].as_str().unwrap().to_string(), 1, input)),
-        }
-    }
-    out.into_iter().map(|(_, k, n, i)| (k, n, i)).collect()
+    let freedoms = model["freedoms"].as_array().unwrap();
+    model["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|j| !in_tree.contains(j["id"].as_str().unwrap()))
+        .map(|j| {
+            let own: Vec<&Value> = freedoms.iter().filter(|f| f["joint"] == j["id"]).collect();
+            let input = own.iter().any(|f| inputs.iter().any(|x| *x == f["label"]));
+            (j["kind"].as_str().unwrap().to_string(), own.len(), input)
+        })
+        .collect()
 }
 
 /// A chord is closed by connects (spherical: one, revolute: two) unless it carries an input
@@ -520,6 +516,7 @@ fn check_counts(what: &str, mjcf: &Mjcf, model: &Value) {
 fn mjcf_counts_match_the_model_for_the_example_graphs() {
     for (file, params) in [
         ("graphs/four-bar.toml", None),
+        ("graphs/four-bar-welded.toml", None),
         ("graphs/slider-crank.toml", None),
         ("graphs/rssr.toml", None),
         ("graphs/sarrus.toml", None),
@@ -540,6 +537,7 @@ fn mjcf_counts_match_the_model_for_the_example_graphs() {
 #[test]
 fn mjcf_sites_and_welds_match_a_solved_configuration() {
     for (file, value) in [
+        ("graphs/four-bar-welded.toml", "1.2"),
         ("graphs/bennett.toml", "1.1"),
         ("graphs/rssr.toml", "0.9"),
         ("graphs/six-bar.toml", "0.7"),

@@ -29,6 +29,12 @@ const ROUND_TRIPS: &[RoundTrip] = &[
         "planar: 3(n − 1) − 2j = 3·3 − 2·4 = 1",
     ),
     (
+        "four-bar-welded.toml",
+        &[("O2", 0.5)],
+        1,
+        "the four-bar; its weld comes back as a <weld> that makes the two plates one body",
+    ),
+    (
         "slider-crank.toml",
         &[("O", 0.4)],
         1,

@@ -112,6 +112,57 @@ fn an_unlatched_portal_is_a_mechanism_naming_its_joints() {
 }
 
 #[test]
+fn a_fixed_knee_is_a_latched_one() {
+    // A weld releases nothing, as a latched revolute does: the portal with knee B written as a
+    // `fixed` joint and only A, C, D latched is the same frame as the all-latched portal. The
+    // two reach it by different routes (no freedom to release; a freedom not released), so the
+    // sway and the counts must agree to roundoff (1e-12 relative).
+    let dir = TempDir::new("portal-fixed-knee");
+    let text = std::fs::read_to_string(graph("portal-frame.toml")).unwrap();
+    let knee = "id = \"B\"                     # left column to beam\nkind = \"revolute\"\nbodies = [\"left\", \"beam\"]\nat = [0, 0, \"h\"]\naxis = [0, 1, 0]";
+    assert!(
+        text.contains(knee),
+        "test bug: portal-frame.toml's knee B changed"
+    );
+    let text = text
+        .replace(
+            knee,
+            "id = \"B\"\nkind = \"fixed\"\nbodies = [\"left\", \"beam\"]\nat = [0, 0, \"h\"]",
+        )
+        .replace("latched = \"all\"", "latched = [\"A\", \"C\", \"D\"]");
+    let welded = dir.write("portal-welded.toml", &text);
+    let args = |f: &str| {
+        vec![
+            "structure".to_string(),
+            f.to_string(),
+            "--json".into(),
+            "--modes".into(),
+            "0".into(),
+        ]
+    };
+    let a = run(&args(&graph("portal-frame.toml"))).success().json();
+    let b = run(&args(&welded)).success().json();
+    for knee in ["B", "C"] {
+        for i in 0..3 {
+            let (x, y) = (
+                a["cases"][0]["anchors"][knee]["displacement"][i]
+                    .as_f64()
+                    .unwrap(),
+                b["cases"][0]["anchors"][knee]["displacement"][i]
+                    .as_f64()
+                    .unwrap(),
+            );
+            assert!(
+                (x - y).abs() <= 1e-12 * x.abs().max(1e-6),
+                "{knee}[{i}]: {x} vs {y}"
+            );
+        }
+    }
+    assert_eq!(uint(&b, "mechanism_modes"), 0);
+    assert_eq!(uint(&b, "self_stress_states"), 6);
+}
+
+#[test]
 fn nonsense_structure_tables_point_at_the_value() {
     let dir = TempDir::new("portal-bad");
     let text = std::fs::read_to_string(graph("portal-frame.toml")).unwrap();

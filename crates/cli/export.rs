@@ -149,8 +149,9 @@ fn opensees(a: &ExportArgs) -> Result<String, CliError> {
     })
 }
 
-/// The model: freedoms with their reference screws, loops as signed factor lists in product
-/// order, the spanning tree (each body's parent and the factors that carry the parent to it),
+/// The model: the joints, freedoms with their reference screws, loops as signed factor lists in
+/// product order, the spanning tree (each body's parent, the joint and the factors that carry the
+/// parent to it),
 /// points in the reference configuration and the inputs.
 pub fn model_json(k: &Kinematics, joint_kinds: &[&str]) -> Value {
     let model = &k.model;
@@ -185,6 +186,7 @@ pub fn model_json(k: &Kinematics, joint_kinds: &[&str]) -> Value {
             Some(json!({
                 "body": model.body_names[b],
                 "parent": model.body_names[parent],
+                "joint": model.joint_ids[joint],
                 "factors": factors(&model.crossing(joint, parent)),
             }))
         })
@@ -196,11 +198,22 @@ pub fn model_json(k: &Kinematics, joint_kinds: &[&str]) -> Value {
         .zip(&k.geometry.points)
         .map(|((id, &b), p)| json!({"id": id, "body": model.body_names[b], "position": [p.x, p.y, p.z]}))
         .collect();
+    // Every joint, also those without a freedom (a `fixed` weld appears in no freedom's entry).
+    let joints: Vec<Value> = model
+        .joint_ids
+        .iter()
+        .zip(&model.joint_bodies)
+        .zip(joint_kinds)
+        .map(|((id, [a, b]), kind)| {
+            json!({"id": id, "kind": kind, "bodies": [model.body_names[*a], model.body_names[*b]]})
+        })
+        .collect();
     json!({
         "mechanism": model.name,
         "convention": "screws are unit twists (w; v) in the world frame at the reference; a loop's product of exp(sign * q[freedom] * screw), in order, is the identity; a tree entry's factors carry its parent to the body",
         "ground": model.body_names[model.ground],
         "bodies": model.body_names,
+        "joints": joints,
         "freedoms": freedoms,
         "loops": loops,
         "tree": tree,

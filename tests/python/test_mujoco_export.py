@@ -54,19 +54,15 @@ def apply_couplings(m, d):
 
 def expected_closures(model):
     """(connects, welds) the contract asks for, from the JSON export: the chords are the joints
-    whose freedoms no tree entry crosses."""
-    in_tree = {f["freedom"] for t in model["tree"] for f in t["factors"]}
+    no tree entry crosses (a `fixed` chord, which has no freedom, is one too)."""
+    in_tree = {t["joint"] for t in model["tree"]}
     inputs = set(model["inputs"])
-    joints = {}
-    for i, f in enumerate(model["freedoms"]):
-        j = joints.setdefault(f["joint"], {"kind": f["kind"], "tree": False, "input": False})
-        j["tree"] |= i in in_tree
-        j["input"] |= f["label"] in inputs
+    driven = {f["joint"] for f in model["freedoms"] if f["label"] in inputs}
     connects = welds = 0
-    for j in joints.values():
-        if j["tree"]:
+    for j in model["joints"]:
+        if j["id"] in in_tree:
             continue
-        if j["input"] or j["kind"] not in ("spherical", "revolute"):
+        if j["id"] in driven or j["kind"] not in ("spherical", "revolute"):
             welds += 1
         else:
             connects += 1 if j["kind"] == "spherical" else 2

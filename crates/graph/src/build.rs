@@ -891,9 +891,13 @@ impl<'a> Builder<'a> {
             "only helical joints have a pitch: remove it or make the joint helical",
         )?;
         forbid(
-            j.axis.is_some() && matches!(kind, JointKind::Universal | JointKind::Spherical),
+            j.axis.is_some()
+                && matches!(
+                    kind,
+                    JointKind::Universal | JointKind::Spherical | JointKind::Fixed
+                ),
             "axis",
-            "universal joints take `axes = [[..], [..]]`; spherical joints take only their centre `at`",
+            "universal joints take `axes = [[..], [..]]`; spherical joints take only their centre `at`, fixed ones only where they join (`at`)",
         )?;
         forbid(
             j.axes.is_some() && kind != JointKind::Universal,
@@ -920,7 +924,7 @@ impl<'a> Builder<'a> {
                 self.check_axis(&a, locals, v.span(), &id)?;
                 Some(a)
             }
-            (None, JointKind::Universal | JointKind::Spherical) => None,
+            (None, JointKind::Universal | JointKind::Spherical | JointKind::Fixed) => None,
             (None, _) => return Err(missing(&span, &ctx, "axis", "axis = [0, 0, 1]")),
         };
         let axes = match (&j.axes, kind) {
@@ -1117,6 +1121,17 @@ impl<'a> Builder<'a> {
                     list(&self.joints.iter().map(|j| j.id.clone()).collect::<Vec<_>>())
                 )));
             };
+            if self.joints[i].kind == JointKind::Fixed {
+                return Err(GraphError::new(
+                    ErrorKind::BadValue,
+                    format!(
+                        "input `{}` is a fixed joint: it has no freedom to drive",
+                        name.get_ref()
+                    ),
+                )
+                .at(name.span(), "a weld")
+                .help("drive a joint that moves, or make this one revolute or prismatic"));
+            }
             if !seen.insert(i) {
                 return Err(GraphError::new(
                     ErrorKind::DuplicateId,

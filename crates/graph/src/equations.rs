@@ -132,6 +132,8 @@ pub fn joint_screws_named(m: &Mechanism, joint: usize) -> JointScrews {
             }
             None => Vec::new(),
         },
+        // A weld contributes no screw: its bodies move as one.
+        JointKind::Fixed => Vec::new(),
         JointKind::Spherical => (0..3)
             .map(|i| {
                 let e: Vec3Expr =
@@ -222,7 +224,16 @@ impl<'m> LoopClosure<'m> {
         }
     }
 
+    /// The terms that carry a rate: a `fixed` joint (a weld) has none and writes nothing.
+    fn moving<'t>(&self, terms: &'t [LoopTerm]) -> Vec<&'t LoopTerm> {
+        terms
+            .iter()
+            .filter(|t| self.mechanism.joints[t.joint].kind.freedoms() > 0)
+            .collect()
+    }
+
     fn sum_text(&self, terms: &[LoopTerm]) -> String {
+        let terms = self.moving(terms);
         if terms.is_empty() {
             return "0".to_string();
         }
@@ -293,6 +304,7 @@ impl<'m> LoopClosure<'m> {
     }
 
     fn latex_sum(&self, terms: &[LoopTerm]) -> String {
+        let terms = self.moving(terms);
         if terms.is_empty() {
             return "0".to_string();
         }

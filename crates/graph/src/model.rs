@@ -14,7 +14,7 @@ use std::collections::HashMap;
 /// A point or direction whose coordinates are expressions of the params.
 pub type Vec3Expr = [Expr; 3];
 
-/// The six joint kinds of the format.
+/// The seven joint kinds of the format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum JointKind {
     Revolute,
@@ -23,16 +23,20 @@ pub enum JointKind {
     Cylindrical,
     Universal,
     Spherical,
+    /// A weld: no freedom, six constraints. Its two bodies keep their reference relative pose;
+    /// `at` is where they are joined (the structure's link, the drawings' joint).
+    Fixed,
 }
 
 impl JointKind {
-    pub const ALL: [JointKind; 6] = [
+    pub const ALL: [JointKind; 7] = [
         JointKind::Revolute,
         JointKind::Prismatic,
         JointKind::Helical,
         JointKind::Cylindrical,
         JointKind::Universal,
         JointKind::Spherical,
+        JointKind::Fixed,
     ];
 
     pub fn name(self) -> &'static str {
@@ -43,6 +47,7 @@ impl JointKind {
             JointKind::Cylindrical => "cylindrical",
             JointKind::Universal => "universal",
             JointKind::Spherical => "spherical",
+            JointKind::Fixed => "fixed",
         }
     }
 
@@ -53,6 +58,7 @@ impl JointKind {
     /// Number of freedoms (joint variables): the relative motions this joint permits.
     pub fn freedoms(self) -> usize {
         match self {
+            JointKind::Fixed => 0,
             JointKind::Revolute | JointKind::Prismatic | JointKind::Helical => 1,
             JointKind::Cylindrical | JointKind::Universal => 2,
             JointKind::Spherical => 3,
@@ -281,6 +287,7 @@ fn joint_twists<T: Scalar>(
                 Twist::revolute(&at, &eval3(&axes[1], index, params)?),
             ]
         }
+        JointKind::Fixed => Vec::new(),
         JointKind::Spherical => (0..3)
             .map(|i| {
                 let mut e = Vector3::zeros();

@@ -566,3 +566,46 @@ fn expansion_beyond_the_element_limit_is_refused_before_it_is_made() {
     let m = load(&Source::new("t.toml", ring(&most.to_string(), 1)), &[]).expect("at the limit");
     assert_eq!(m.joints.len() + most, MAX_GRAPH_ELEMENTS);
 }
+
+#[test]
+fn a_fixed_joint_takes_no_axis() {
+    // Joint B (lines 17–22) made a weld but keeping its axis: reported at its table.
+    assert_error(
+        &variant(
+            "id = \"B\"\nkind = \"revolute\"",
+            "id = \"B\"\nkind = \"fixed\"",
+        ),
+        ErrorKind::UnknownField,
+        17,
+        1,
+        "a fixed joint has no `axis`",
+    );
+}
+
+#[test]
+fn a_fixed_joint_is_not_an_input() {
+    // O2 made a weld (its axis line removed, so the input moves up to line 33).
+    let text = variant(
+        "kind = \"revolute\"\nbodies = [\"frame\", \"crank\"]\nat = [0, 0, 0]\naxis = [0, 0, 1]",
+        "kind = \"fixed\"\nbodies = [\"frame\", \"crank\"]\nat = [0, 0, 0]",
+    );
+    assert_error(
+        &text,
+        ErrorKind::BadValue,
+        33,
+        11,
+        "input `O2` is a fixed joint",
+    );
+}
+
+#[test]
+fn a_fixed_joint_needs_no_axis_and_has_no_freedom() {
+    let text = variant(
+        "id = \"B\"\nkind = \"revolute\"\nbodies = [\"coupler\", \"rocker\"]\nat = [2, 1.5, 0]\naxis = [0, 0, 1]",
+        "id = \"B\"\nkind = \"fixed\"\nbodies = [\"coupler\", \"rocker\"]\nat = [2, 1.5, 0]",
+    );
+    let m = load(&Source::new("test.toml", &text), &[]).expect("a weld is valid");
+    let b = m.joints.iter().find(|j| j.id == "B").unwrap();
+    assert_eq!((b.kind.name(), b.kind.freedoms()), ("fixed", 0));
+    assert_eq!(m.freedoms(), 3);
+}

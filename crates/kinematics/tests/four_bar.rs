@@ -2,13 +2,48 @@
 //! of two circles (Norton, "Design of Machinery", ch. 4), differentiated exactly in time with
 //! num-dual along θ(t) — no screws, no loop equations. The solver drives the crank from the
 //! reference (60°) far around, past 180° of travel. The closed form is written once, in
-//! `screwkit_test_support::FourBar`.
+//! `screwkit_test_support::FourBar`. `four-bar-welded.toml` is the same linkage with its coupler
+//! made of two bodies joined by a `fixed` joint (a weld): the same closed form must hold.
 
-use screwkit_test_support::{FourBar, kinematics};
+use screwkit_graph::Topology;
+use screwkit_kinematics::DEFAULT_RANK_TOLERANCE;
+use screwkit_kinematics::mobility::Mobility;
+use screwkit_test_support::{FourBar, kinematics, load_graph};
 
 #[test]
 fn coupler_point_matches_the_closed_form_far_from_the_reference() {
-    let k = kinematics("four-bar.toml", &[]);
+    coupler_point_against_the_closed_form("four-bar.toml");
+}
+
+#[test]
+fn a_welded_coupler_moves_as_one_body() {
+    coupler_point_against_the_closed_form("four-bar-welded.toml");
+}
+
+#[test]
+fn a_weld_adds_no_freedom_and_keeps_the_counts() {
+    // Hand count: 4 revolute freedoms; the one loop's screws span the planar 3-system (rank 3),
+    // so mobility 4 - 3 = 1 and 6 - 3 = 3 redundant constraints, with or without the weld.
+    for graph in ["four-bar.toml", "four-bar-welded.toml"] {
+        let m = load_graph(graph, &[]);
+        assert_eq!(m.freedoms(), 4, "{graph}");
+        let t = Topology::new(&m);
+        // Both rank paths: the dense SVD and the sparse shift-invert iteration.
+        for mob in [
+            Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).unwrap(),
+            Mobility::sparse_at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).unwrap(),
+        ] {
+            assert_eq!(
+                (mob.mobility, mob.rank, mob.redundant_constraints),
+                (1, 3, 3),
+                "{graph}"
+            );
+        }
+    }
+}
+
+fn coupler_point_against_the_closed_form(graph: &str) {
+    let k = kinematics(graph, &[]);
     let crank = k.freedom("O2").unwrap();
     let p = k.model.point_ids.iter().position(|id| id == "P").unwrap();
     let (rate, accel) = (1.3, -0.7);

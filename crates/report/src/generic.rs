@@ -272,6 +272,7 @@ pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFil
                 let ts = &ts[j];
                 match joint.kind {
                     JointKind::Spherical => "any (3 rotations)".to_string(),
+                    JointKind::Fixed => "none (welded)".to_string(),
                     JointKind::Prismatic => vec3(&ts[0].v, 1.0),
                     JointKind::Universal => {
                         format!("{}, {}", vec3(&ts[0].w, 1.0), vec3(&ts[1].w, 1.0))

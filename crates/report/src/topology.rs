@@ -18,7 +18,8 @@ const FONT_EDGE: f64 = 11.0;
 const MARGIN: f64 = 30.0;
 const TITLE_H: f64 = 36.0;
 
-/// The one-letter symbol of a joint kind, as in the mechanism literature (R, P, H, C, U, S).
+/// The one-letter symbol of a joint kind, as in the mechanism literature (R, P, H, C, U, S; a
+/// weld, which the literature draws as one body, is F).
 pub fn kind_letter(k: JointKind) -> &'static str {
     match k {
         JointKind::Revolute => "R",
@@ -27,6 +28,7 @@ pub fn kind_letter(k: JointKind) -> &'static str {
         JointKind::Cylindrical => "C",
         JointKind::Universal => "U",
         JointKind::Spherical => "S",
+        JointKind::Fixed => "F",
     }
 }
 
