@@ -4,7 +4,7 @@
 //! level and the rocker parallel to the crank, joints (u, −u, u, u); the other assembly at crank
 //! angle u puts B at the second intersection of the circles about A (radius b) and O4 (radius a).
 
-mod common;
+use crate::common;
 
 use common::{json_of, read_csv, run};
 

@@ -6,7 +6,7 @@
 //! Every run (but the closed-pipe one, which checks the same itself) goes through [`run`],
 //! which also checks that nothing panicked.
 
-mod common;
+use crate::common;
 
 use common::{PANIC_SIGNS, TempDir, field, graph, int, num, run, screwkit, uint};
 use screwkit_test_support::read_graph;

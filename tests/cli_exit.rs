@@ -8,7 +8,7 @@
 //! simulate, export, report and sensitivity tests their own success cases; this file runs the
 //! same kinds of failure through every command.
 
-mod common;
+use crate::common;
 
 use common::{TempDir, root, run};
 use std::path::Path;

@@ -3,7 +3,7 @@
 //! the energy balance; the outputs without the flag unchanged; files without mass properties
 //! or with impossible ones refused with exit 2.
 
-mod common;
+use crate::common;
 
 use common::{TempDir, field, json_of, num, read_csv, run, stdout_of};
 

@@ -8,7 +8,7 @@
 //! structure: LaTeX is compared, line by line, with the output of a benign twin file of the same
 //! structure; SVG files are checked to be well-formed XML, HTML to hold no raw user markup.
 
-mod common;
+use crate::common;
 
 use common::{TempDir, read_csv, stdout_of};
 use serde_json::Value;

@@ -3,7 +3,7 @@
 //! the exported loop factors with an SE(3) exponential written here (Rodrigues), and the
 //! product must be the identity.
 
-mod common;
+use crate::common;
 
 use common::{TempDir, json_of, run, stdout_of};
 use serde_json::Value;

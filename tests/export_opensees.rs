@@ -7,7 +7,7 @@
 //! `benches/peers/run` has made it). Without OpenSeesPy that comparison is skipped with a note on
 //! stderr (the suite installs nothing).
 
-mod common;
+use crate::common;
 
 use common::{TempDir, graph, json_of, run, stdout_of};
 use serde_json::Value;

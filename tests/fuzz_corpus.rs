@@ -3,10 +3,9 @@
 //! (`fuzz/harness.rs`), on stable and without libFuzzer, so CI catches a regression the fuzzers
 //! once found without a nightly toolchain. `fuzz/run` is the fuzzing itself.
 
-#[path = "../fuzz/harness.rs"]
-mod harness;
+use crate::harness;
 
-mod common;
+use crate::common;
 
 use common::{files_in as files, root};
 use screwkit_test_support::{graph_files, graph_path, graphs_dir};

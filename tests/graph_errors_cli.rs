@@ -5,7 +5,7 @@
 //! valid base text with a single edit, so the expected `file:line:column` is computed from the
 //! edit itself.
 
-mod common;
+use crate::common;
 
 use common::{TempDir, graph, run, uint};
 use screwkit_test_support::read_graph;

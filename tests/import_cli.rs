@@ -2,7 +2,7 @@
 //! as it reads a graph file, the round trip graph → `export --mjcf` → import, and refusals
 //! located at the model's line and column.
 
-mod common;
+use crate::common;
 
 use common::{TempDir, json_of, run, stdout_of};
 use serde_json::Value;

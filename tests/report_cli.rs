@@ -1,7 +1,7 @@
 //! `screwkit report` end to end: every example graph (the TSDAM files excepted — their
 //! reproduction is a report of its own) gives a non-trivial, self-contained index.html.
 
-mod common;
+use crate::common;
 
 use common::{TempDir, graph, run};
 use screwkit_test_support::graph_files;

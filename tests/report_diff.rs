@@ -1,7 +1,7 @@
 //! The comparator the committed-report check uses (`numeric_diff`): last-bit changes of the
 //! numbers pass, a change at 1e-9 fails, and so does any change of the text around them.
 
-mod numeric_diff;
+use crate::numeric_diff;
 
 use numeric_diff::{Tolerance, compare};
 

@@ -2,7 +2,7 @@
 //! derivatives; they agree with central differences of the binary's own output under
 //! `--param PARAM=p±h`; an unknown param is a usage error (exit 2) whose help lists the params.
 
-mod common;
+use crate::common;
 
 use common::{json_of, run};
 use serde_json::Value;

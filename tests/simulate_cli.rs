@@ -2,7 +2,7 @@
 //! (`shared/design/cli-contract.md`, "simulate"): the CSV's header and rows, `--out`, and the
 //! exit status and message of bad invocations and of runs that cannot proceed.
 
-mod common;
+use crate::common;
 
 use common::{TempDir, read_csv, run};
 

@@ -2,7 +2,7 @@
 //! (docs/solve-json.md), checked against the slider-crank's closed form: near its stroke end
 //! the passive joints O, A, B fall in line and σ_min/σ_max goes to 0 as √(distance).
 
-mod common;
+use crate::common;
 
 use common::{field, graph, json_of, num, run};
 

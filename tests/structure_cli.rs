@@ -1,7 +1,7 @@
 //! `screwkit structure` end to end: the worked portal frame against its slope-deflection closed
 //! form, the equilibrium counts, the mechanism refusal and bad `[structure]` tables.
 
-mod common;
+use crate::common;
 
 use common::{TempDir, graph, num, run, uint};
 use std::f64::consts::PI;

@@ -5,7 +5,7 @@
 //! status 1), for bad usage (exit status 2) and for CSV quoting (read back with an RFC 4180
 //! reader written here).
 
-mod common;
+use crate::common;
 
 use common::{TempDir, flatten, int, read_csv, root, run, uint};
 

@@ -2,7 +2,7 @@
 //! Monte Carlo reproducible by its seed whatever --jobs is, and the refusals with exit 2. The
 //! numbers themselves are checked against the closed form in crates/api/tests/tolerance.rs.
 
-mod common;
+use crate::common;
 
 use common::{json_of, run, stdout_of};
 

@@ -5,8 +5,8 @@
 //! with `cargo run --release` and commit it. That the committed numbers are right is checked
 //! independently, against the closed form, by crates/deployable/tests/committed_report.rs.
 
-mod common;
-mod numeric_diff;
+use crate::common;
+use crate::numeric_diff;
 
 use common::{TempDir, files_in, root, run};
 use numeric_diff::{Tolerance, compare};

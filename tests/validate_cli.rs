@@ -1,7 +1,7 @@
 //! `screwkit validate` end to end: the classic-linkages paper, a planted wrong claim, a failed
 //! check, a `needs`, and bad files (exit 2 at file:line:column; exit 1 naming the study).
 
-mod common;
+use crate::common;
 
 use common::{TempDir, read_csv, root, run};
 

@@ -1,0 +1,26 @@
+//! The integration tests of screwkit-graph, as one test binary: each file of `tests/` is a module
+//! here. One binary links once instead of once a file, and the files' tests run side by side
+//! (`cargo test -p screwkit-graph --test integration FILE::` runs one file). The last test fails
+//! when a file is not listed below: such a file would compile into nothing and never run.
+
+mod encoding;
+mod errors;
+mod length_units;
+mod mass;
+mod module_mass;
+mod modules;
+mod symbolic_screws;
+mod topology;
+mod when;
+
+#[test]
+fn every_test_file_is_a_module_of_this_binary() {
+    let missing = screwkit_test_support::unlisted_test_files(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/tests"),
+        include_str!("main.rs"),
+    );
+    assert!(
+        missing.is_empty(),
+        "tests/main.rs does not list {missing:?}: add `mod NAME;` for each, or the file never runs"
+    );
+}
