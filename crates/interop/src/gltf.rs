@@ -18,7 +18,7 @@
 use gltf_json as json;
 use json::validation::{Checked::Valid, USize64};
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
-use screwkit_kinematics::bodies::{Bodies, Shape};
+use screwkit_kinematics::bodies::Bodies;
 use screwkit_screw::Transform;
 use std::collections::BTreeMap;
 
@@ -117,20 +117,6 @@ fn trs(g: &Transform<f64>) -> ([f32; 4], [f32; 3]) {
     )
 }
 
-/// The segments drawn for a body, as pairs of site indices.
-fn segments(body: &screwkit_kinematics::bodies::Body) -> Vec<[usize; 2]> {
-    match &body.shape {
-        Shape::Point => Vec::new(),
-        Shape::Members { members, .. } => members.clone(),
-        Shape::Rigid => {
-            let n = body.sites.len();
-            (0..n)
-                .flat_map(|i| (i + 1..n).map(move |j| [i, j]))
-                .collect()
-        }
-    }
-}
-
 #[derive(Default)]
 struct Writer {
     root: json::Root,
@@ -214,7 +200,7 @@ impl Writer {
         &mut self,
         body: &screwkit_kinematics::bodies::Body,
     ) -> Option<json::Index<json::Mesh>> {
-        let segments = segments(body);
+        let segments = body.segments();
         if segments.is_empty() {
             return None;
         }

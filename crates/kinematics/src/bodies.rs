@@ -68,6 +68,22 @@ impl Body {
             .collect()
     }
 
+    /// The straight segments that draw the body, as pairs of site indices: its members; for a
+    /// rigid body a segment between every two of its sites; none for a point. The glTF export
+    /// and the report's 3D view draw these.
+    pub fn segments(&self) -> Vec<[usize; 2]> {
+        match &self.shape {
+            Shape::Point => Vec::new(),
+            Shape::Members { members, .. } => members.clone(),
+            Shape::Rigid => {
+                let n = self.sites.len();
+                (0..n)
+                    .flat_map(|i| (i + 1..n).map(move |j| [i, j]))
+                    .collect()
+            }
+        }
+    }
+
     /// The body's size: the largest distance between two of its sites (reference).
     pub fn size(&self) -> f64 {
         let p: Vec<&Vector3<f64>> = self.sites.iter().map(|&a| &self.reference[a]).collect();

@@ -10,7 +10,7 @@
 //! and singular configurations ([`singular`]); exact design sensitivities ([`sensitivity`]);
 //! motion profiles and driven trajectories ([`trajectory`], the one driven-motion engine),
 //! the input sweep built on it ([`input_sweep`]) and the reference study a generic report
-//! renders ([`study`]); moving frames defined by points ([`frames`]); inverse dynamics — drive
+//! renders ([`study`]) with its 3D view's frames ([`view_frames`]); moving frames defined by points ([`frames`]); inverse dynamics — drive
 //! forces by virtual power, energies, joint wrenches ([`dynamics`]); the facade
 //! [`Kinematics`].
 //!
@@ -41,6 +41,7 @@ pub mod sparse_rank;
 pub mod step;
 pub mod study;
 pub mod trajectory;
+pub mod view_frames;
 
 pub use branch::{BranchDirection, BranchError, Departure};
 pub use branch_study::BranchStudy;

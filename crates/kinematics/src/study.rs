@@ -3,11 +3,14 @@
 //! and the sweep of the first input. Computed here, rendered by `screwkit-report`, which runs
 //! no solver.
 
+use crate::bodies::Bodies;
 use crate::error::KinematicsError;
 use crate::input_sweep::{NoSweep, Sweep, default_steps, sweep};
 use crate::mobility::{DEFAULT_RANK_TOLERANCE, Mobility};
 use crate::model::KinematicModel;
+use crate::model::body_poses;
 use crate::solve::Kinematics;
+use crate::view_frames::{MAX_FRAMES, ViewFrames, ViewQuantity, pick};
 use screwkit_graph::{Mechanism, Topology};
 
 /// Settings of the reference study.
@@ -40,6 +43,10 @@ pub struct ReferenceStudy {
     /// The motion branches over the file's module count, when it has one (set by the caller
     /// with the file's text: [`crate::BranchStudy::compute`]).
     pub branches: Option<crate::BranchStudy>,
+    /// The 3D view: the bars at the sweep's samples (thinned to [`crate::view_frames::MAX_FRAMES`]),
+    /// or in the reference configuration alone when there is no sweep; `None` when the
+    /// bodies cannot be placed or the mechanism is too large to draw.
+    pub view: Option<ViewFrames>,
 }
 
 impl ReferenceStudy {
@@ -48,18 +55,53 @@ impl ReferenceStudy {
     pub fn compute(m: &Mechanism, opts: &StudyOptions) -> Result<Self, KinematicsError> {
         let topology = Topology::new(m);
         let mobility = Mobility::at_reference(m, &topology, opts.tolerance)?;
-        let (model, sweep) = match Kinematics::new(m, &topology) {
+        let kinematics = Kinematics::new(m, &topology);
+        let (model, sweep) = match &kinematics {
             Ok(k) => {
                 let steps = opts.steps.unwrap_or_else(|| default_steps(m.freedoms()));
-                (Some(k.model.clone()), sweep(m, &k, steps))
+                (Some(k.model.clone()), sweep(m, k, steps))
             }
             Err(e) => (None, Err(NoSweep::AtReference(e.to_string()))),
         };
+        let view = view(m, kinematics.as_ref(), &sweep);
         Ok(Self {
             mobility,
             model,
             sweep,
             branches: None,
+            view,
         })
+    }
+}
+
+/// The bars at the sweep's samples (the driven input's value labels each frame: rad or m), or
+/// at the reference when there is no sweep.
+fn view(
+    m: &Mechanism,
+    k: Result<&Kinematics, &KinematicsError>,
+    sweep: &Result<Sweep, NoSweep>,
+) -> Option<ViewFrames> {
+    let members = m
+        .structure
+        .as_ref()
+        .map(|s| s.members.as_slice())
+        .unwrap_or(&[]);
+    let bodies = Bodies::new(m, members).ok()?;
+    match (k, sweep) {
+        (Ok(k), Ok(s)) if !s.samples.is_empty() => {
+            let frames: Vec<(Vec<f64>, Vec<_>)> = pick(s.samples.len(), MAX_FRAMES)
+                .into_iter()
+                .map(|i| {
+                    let x = &s.samples[i];
+                    (vec![x.input], body_poses(&k.model, &k.geometry, &x.q))
+                })
+                .collect();
+            let quantity = ViewQuantity {
+                name: format!("{} from the reference", s.label),
+                unit: if s.linear { "m" } else { "rad" }.to_string(),
+            };
+            ViewFrames::new(m, &bodies, Some(m.ground), vec![quantity], &frames)
+        }
+        _ => ViewFrames::reference(m, &bodies),
     }
 }
