@@ -285,6 +285,10 @@ pub struct Deployment {
     pub measured_scissor_deg: Vec<f64>,
     /// Closure residual of every sample's position solve.
     pub residuals: Vec<f64>,
+    /// Every freedom's value at every solved sample (the mechanism's freedom order): what
+    /// places the bars in the report's 3D view ([`crate::view`]).
+    #[serde(skip)]
+    pub q: Vec<Vec<f64>>,
     /// The nodes, unit by unit (unit 1 first), each unit in [`Node::ALL`] order.
     pub nodes: Vec<NodeId>,
     /// `unit_frame[sample][node]`: each node in its own unit's frame.
@@ -349,6 +353,9 @@ impl Deployment {
             c.scissor_accel.push(self.scissor_accel[i]);
             c.measured_scissor_deg.push(self.measured_scissor_deg[i]);
             c.residuals.push(self.residuals[i]);
+            if let Some(q) = self.q.get(i) {
+                c.q.push(q.clone());
+            }
             c.unit_frame
                 .push(self.unit_frame[i].iter().map(back).collect());
             if self.ring {
@@ -398,6 +405,32 @@ fn suffix(ring: bool, k: usize) -> String {
     if ring { format!("#{k}") } else { String::new() }
 }
 
+/// The ring frame of a ring of `units` (see [`DEPLOYMENT_CHOICES`]): origin at the centroid
+/// of the shared nodes E#k, E2#k, Z from the E2# centroid to the E# one, X towards O#1.
+pub fn ring_frame_spec(
+    model: &screwkit_kinematics::model::KinematicModel,
+    units: usize,
+) -> Result<FrameSpec, DeploymentError> {
+    let pt = |name: String| point_index(model, &name);
+    let tops: Vec<usize> = (1..=units)
+        .map(|u| pt(format!("E#{u}")))
+        .collect::<Result<_, _>>()?;
+    let bottoms: Vec<usize> = (1..=units)
+        .map(|u| pt(format!("E2#{u}")))
+        .collect::<Result<_, _>>()?;
+    let mut origin = tops.clone();
+    origin.extend(&bottoms);
+    Ok(FrameSpec {
+        origin,
+        x: Direction::Toward(vec![pt("O#1".into())?]),
+        z: Direction::Between {
+            from: bottoms,
+            to: tops,
+        },
+        primary: Primary::Z,
+    })
+}
+
 /// Deploy a mechanism with the TSDAM unit's point names (`O`, `A`, … or `O#k`, … in a ring of
 /// `units`), driven through `O` / `O#1`.
 pub fn deploy_mechanism(
@@ -436,23 +469,7 @@ pub fn deploy_mechanism(
         ));
     }
     let ring_spec = if ring {
-        let tops: Vec<usize> = (1..=units)
-            .map(|u| pt(format!("E#{u}")))
-            .collect::<Result<_, _>>()?;
-        let bottoms: Vec<usize> = (1..=units)
-            .map(|u| pt(format!("E2#{u}")))
-            .collect::<Result<_, _>>()?;
-        let mut origin = tops.clone();
-        origin.extend(&bottoms);
-        Some(FrameSpec {
-            origin,
-            x: Direction::Toward(vec![pt("O#1".into())?]),
-            z: Direction::Between {
-                from: bottoms,
-                to: tops,
-            },
-            primary: Primary::Z,
-        })
+        Some(ring_frame_spec(model, units)?)
     } else {
         None
     };
@@ -474,6 +491,7 @@ pub fn deploy_mechanism(
         scissor_accel: Vec::new(),
         measured_scissor_deg: Vec::new(),
         residuals: Vec::new(),
+        q: Vec::new(),
         nodes,
         unit_frame: Vec::new(),
         ring_frame: Vec::new(),
@@ -623,6 +641,7 @@ fn record(
     dep.scissor_rate.push(s[1]);
     dep.scissor_accel.push(s[2]);
     dep.residuals.push(residual);
+    dep.q.push(state.q.clone());
     Ok(())
 }
 

@@ -18,5 +18,6 @@ pub mod report_data;
 pub mod stats;
 pub mod structure_measure;
 pub mod structure_study;
+pub mod view;
 
 pub use lattice::{BARS, LatticeError, Node, TsdamDimensions};

@@ -98,6 +98,8 @@ pub struct TsdamData {
     pub dynamics: DeploymentDynamics,
     /// The latched ring as a frame (ours: Tables 4–5's question), the audit's `fea` study.
     pub structure: Arc<StructureStudy>,
+    /// The 3D view: the ring's bars at the deployment's samples, in the ring frame.
+    pub view: Option<screwkit_kinematics::view_frames::ViewFrames>,
 }
 
 /// Compute the reproduction, one `progress` line per stage.
@@ -174,7 +176,9 @@ pub fn compute(
             .join(", ")
     ));
     let dynamics = deployment_dynamics(&dyn_spec)?;
+    let view = crate::view::deployment_view(&deployment)?;
     Ok(TsdamData {
+        view,
         dynamics,
         structure,
         adjacent_ring: adjacent_units(&deployment, Frame::Ring),
