@@ -115,6 +115,7 @@ struct Page {
     motion: Option<MotionView>,
     motion_missing: String,
     branches: Option<crate::branches::BranchesView>,
+    view: Option<crate::view::ViewSection>,
 }
 
 /// `(x, y, z)` to 4 digits, roundoff beside `scale` shown as 0.
@@ -374,6 +375,17 @@ pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFil
     if mechanism_figure.is_some() {
         link("mechanism.svg", "the mechanism drawing");
     }
+    let view = study
+        .view
+        .as_ref()
+        .map(|v| crate::view::generic_view(&mut files, m, v, swept.as_ref().ok()));
+    if view.is_some() {
+        link("view.js", "the 3D view's renderer");
+        link(
+            "view-data.js",
+            "the 3D view's frames: every bar's ends at every frame",
+        );
+    }
 
     // --- equations
     let loops: Vec<LoopView> = topology
@@ -605,6 +617,7 @@ pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFil
         motion,
         motion_missing,
         branches,
+        view,
     };
     let tera = engine(&[])?;
     files.insert("index.html", render(&tera, "generic.html", &page)?);

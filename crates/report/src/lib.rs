@@ -12,7 +12,9 @@
 //!
 //! # Rules every report keeps
 //! - **Offline**: one `index.html` with its CSS inline, SVG figures and CSV data beside it,
-//!   equations as native MathML; no script, no web font, no external URL (the only `http`
+//!   equations as native MathML; no web font, no external URL, and no script but the 3D
+//!   view's two files beside the page, `view.js` and `view-data.js` ([`view`]; no inline
+//!   script, nothing fetched), the SVG drawings staying for print (the only `http`
 //!   text in any file is the SVG namespace name `xmlns="http://www.w3.org/2000/svg"`, which
 //!   a standalone SVG file needs and nothing fetches). It opens from `file://`.
 //! - **Deterministic**: the same input gives the same bytes — no timestamps, no hash-map
@@ -36,6 +38,7 @@ pub mod svg;
 pub mod topology;
 pub mod tsdam;
 pub mod validation;
+pub mod view;
 
 pub use generic::generic_report;
 pub use tsdam::{TsdamError, TsdamOptions, TsdamSummary, build_tsdam, tsdam_report};

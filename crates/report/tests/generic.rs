@@ -52,6 +52,12 @@ at = [0.07, 0.1, 0]
 joints = ["O2"]
 "#;
 
+/// The only scripts of a page: the 3D view's data and renderer, beside it.
+const VIEW_SCRIPTS: [&str; 2] = [
+    "<script src=\"view-data.js\"></script>",
+    "<script src=\"view.js\"></script>",
+];
+
 fn text(files: &ReportFiles, name: &str) -> String {
     String::from_utf8(
         files
@@ -67,7 +73,15 @@ fn user_text_is_escaped_everywhere() {
     let files = report(&from_text(HOSTILE)).unwrap();
     for (name, bytes) in files.iter() {
         let s = String::from_utf8_lossy(bytes);
-        assert!(!s.contains("<script"), "{name} carries a raw <script>");
+        assert_eq!(
+            s.matches("<script").count(),
+            if name == "index.html" {
+                VIEW_SCRIPTS.len()
+            } else {
+                0
+            },
+            "{name} carries a raw <script>"
+        );
         assert!(!s.contains("cr<ank>"), "{name} carries a raw body name");
         if name.ends_with(".html") || name.ends_with(".svg") {
             assert!(!s.contains("A&\"1"), "{name} carries a raw joint id");
@@ -137,7 +151,15 @@ fn reports_are_offline_and_self_contained() {
                 !rest.contains("//www.") && !rest.contains("url("),
                 "{g}: {name}"
             );
-            assert!(!s.contains("<script"), "{g}: {name} has a script");
+            // No script but the 3D view's two files, loaded by the page (none inline).
+            if name == "index.html" {
+                assert_eq!(s.matches("<script").count(), VIEW_SCRIPTS.len(), "{g}");
+                for tag in VIEW_SCRIPTS {
+                    assert!(s.contains(tag), "{g}: {tag}");
+                }
+            } else {
+                assert!(!s.contains("<script"), "{g}: {name} has a script");
+            }
             assert!(
                 !s.contains("@import") && !s.contains("@font-face"),
                 "{g}: {name}"

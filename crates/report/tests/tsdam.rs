@@ -1,6 +1,7 @@
 //! The TSDAM reproduction, end to end through the library on a cheap configuration (a ring of
 //! 3 units, 20 steps): byte-for-byte determinism, the CSV headers, the verdict counts, offline
-//! and script-free. The full 12-unit report is `screwkit report` with no file.
+//! and free of any script but the 3D view's two files. The full 12-unit report is
+//! `screwkit report` with no file.
 
 use screwkit_report::{TsdamOptions, TsdamSummary, build_tsdam};
 use std::collections::BTreeMap;
@@ -132,10 +133,17 @@ fn tsdam_report_is_deterministic_complete_and_offline() {
         assert!(html.contains(needle), "{needle}");
     }
 
-    // Offline and script-free: the only URL is the SVG namespace; the animation is SMIL.
+    // Offline: the only URL is the SVG namespace; the animation is SMIL; the only scripts are
+    // the 3D view's two files, loaded by the page (none inline).
     for (name, bytes) in &fa {
         let t = String::from_utf8_lossy(bytes);
-        assert!(!t.contains("<script"), "{name} has a script");
+        if name == "index.html" {
+            assert_eq!(t.matches("<script").count(), 2, "{name}");
+            assert!(t.contains("<script src=\"view-data.js\"></script>"));
+            assert!(t.contains("<script src=\"view.js\"></script>"));
+        } else {
+            assert!(!t.contains("<script"), "{name} has a script");
+        }
         let urls = t.matches("http://").count() + t.matches("https://").count();
         let ns = t.matches("http://www.w3.org/2000/svg").count();
         assert_eq!(urls, ns, "{name} has a URL other than the SVG namespace");

@@ -154,6 +154,10 @@ pub fn tsdam_report(
             x = ANIMATION_SPEEDUP
         ),
     };
+    let view = data
+        .view
+        .as_ref()
+        .map(|v| crate::view::tsdam_view(&mut files, dep, v));
     let drive_figures = drive_charts(data, &mut files)?;
     let time_figures = time_charts(dep, &mut files)?;
     let bar_figures = bar_charts(stats, &mut files);
@@ -553,6 +557,13 @@ pub fn tsdam_report(
         "deployment-animated.svg",
         "the animated deployment cycle (SMIL)",
     );
+    if view.is_some() {
+        link("view.js", "the 3D view's renderer");
+        link(
+            "view-data.js",
+            "the 3D view's frames: every bar's ends at every other sample of the deployment, ring frame",
+        );
+    }
     for f in drive_figures
         .iter()
         .chain(&time_figures)
@@ -595,6 +606,7 @@ pub fn tsdam_report(
         table2_none: t2_none,
         states_figure,
         animation_figure,
+        view,
         table3,
         choices,
         drive_figures,

@@ -130,6 +130,7 @@ pub(super) struct Page {
     // deployment
     pub(super) states_figure: Figure,
     pub(super) animation_figure: Figure,
+    pub(super) view: Option<crate::view::ViewSection>,
     pub(super) table3: DataTable,
     pub(super) choices: Vec<Choice>,
     pub(super) drive_figures: Vec<Figure>,
