@@ -229,19 +229,35 @@ async function run(browser, r) {
   const still = await page.evaluate(() => window.screwkitView.frame());
   check(playing > 0 && paused === still, `${name}: Play advanced to frame ${playing + 1}, Pause held frame ${paused + 1}`);
 
-  // Hover: the middle of the longest drawn segment names its body and the point.
-  const segs = await page.evaluate(() => window.screwkitView.segments());
-  const longest = segs.reduce((a, s) => (Math.hypot(s.x2 - s.x1, s.y2 - s.y1) > Math.hypot(a.x2 - a.x1, a.y2 - a.y1) ? s : a));
-  const mx = (longest.x1 + longest.x2) / 2, my = (longest.y1 + longest.y2) / 2;
-  await page.mouse.move(box.x + mx, box.y + my);
-  const hoverText = await page.locator('#view3d-hover').textContent();
-  const picked = await page.evaluate(([x, y]) => window.screwkitView.pick(x, y), [mx, my]);
-  const ppm = await page.evaluate(() => window.screwkitView.pixelsPerMetre());
-  const said = (hoverText.match(/\(([^()]*)\) m$/) || [null, ''])[1].split(', ').map(Number);
-  // The mouse lands on whole pixels: the point said is within 2 px of the one aimed at.
-  check(picked !== null && hoverText.startsWith(picked.body + ' (bar ') && said.length === 3 &&
-    dist(said, picked.point) < 2 / ppm + 1e-4 * Math.max(...picked.point.map(Math.abs)),
-    `${name}: hovering the middle of ${longest.body}'s longest bar says "${hoverText}"`);
+  // Hover: the middle of the longest drawn bar that no other bar comes near there (the mouse
+  // lands on whole pixels: every point within 1.5 px of the middle must pick the same body).
+  const aim = await page.evaluate(() => {
+    const v = window.screwkitView;
+    const segs = v.segments().sort((p, q) => Math.hypot(q.x2 - q.x1, q.y2 - q.y1) - Math.hypot(p.x2 - p.x1, p.y2 - p.y1));
+    for (const s of segs) {
+      const mx = (s.x1 + s.x2) / 2, my = (s.y1 + s.y2) / 2;
+      let same = true;
+      for (const dx of [-1.5, 0, 1.5]) {
+        for (const dy of [-1.5, 0, 1.5]) {
+          const h = v.pick(mx + dx, my + dy);
+          same = same && h !== null && h.body === s.body;
+        }
+      }
+      if (same) return { mx, my, body: s.body, point: v.pick(mx, my).point };
+    }
+    return null;
+  });
+  check(aim !== null, `${name}: a bar to hover`);
+  if (aim) {
+    await page.mouse.move(box.x + aim.mx, box.y + aim.my);
+    const hoverText = await page.locator('#view3d-hover').textContent();
+    const ppm = await page.evaluate(() => window.screwkitView.pixelsPerMetre());
+    const said = (hoverText.match(/\(([^()]*)\) m$/) || [null, ''])[1].split(', ').map(Number);
+    // The point said is within 2 px of the one aimed at (and its four digits).
+    check(hoverText.startsWith(aim.body + ' (bar ') && said.length === 3 &&
+      dist(said, aim.point) < 2 / ppm + 1e-4 * Math.max(...aim.point.map(Math.abs)),
+      `${name}: hovering the middle of a bar of ${aim.body} says "${hoverText}"`);
+  }
 
   // Orbit (drag) and zoom (wheel) change the drawing; double-click restores it.
   const before = await page.evaluate(() => window.screwkitView.segments());
@@ -264,6 +280,7 @@ async function run(browser, r) {
   // The drawn positions against numbers the view does not produce.
   const frames = await page.evaluate(() => window.screwkitView.data.frames.map((f, i) => ({ values: f.values, p: window.screwkitView.positions(i) })));
   const vi = (id) => info.vertices.findIndex((n) => n.split(', ').includes(id));
+  const unit = await page.evaluate(() => window.screwkitView.data.unit);
   if (r.kind === 'four-bar') {
     const a = 0.04, b = 0.12, c = 0.09, d = 0.1, theta = Math.PI / 3;
     const [O2, A, B, O4, P] = ['O2', 'A', 'B', 'O4', 'P'].map(vi);
@@ -281,15 +298,27 @@ async function run(browser, r) {
         worstP = Math.max(worstP, dist(f.p[P], [row['x:P'], row['y:P'], row['z:P']]));
       }
     }
-    check(worst < 5e-6, `four-bar: A on the closed-form crank circle, pivots fixed, |AB| = b, |BO4| = c, z = 0 in all ${frames.length} frames (worst ${worst.toExponential(2)} m)`);
-    check(matched === frames.length && worstP < 2e-6, `four-bar: P equals motion.csv in ${matched} frames (worst ${worstP.toExponential(2)} m)`);
-    // What is drawn is those positions projected: the crank's ends on the canvas.
-    const drawnNow = await page.evaluate(() => window.screwkitView.segments());
-    const crank = drawnNow.find((s) => s.body === 'crank');
-    const f0 = frames[await page.evaluate(() => window.screwkitView.frame())];
-    const pA = await page.evaluate((p) => window.screwkitView.project(p), f0.p[A]);
-    const end = crank.a === A ? [crank.x1, crank.y1] : [crank.x2, crank.y2];
-    check(Math.hypot(end[0] - pA[0], end[1] - pA[1]) < 1e-9, `four-bar: the crank is drawn to A projected (${end.map((x) => x.toFixed(2)).join(', ')} px)`);
+    // Whole multiples of the view's unit: √3/2 of it off a point, twice that off a length.
+    check(worst < 1.8 * unit, `four-bar: A on the closed-form crank circle, pivots fixed, |AB| = b, |BO4| = c, z = 0 in all ${frames.length} frames (worst ${worst.toExponential(2)} m, unit ${unit} m)`);
+    check(matched === frames.length && worstP < 0.87 * unit + 1e-9, `four-bar: P equals motion.csv in ${matched} frames (worst ${worstP.toExponential(2)} m)`);
+    // What is drawn is the closed form projected by the data's camera (screen right and up,
+    // orthographic, y down the canvas), computed here: the crank's ends O2 and A on the canvas.
+    const cam = await page.evaluate(() => ({
+      k: window.screwkitView.pixelsPerMetre(), f: window.screwkitView.frame(),
+      w: document.getElementById('view3d-canvas').clientWidth,
+      h: document.getElementById('view3d-canvas').clientHeight,
+      c: window.screwkitView.data.camera, crank: window.screwkitView.segments().find((x) => x.body === 'crank'),
+    }));
+    const q = frames[cam.f].values[0] * Math.PI / 180;
+    const screen = (p) => {
+      const d = [p[0] - cam.c.center[0], p[1] - cam.c.center[1], p[2] - cam.c.center[2]];
+      const dot = (u) => d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
+      return [cam.w / 2 + cam.k * dot(cam.c.right), cam.h / 2 - cam.k * dot(cam.c.up)];
+    };
+    const ends = { [O2]: screen([0, 0, 0]), [A]: screen([a * Math.cos(theta + q), a * Math.sin(theta + q), 0]) };
+    const off = Math.max(Math.hypot(cam.crank.x1 - ends[cam.crank.a][0], cam.crank.y1 - ends[cam.crank.a][1]),
+      Math.hypot(cam.crank.x2 - ends[cam.crank.b][0], cam.crank.y2 - ends[cam.crank.b][1]));
+    check(cam.crank && off < 0.05 + 2 * cam.k * unit, `four-bar: the crank is drawn from O2 to the closed-form A projected (${off.toExponential(2)} px off)`);
   } else if (r.kind === 'tsdam') {
     const rows = csv(path.join(r.dir, 'deployment.csv'));
     const nodes = Object.keys(rows[0]).filter((k) => k.startsWith('ring:') && k.endsWith(':x')).map((k) => k.slice(5, -2));
@@ -304,7 +333,10 @@ async function run(browser, r) {
         worst = Math.max(worst, dist(f.p[idx[k]], [row[`ring:${n}:x`], row[`ring:${n}:y`], row[`ring:${n}:z`]]));
       });
     }
-    check(matched === frames.length && worst < 2e-5, `tsdam: unit 1's nodes equal deployment.csv (ring frame) in ${matched} of ${frames.length} frames (worst ${worst.toExponential(2)} m)`);
+    // The view stores whole multiples of its unit (√3/2 of it at most off in 3D); the CSV
+    // prints seven significant digits (≤ 1e-5 m on a ring of 25 m).
+    const tol = 0.87 * unit + 1e-5;
+    check(matched === frames.length && worst < tol, `tsdam: unit 1's nodes equal deployment.csv (ring frame) in ${matched} of ${frames.length} frames (worst ${worst.toExponential(2)} m, allowed ${tol.toExponential(2)}: the view's unit ${unit} m)`);
     const radius = (f) => Math.max(...f.p.map((x) => Math.hypot(x[0], x[1])));
     const r0 = radius(frames[0]), r1 = radius(frames[frames.length - 1]);
     check(r1 > 1.5 * r0, `tsdam: the ring opens, radius ${r0.toFixed(3)} m stowed → ${r1.toFixed(3)} m deployed`);
