@@ -11,6 +11,7 @@ mod graph_files;
 mod lattice;
 mod measure;
 mod structure_study;
+mod view;
 
 #[test]
 fn every_test_file_is_a_module_of_this_binary() {

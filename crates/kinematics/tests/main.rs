@@ -21,6 +21,7 @@ mod sparse;
 mod step;
 mod trajectory;
 mod tsdam_lock;
+mod view_frames;
 
 #[test]
 fn every_test_file_is_a_module_of_this_binary() {
