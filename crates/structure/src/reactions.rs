@@ -81,6 +81,22 @@ pub fn compliant_reactions(
     drive: &DriveState,
     rigid: &Reactions,
 ) -> Result<CompliantReactions, BuildError> {
+    let mut all = compliant_reactions_of_cases(m, k, inv, state, &[drive], rigid)?;
+    Ok(all.pop().expect("one case"))
+}
+
+/// The compliant joint wrenches of several load cases at one configuration, in the order of
+/// `drives` (the same motion with and without gravity, or strokes of different speed through
+/// the same configuration): one frame model and one factorisation of its stiffness serve them
+/// all, each case its own right-hand side. Each case is what [`compliant_reactions`] gives.
+pub fn compliant_reactions_of_cases(
+    m: &Mechanism,
+    k: &Kinematics,
+    inv: &InverseDynamics,
+    state: &MotionState,
+    drives: &[&DriveState],
+    rigid: &Reactions,
+) -> Result<Vec<CompliantReactions>, BuildError> {
     let Some(file_spec) = &m.structure else {
         return Err(BuildError::Input(
             GraphError::new(
@@ -116,57 +132,45 @@ pub fn compliant_reactions(
     }
 
     // Each moving body's d'Alembert wrench at its anchor node nearest its centre of mass.
-    let mut case = LoadCase::new("d'Alembert");
-    for (b, w) in drive.wrenches.iter().enumerate() {
-        if b == m.ground || (w.f.norm() == 0.0 && w.m.norm() == 0.0) {
-            continue;
-        }
+    let mut carrier: Vec<Option<NodeId>> = vec![None; m.bodies.len()];
+    for (b, c) in carrier.iter_mut().enumerate() {
         let com = state.bodies[b]
             .pose
             .transform_point(&inv.mass.bodies[b].com);
-        let node = (s.body_anchors.iter())
+        *c = (s.body_anchors.iter())
             .filter(|(body, _, _)| *body == b)
             .map(|x| x.2)
             .min_by(|x, y| {
                 let d = |n: &NodeId| (model.nodes[n.0] - com).norm();
                 d(x).total_cmp(&d(y))
             });
-        let Some(node) = node else {
-            return Err(BuildError::Structure(crate::StructureError::Model(
-                format!("body `{}` has mass but no node to carry it", m.bodies[b]),
-            )));
-        };
-        let x = model.nodes[node.0];
-        case.nodal.push(NodalLoad {
-            node,
-            force: -w.f,
-            moment: -(w.m - x.cross(&w.f)),
-        });
     }
-    model.add_case(case)?;
-    let solution = solve_static(model)?.pop().expect("one case");
-
-    // What each node puts into its elements, and what is applied at it.
-    let n = model.nodes.len();
-    let mut into = vec![[Vector3::zeros(); 2]; n];
-    for (e, frame) in model.elements.iter().zip(assembly::frames(model)?) {
-        let u = nalgebra::SVector::<f64, 12>::from_fn(|i, _| {
-            solution.displacements[e.nodes[i / 6].0][i % 6]
-        });
-        let f = frame.global_stiffness() * u;
-        for end in 0..2 {
-            let o = 6 * end;
-            into[e.nodes[end].0][0] += Vector3::new(f[o], f[o + 1], f[o + 2]);
-            into[e.nodes[end].0][1] += Vector3::new(f[o + 3], f[o + 4], f[o + 5]);
+    for (i, drive) in drives.iter().enumerate() {
+        let mut case = LoadCase::new(format!("d'Alembert {}", i + 1));
+        for (b, w) in drive.wrenches.iter().enumerate() {
+            if b == m.ground || (w.f.norm() == 0.0 && w.m.norm() == 0.0) {
+                continue;
+            }
+            let Some(node) = carrier[b] else {
+                return Err(BuildError::Structure(crate::StructureError::Model(
+                    format!("body `{}` has mass but no node to carry it", m.bodies[b]),
+                )));
+            };
+            let x = model.nodes[node.0];
+            case.nodal.push(NodalLoad {
+                node,
+                force: -w.f,
+                moment: -(w.m - x.cross(&w.f)),
+            });
         }
+        model.add_case(case)?;
     }
-    for l in &model.cases[0].nodal {
-        into[l.node.0][0] -= l.force;
-        into[l.node.0][1] -= l.moment;
-    }
+    let solutions = solve_static(model)?;
+    let frames = assembly::frames(model)?;
+    let model = &*model;
+    let n = model.nodes.len();
 
-    // Links from the leaves up: a slave's wrench is what its side needs, and its master then
-    // needs that too, carried to the master's position.
+    // Links from the leaves to the roots (deepest slave first).
     let mut depth = vec![0usize; n];
     let mut master_of = vec![None; n];
     for (i, l) in model.links.iter().enumerate() {
@@ -181,62 +185,87 @@ pub fn compliant_reactions(
     }
     let mut order: Vec<usize> = (0..model.links.len()).collect();
     order.sort_by_key(|&i| std::cmp::Reverse(depth[model.links[i].slave.0]));
-    let mut carried = vec![[Vector3::zeros(); 2]; model.links.len()];
-    for i in order {
-        let l = &model.links[i];
-        let [f, mom] = into[l.slave.0];
-        carried[i] = [f, mom];
-        let arm = model.nodes[l.slave.0] - model.nodes[l.master.0];
-        into[l.master.0][0] += f;
-        into[l.master.0][1] += mom + arm.cross(&f);
-    }
 
-    let length = k.model.length_scale;
-    let mut largest = 0.0f64;
-    let mut release = 0.0f64;
-    let mut joints = Vec::with_capacity(m.joints.len());
-    for (j, joint) in m.joints.iter().enumerate() {
-        let point = rigid.joints[j].point;
-        let Some(link) = joint_link[j] else {
-            return Err(BuildError::Structure(crate::StructureError::Model(
-                format!("joint `{}` has no link in the frame model", joint.id),
-            )));
-        };
-        let l = &model.links[link.0];
-        let [f, mom] = carried[link.0];
-        for r in &l.released {
-            let power =
-                f.dot(&Vector3::new(r[0], r[1], r[2])) + mom.dot(&Vector3::new(r[3], r[4], r[5]));
-            let unit = Vector3::new(r[0], r[1], r[2]).norm() / length
-                + Vector3::new(r[3], r[4], r[5]).norm();
-            release = release.max(power.abs() / unit.max(f64::MIN_POSITIVE));
+    let mut out = Vec::with_capacity(drives.len());
+    for (solution, case) in solutions.iter().zip(&model.cases) {
+        // What each node puts into its elements, and what is applied at it.
+        let mut into = vec![[Vector3::zeros(); 2]; n];
+        for (e, frame) in model.elements.iter().zip(&frames) {
+            let u = nalgebra::SVector::<f64, 12>::from_fn(|i, _| {
+                solution.displacements[e.nodes[i / 6].0][i % 6]
+            });
+            let f = frame.global_stiffness() * u;
+            for end in 0..2 {
+                let o = 6 * end;
+                into[e.nodes[end].0][0] += Vector3::new(f[o], f[o + 1], f[o + 2]);
+                into[e.nodes[end].0][1] += Vector3::new(f[o + 3], f[o + 4], f[o + 5]);
+            }
         }
-        largest = largest.max(f.norm() * length + mom.norm());
-        // On the slave, about the node; the reaction is on the second body.
-        let second = s
-            .body_anchors
-            .iter()
-            .find(|(b, a, _)| *b == joint.bodies[1] && *a == Anchor::Joint(j))
-            .map(|x| x.2);
-        let sign = if second == Some(l.slave) { 1.0 } else { -1.0 };
-        let x = model.nodes[l.slave.0];
-        let (force, moment) = (f * sign, (mom + (x - point).cross(&f)) * sign);
-        joints.push(CompliantReaction {
-            joint: joint.id.clone(),
-            point,
-            force,
-            moment,
+        for l in &case.nodal {
+            into[l.node.0][0] -= l.force;
+            into[l.node.0][1] -= l.moment;
+        }
+
+        // Links from the leaves up: a slave's wrench is what its side needs, and its master then
+        // needs that too, carried to the master's position.
+        let mut carried = vec![[Vector3::zeros(); 2]; model.links.len()];
+        for &i in &order {
+            let l = &model.links[i];
+            let [f, mom] = into[l.slave.0];
+            carried[i] = [f, mom];
+            let arm = model.nodes[l.slave.0] - model.nodes[l.master.0];
+            into[l.master.0][0] += f;
+            into[l.master.0][1] += mom + arm.cross(&f);
+        }
+
+        let length = k.model.length_scale;
+        let mut largest = 0.0f64;
+        let mut release = 0.0f64;
+        let mut joints = Vec::with_capacity(m.joints.len());
+        for (j, joint) in m.joints.iter().enumerate() {
+            let point = rigid.joints[j].point;
+            let Some(link) = joint_link[j] else {
+                return Err(BuildError::Structure(crate::StructureError::Model(
+                    format!("joint `{}` has no link in the frame model", joint.id),
+                )));
+            };
+            let l = &model.links[link.0];
+            let [f, mom] = carried[link.0];
+            for r in &l.released {
+                let power = f.dot(&Vector3::new(r[0], r[1], r[2]))
+                    + mom.dot(&Vector3::new(r[3], r[4], r[5]));
+                let unit = Vector3::new(r[0], r[1], r[2]).norm() / length
+                    + Vector3::new(r[3], r[4], r[5]).norm();
+                release = release.max(power.abs() / unit.max(f64::MIN_POSITIVE));
+            }
+            largest = largest.max(f.norm() * length + mom.norm());
+            // On the slave, about the node; the reaction is on the second body.
+            let second = s
+                .body_anchors
+                .iter()
+                .find(|(b, a, _)| *b == joint.bodies[1] && *a == Anchor::Joint(j))
+                .map(|x| x.2);
+            let sign = if second == Some(l.slave) { 1.0 } else { -1.0 };
+            let x = model.nodes[l.slave.0];
+            let (force, moment) = (f * sign, (mom + (x - point).cross(&f)) * sign);
+            joints.push(CompliantReaction {
+                joint: joint.id.clone(),
+                point,
+                force,
+                moment,
+            });
+        }
+        out.push(CompliantReactions {
+            joints,
+            residual: solution.residual,
+            release_residual: if largest > 0.0 {
+                release / largest
+            } else {
+                0.0
+            },
+            smallest_relative_eigenvalue: solution.smallest_relative_eigenvalue,
+            size: [model.nodes.len(), model.elements.len(), model.links.len()],
         });
     }
-    Ok(CompliantReactions {
-        joints,
-        residual: solution.residual,
-        release_residual: if largest > 0.0 {
-            release / largest
-        } else {
-            0.0
-        },
-        smallest_relative_eigenvalue: solution.smallest_relative_eigenvalue,
-        size: [model.nodes.len(), model.elements.len(), model.links.len()],
-    })
+    Ok(out)
 }
