@@ -24,12 +24,26 @@
 //! (t ≤ [`MAIN_STROKE`]·T); the last solved sample shows the growth.
 //!
 //! **Hinge forces.** The ring is overconstrained (states of self-stress at every
-//! configuration): its rigid-body hinge forces are not unique, and those given are the
-//! minimum-norm solution ([`screwkit_kinematics::dynamics::reactions`]), flagged. At equal
-//! fractions of the stroke every stroke passes through the same configurations (the position
-//! solve does not depend on the speed), so one factorisation of a configuration serves the six
-//! load cases; that is checked sample by sample, and a stroke whose configuration differs gets
-//! its own.
+//! configuration): its rigid-body hinge forces are not unique. Two solutions are given at every
+//! hinge-force sample, side by side: the minimum-norm one
+//! ([`screwkit_kinematics::dynamics::reactions`], least Σ |m|² + L²|f|²), and the compliant one
+//! from the stiffness of the ring's `[structure]` — the same 40 × 2 mm tubes whose masses drive
+//! the dynamics — by [`screwkit_structure::reactions`]: the frame model of the ring at that
+//! configuration with the drive held and the mount clamped, each bar's d'Alembert wrench at its
+//! anchor nearest its centre of mass, one static solve. Both balance every body; they differ by
+//! states of self-stress, and the compliant one is the split a ring of these elastic bars
+//! carries (the hinges themselves rigid, the hubs rigid blocks).
+//!
+//! At equal fractions of the stroke every stroke passes through the same configurations (the
+//! position solve does not depend on the speed), so one factorisation of a configuration serves
+//! the six load cases (three strokes, space and 1 g): the SVD of the loop-closure matrix for the
+//! minimum-norm wrenches, and the frame model's stiffness, factored once, for the compliant
+//! ones. That is checked sample by sample, and a stroke whose configuration differs gets its
+//! own. The stiffness is *not* reused across configurations: it follows the bars' directions,
+//! which turn by tens of degrees over the stroke, so each hinge-force sample builds and
+//! factors its own frame (about 0.1 s for the 12-unit ring in a release build: the 21 samples
+//! of the report cost about 2 s). How well every `reaction_every`-th sample catches the peaks
+//! is checked against every sample in crates/deployable/tests/dynamics.rs.
 
 use crate::deployment::{RING_GRAPH, joint_from_scissor, scissor_from_joint};
 use nalgebra::Vector3;
@@ -39,6 +53,7 @@ use screwkit_kinematics::dynamics::{DriveState, DynamicsError, Reactions};
 use screwkit_kinematics::frames::point_index;
 use screwkit_kinematics::trajectory::{Profile, Trajectory, TrajectorySpec};
 use screwkit_kinematics::{InverseDynamics, Kinematics, KinematicsError, MassModel, MotionState};
+use screwkit_structure::reactions::{CompliantReactions, compliant_reactions_of_cases};
 use serde::Serialize;
 
 /// The body the ring is held by: the top hub between units 1 and 2 (at Q#1 = E#2).
@@ -112,6 +127,12 @@ pub enum DynamicsStudyError {
     Dynamics(#[from] DynamicsError),
     #[error(transparent)]
     Frame(#[from] screwkit_kinematics::frames::FrameError),
+    #[error("compliant hinge forces, the {duration} s stroke at t = {t} s: {cause}")]
+    Compliant {
+        duration: f64,
+        t: f64,
+        cause: String,
+    },
 }
 
 /// A value and when it occurs.
@@ -162,8 +183,14 @@ pub struct LoadCase {
     /// The force the mount exerts on the ring at each sample with hinge forces (N): the
     /// determinate sum of its hinges' forces.
     pub mount_force: Vec<[f64; 3]>,
-    /// Per joint of the unit, in file order.
+    /// Per joint of the unit, in file order: the minimum-norm wrenches.
     pub hinges: Vec<HingePeak>,
+    /// The same from the structure's stiffness (compliant), at the same samples.
+    pub compliant_hinges: Vec<HingePeak>,
+    /// At each sample with hinge forces, the largest hinge |f| over the ring (N): minimum-norm
+    /// and compliant.
+    pub largest_force: Vec<f64>,
+    pub largest_compliant_force: Vec<f64>,
 }
 
 /// One stroke: the motion and both load cases.
@@ -206,6 +233,24 @@ pub struct DeploymentDynamics {
     pub axis_tilt: f64,
     /// Largest difference of joint values between strokes at equal fractions (rad).
     pub configuration_spread: f64,
+    /// The compliant solves' checks.
+    pub compliant: CompliantChecks,
+}
+
+/// What the compliant solves say about themselves, worst over every sample and case.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CompliantChecks {
+    /// Frame models built and factored (one per distinct configuration sampled).
+    pub factorisations: usize,
+    /// Nodes, elements and links of the frame model.
+    pub size: [usize; 3],
+    /// Largest ‖f − K u‖ / ‖f‖ of a static solve.
+    pub residual: f64,
+    /// Largest power of a hinge's wrench on its released motion, relative (zero at
+    /// equilibrium).
+    pub release_residual: f64,
+    /// Smallest relative eigenvalue of a stiffness (≈ 1 / its condition number).
+    pub smallest_relative_eigenvalue: f64,
 }
 
 /// The ring file with the default `[structure]`, held at `spec.mount`.
@@ -273,8 +318,17 @@ pub fn deployment_dynamics(spec: &DynamicsSpec) -> Result<DeploymentDynamics, Dy
     if picks.last() != Some(&(n - 1)) {
         picks.push(n - 1);
     }
-    // reactions[stroke][pick] = (space, ground)
+    // reactions[stroke][pick] = (space, ground), minimum-norm and compliant
     let mut reactions: Vec<Vec<(Reactions, Reactions)>> = vec![Vec::new(); runs.len()];
+    let mut compliant: Vec<Vec<(CompliantReactions, CompliantReactions)>> =
+        vec![Vec::new(); runs.len()];
+    let mut checks = CompliantChecks {
+        factorisations: 0,
+        size: [0; 3],
+        residual: 0.0,
+        release_residual: 0.0,
+        smallest_relative_eigenvalue: f64::INFINITY,
+    };
     let (mut self_stress_min, mut self_stress_max) = (usize::MAX, 0usize);
     for &i in &picks {
         let base = &runs[0].states[i];
@@ -291,10 +345,28 @@ pub fn deployment_dynamics(spec: &DynamicsSpec) -> Result<DeploymentDynamics, Dy
             let drives: Vec<&DriveState> = (members.iter())
                 .flat_map(|&s| [&runs[s].space[i], &runs[s].ground[i]])
                 .collect();
+            let state = &runs[at].states[i];
             let r = ground
-                .reactions_of_cases(&k, &runs[at].states[i], &drives)
+                .reactions_of_cases(&k, state, &drives)
                 .map_err(|e| sample_error(&runs[at], i, e))?;
+            let c = compliant_reactions_of_cases(&m, &k, &ground, state, &drives, &r[0]).map_err(
+                |e| DynamicsStudyError::Compliant {
+                    duration: runs[at].duration,
+                    t: runs[at].times[i],
+                    cause: e.to_string(),
+                },
+            )?;
+            checks.factorisations += 1;
+            for x in &c {
+                checks.size = x.size;
+                checks.residual = checks.residual.max(x.residual);
+                checks.release_residual = checks.release_residual.max(x.release_residual);
+                checks.smallest_relative_eigenvalue = checks
+                    .smallest_relative_eigenvalue
+                    .min(x.smallest_relative_eigenvalue);
+            }
             let mut it = r.into_iter();
+            let mut ic = c.into_iter();
             for &s in &members {
                 let (a, b) = (it.next(), it.next());
                 if let (Some(a), Some(b)) = (a, b) {
@@ -302,12 +374,15 @@ pub fn deployment_dynamics(spec: &DynamicsSpec) -> Result<DeploymentDynamics, Dy
                     self_stress_max = self_stress_max.max(a.states);
                     reactions[s].push((a, b));
                 }
+                if let (Some(a), Some(b)) = (ic.next(), ic.next()) {
+                    compliant[s].push((a, b));
+                }
             }
         }
     }
 
-    let strokes = (runs.iter().zip(&reactions))
-        .map(|(run, r)| stroke(&k, spec, run, &picks, r))
+    let strokes = (runs.iter().zip(&reactions).zip(&compliant))
+        .map(|((run, r), c)| stroke(&k, spec, run, &picks, r, c))
         .collect();
     Ok(DeploymentDynamics {
         spec: spec.clone(),
@@ -322,6 +397,7 @@ pub fn deployment_dynamics(spec: &DynamicsSpec) -> Result<DeploymentDynamics, Dy
         self_stress_max,
         axis_tilt,
         configuration_spread,
+        compliant: checks,
     })
 }
 
@@ -420,12 +496,15 @@ fn stroke(
     run: &Run,
     picks: &[usize],
     reactions: &[(Reactions, Reactions)],
+    compliant: &[(CompliantReactions, CompliantReactions)],
 ) -> StrokeDynamics {
     let f = k.inputs[0];
     let q: Vec<f64> = run.states.iter().map(|s| s.q[f]).collect();
     let qd: Vec<f64> = run.states.iter().map(|s| s.qd[f]).collect();
     let space: Vec<&Reactions> = reactions.iter().map(|r| &r.0).collect();
     let ground: Vec<&Reactions> = reactions.iter().map(|r| &r.1).collect();
+    let cs: Vec<&CompliantReactions> = compliant.iter().map(|r| &r.0).collect();
+    let cg: Vec<&CompliantReactions> = compliant.iter().map(|r| &r.1).collect();
     StrokeDynamics {
         duration: run.duration,
         fraction: run.times.iter().map(|t| t / run.duration).collect(),
@@ -433,8 +512,8 @@ fn stroke(
         q,
         qd,
         reaction_samples: picks.to_vec(),
-        space: load_case(k, spec, run, &run.space, picks, &space),
-        ground: load_case(k, spec, run, &run.ground, picks, &ground),
+        space: load_case(k, spec, run, &run.space, picks, &space, &cs),
+        ground: load_case(k, spec, run, &run.ground, picks, &ground, &cg),
         times: run.times.clone(),
     }
 }
@@ -446,6 +525,7 @@ fn load_case(
     drive: &[DriveState],
     picks: &[usize],
     reactions: &[&Reactions],
+    compliant: &[&CompliantReactions],
 ) -> LoadCase {
     let t = &run.times;
     let tau: Vec<f64> = drive.iter().map(|d| d.tau[0]).collect();
@@ -476,7 +556,14 @@ fn load_case(
         peak_kinetic: peak(&kinetic, f64::INFINITY),
         peak_power: peak(&power, f64::INFINITY),
         mount_force: reactions.iter().map(|r| mount_force(k, r)).collect(),
-        hinges: hinge_peaks(reactions, &times, spec.units),
+        hinges: hinge_peaks(&wrenches_of(reactions), &times, spec.units),
+        compliant_hinges: hinge_peaks(
+            &compliant_wrenches(reactions, compliant),
+            &times,
+            spec.units,
+        ),
+        largest_force: largest(&wrenches_of(reactions)),
+        largest_compliant_force: largest(&compliant_wrenches(reactions, compliant)),
         potential: drive.iter().map(|d| d.potential).collect(),
         kinetic,
         tau,
@@ -502,8 +589,43 @@ fn mount_force(k: &Kinematics, r: &Reactions) -> [f64; 3] {
     [f.x, f.y, f.z]
 }
 
+/// One hinge's wrench at one sample: joint id, force (N), moment (N·m), determinate.
+type HingeWrench<'a> = (&'a str, Vector3<f64>, Vector3<f64>, bool);
+
+/// The minimum-norm wrenches of each sample.
+fn wrenches_of<'a>(reactions: &[&'a Reactions]) -> Vec<Vec<HingeWrench<'a>>> {
+    (reactions.iter())
+        .map(|r| {
+            (r.joints.iter())
+                .map(|j| (j.joint.as_str(), j.force, j.moment, j.determinate))
+                .collect()
+        })
+        .collect()
+}
+
+/// The compliant wrenches of each sample, with the rigid-body equations' determinacy.
+fn compliant_wrenches<'a>(
+    reactions: &[&'a Reactions],
+    compliant: &[&'a CompliantReactions],
+) -> Vec<Vec<HingeWrench<'a>>> {
+    (reactions.iter().zip(compliant))
+        .map(|(r, c)| {
+            (r.joints.iter().zip(&c.joints))
+                .map(|(j, cj)| (cj.joint.as_str(), cj.force, cj.moment, j.determinate))
+                .collect()
+        })
+        .collect()
+}
+
+/// The largest |f| over the ring at each sample.
+fn largest(samples: &[Vec<HingeWrench<'_>>]) -> Vec<f64> {
+    (samples.iter())
+        .map(|s| s.iter().map(|w| w.1.norm()).fold(0.0, f64::max))
+        .collect()
+}
+
 /// Peaks per joint of the unit (`id#k` → `id`), over every copy and sample.
-fn hinge_peaks(reactions: &[&Reactions], times: &[f64], units: usize) -> Vec<HingePeak> {
+fn hinge_peaks(samples: &[Vec<HingeWrench<'_>>], times: &[f64], units: usize) -> Vec<HingePeak> {
     let mut out: Vec<HingePeak> = Vec::new();
     let base = |id: &str| -> String {
         match id.rsplit_once('#') {
@@ -511,16 +633,16 @@ fn hinge_peaks(reactions: &[&Reactions], times: &[f64], units: usize) -> Vec<Hin
             _ => id.into(),
         }
     };
-    for (r, &t) in reactions.iter().zip(times) {
-        for j in &r.joints {
-            let name = base(&j.joint);
+    for (r, &t) in samples.iter().zip(times) {
+        for &(joint, force, moment, determinate) in r {
+            let name = base(joint);
             let i = match out.iter().position(|h| h.joint == name) {
                 Some(i) => i,
                 None => {
                     out.push(HingePeak {
                         joint: name,
                         force: 0.0,
-                        force_joint: j.joint.clone(),
+                        force_joint: joint.to_string(),
                         force_t: t,
                         moment: 0.0,
                         determinate: true,
@@ -529,12 +651,12 @@ fn hinge_peaks(reactions: &[&Reactions], times: &[f64], units: usize) -> Vec<Hin
                 }
             };
             let h = &mut out[i];
-            let (f, m) = (j.force.norm(), j.moment.norm());
+            let (f, m) = (force.norm(), moment.norm());
             if f > h.force {
-                (h.force, h.force_joint, h.force_t) = (f, j.joint.clone(), t);
+                (h.force, h.force_joint, h.force_t) = (f, joint.to_string(), t);
             }
             h.moment = h.moment.max(m);
-            h.determinate &= j.determinate;
+            h.determinate &= determinate;
         }
     }
     out
