@@ -41,9 +41,10 @@
 //! ones. That is checked sample by sample, and a stroke whose configuration differs gets its
 //! own. The stiffness is *not* reused across configurations: it follows the bars' directions,
 //! which turn by tens of degrees over the stroke, so each hinge-force sample builds and
-//! factors its own frame (about 0.1 s for the 12-unit ring in a release build: the 21 samples
-//! of the report cost about 2 s). How well every `reaction_every`-th sample catches the peaks
-//! is checked against every sample in crates/deployable/tests/dynamics.rs.
+//! factors its own frame (about 0.25 s of CPU for the 12-unit ring in a release build, six
+//! cases included: the report's 21 samples add about 5 s to its 12 s). How well every
+//! `reaction_every`-th sample catches the peaks is checked against every sample in
+//! crates/deployable/tests/dynamics.rs.
 
 use crate::deployment::{RING_GRAPH, joint_from_scissor, scissor_from_joint};
 use nalgebra::Vector3;

@@ -4,7 +4,9 @@
 //! here beyond picking and formatting.
 
 use super::*;
-use screwkit_deployable::dynamics::{DeploymentDynamics, LoadCase, MAIN_STROKE, StrokeDynamics};
+use screwkit_deployable::dynamics::{
+    DeploymentDynamics, HingePeak, LoadCase, MAIN_STROKE, StrokeDynamics,
+};
 
 /// What the template shows.
 #[derive(Serialize)]
@@ -64,6 +66,7 @@ pub(super) fn dynamics_view(
         ));
     }
     figures.push(energy_figure(d, files)?);
+    figures.push(hinge_figure(d, files)?);
 
     let summary = summary_table(d);
     let hinges = hinge_table(d);
@@ -89,6 +92,13 @@ pub(super) fn dynamics_view(
             w = sig(first.ground.mount_force.first().map_or(f64::NAN, |f| f[2]), 5),
         ),
     ];
+    let top = |hs: &[HingePeak]| hs.iter().map(|h| h.force).fold(0.0, f64::max);
+    let ratios = (d.strokes.iter())
+        .flat_map(|s| [&s.space, &s.ground])
+        .map(|c| top(&c.compliant_hinges) / top(&c.hinges))
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
+            (lo.min(r), hi.max(r))
+        });
     let notes = vec![
         format!(
             "The lock. At 80° the deployment freedom is lost (Sec. 3): the knees' speed per unit drive rate grows like 1/√(φd − φ), so the inertia the drive sees grows like 1/(φd − φ), and the quintic approaches with φd − φ ∝ (T − t)³ and a drive acceleration ∝ (T − t). The torque grows like (T − t)⁻² while the power stays finite: no finite drive torque takes the quintic exactly into the lock. The lock sample is not solved; the main-stroke peak (t ≤ {}·T) is the sizing figure, and the last solved sample (t = {}·T) shows the growth.",
@@ -97,11 +107,20 @@ pub(super) fn dynamics_view(
         ),
         "Scaling. In space the torque is all inertial, M(q) q̈ plus the velocity terms, both ∝ 1/T² at equal fractions of one profile: 53 s → 10 s multiplies it by 28.1, 53 s → 2 s by 702. In 1 g the weight adds dV/dq, the same at equal fractions whatever the stroke: it dominates the 53 s stroke and is lost in the 2 s one. crates/deployable/tests/dynamics.rs checks both on these computations, the gravity torque against dV/dq differenced from the potential of separately solved configurations, and the drive's work against the energy gained.".to_string(),
         format!(
-            "Hinge forces. The ring is overconstrained ({} states of self-stress at every configuration sampled), so its rigid-body hinge forces are not unique: the ones given are the minimum-norm solution of the joint equilibrium (least Σ |m|² + L²|f|²), not what a ring with compliant joints would carry; {} of the {} hinges of the table are loaded by some state of self-stress. They are sampled every {} time steps and at the last solved sample. The mount's total force is determinate: the weight at rest, checked to roundoff.",
+            "Hinge forces. The ring is overconstrained ({} states of self-stress at every configuration sampled), so its rigid-body hinge forces are not unique: {} of the {} hinges of the table are loaded by some state of self-stress. Two solutions are given. Compliant (what a ring of these bars carries, within this model): from the stiffness of the ring's bars, the same {} bars of {} whose masses drive the motion — at each sampled configuration the ring becomes a frame of Timoshenko beams ({} nodes, {} elements, {} hinge links releasing each hinge's rotation), the drive held at O#1 and the mount {} clamped, each bar loaded with its d'Alembert wrench (inertia and weight) at its anchor nearest its centre of mass; one static solve, the hinge wrenches read from the links. The hinges themselves and the hubs are rigid: the bars' elasticity (axial, bending, shear, torsion) is the only compliance. Minimum-norm: the least Σ |m|² + L²|f|² among the rigid-body solutions, what no physical ring chooses, shown for comparison. Both balance every bar (checked in crates/deployable/tests/dynamics.rs against the Newton–Euler wrenches to 1e-6 of the load; the mount's resultant is determinate and the same in both). The stiffness follows the configuration, so each sampled configuration has its own factorisation ({} in all), shared by the six load cases through it. Sampled every {} time steps and at the last solved sample; the same tests solve every sample and check that these peaks are within 2 % of theirs. In space the compliant hinge forces, like the torque, scale as 1/T² at equal fractions. The compliant peaks are {} to {} times the minimum-norm ones: the minimum norm spreads the load as evenly as equilibrium allows, by construction, and the bars' stiffness does not.",
             d.self_stress_max,
             first.space.hinges.iter().filter(|h| !h.determinate).count(),
             first.space.hinges.len(),
+            d.section,
+            d.material,
+            d.compliant.size[0],
+            d.compliant.size[1],
+            d.compliant.size[2],
+            d.spec.mount,
+            d.compliant.factorisations,
             d.spec.reaction_every,
+            sig(ratios.0, 3),
+            sig(ratios.1, 3),
         ),
     ];
     Ok(DynamicsView {
@@ -154,13 +173,75 @@ fn energy_figure(d: &DeploymentDynamics, files: &mut ReportFiles) -> Result<Figu
     ))
 }
 
+/// The largest hinge force over the ring at each sampled instant of the 53 s stroke, both
+/// methods, both cases.
+fn hinge_figure(d: &DeploymentDynamics, files: &mut ReportFiles) -> Result<Figure, TsdamError> {
+    let s = &d.strokes[0];
+    let name = format!("hinge-force-{}s.svg", sig(s.duration, 3));
+    let mut c = LineChart::new(
+        format!(
+            "Largest hinge force in the ring, the {} stroke",
+            stroke_name(s)
+        ),
+        "time t (s)",
+        "largest hinge |f| (N)",
+    );
+    let pts = |v: &[f64]| -> Vec<(f64, f64)> {
+        (s.reaction_samples.iter().map(|&i| s.times[i]))
+            .zip(v.iter().copied())
+            .collect()
+    };
+    c.series
+        .push(Series::new("1 g, compliant", pts(&s.ground.largest_compliant_force)).styled(1, 0));
+    c.series
+        .push(Series::new("1 g, minimum-norm", pts(&s.ground.largest_force)).styled(1, 1));
+    c.series
+        .push(Series::new("space, compliant", pts(&s.space.largest_compliant_force)).styled(0, 0));
+    c.series
+        .push(Series::new("space, minimum-norm", pts(&s.space.largest_force)).styled(0, 1));
+    files.insert(&name, c.to_svg()?);
+    let top = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    Ok(figure(
+        &name,
+        format!(
+            "Largest hinge force against time, {} stroke, compliant and minimum-norm",
+            stroke_name(s)
+        ),
+        format!(
+            "The largest |f| over the ring's {} hinges at each sampled instant of the {} stroke (every {} time steps and the last solved sample). Compliant, from the stiffness of the ring's bars: peak {} N in 1 g, {} N in space; the minimum-norm rigid-body solution: {} N and {} N. The bars need the same wrenches either way; the two methods split them differently among the overconstrained hinges.",
+            s.space.hinges.len() * d.spec.units,
+            stroke_name(s),
+            d.spec.reaction_every,
+            sig(top(&s.ground.largest_compliant_force), 4),
+            sig(top(&s.space.largest_compliant_force), 4),
+            sig(top(&s.ground.largest_force), 4),
+            sig(top(&s.space.largest_force), 4),
+        ),
+    ))
+}
+
 fn summary_table(d: &DeploymentDynamics) -> DataTable {
     let mut rows = Vec::new();
     for s in &d.strokes {
         for (name, c) in [("space", &s.space), ("1 g", &s.ground)] {
             let n = c.work.len() - 1;
-            let hinge = c.hinges.iter().max_by(|a, b| a.force.total_cmp(&b.force));
-            let moment = c.hinges.iter().map(|h| h.moment).fold(0.0, f64::max);
+            let peak = |hs: &[HingePeak]| -> (String, String) {
+                let h = hs.iter().max_by(|a, b| a.force.total_cmp(&b.force));
+                let moment = hs.iter().map(|h| h.moment).fold(0.0, f64::max);
+                (
+                    h.map_or("—".into(), |h| {
+                        format!(
+                            "{} ({}, t = {} s)",
+                            sig(h.force, 4),
+                            h.force_joint,
+                            sig(h.force_t, 4)
+                        )
+                    }),
+                    sig(moment, 4),
+                )
+            };
+            let (f_min, m_min) = peak(&c.hinges);
+            let (f_compliant, m_compliant) = peak(&c.compliant_hinges);
             rows.push(vec![
                 cell(stroke_name(s)),
                 cell(name),
@@ -177,17 +258,18 @@ fn summary_table(d: &DeploymentDynamics) -> DataTable {
                 num(sig(c.peak_kinetic.value, 4)),
                 num(sig(c.peak_power.value.abs(), 4)),
                 num(sig(c.work[n], 4)),
-                num(hinge.map_or("—".into(), |h| {
-                    format!("{} ({})", sig(h.force, 4), h.force_joint)
-                })),
-                num(sig(moment, 4)),
+                num(f_compliant),
+                num(m_compliant),
+                num(f_min),
+                num(m_min),
             ]);
         }
     }
     DataTable {
         caption: format!(
-            "Drive and hinges by stroke (ours). τ is the torque the drive applies at O#1 about its axis (sign: the direction of q = 50° − 2φ, which decreases as the ring deploys); peak over t ≤ {}·T",
-            sig(MAIN_STROKE, 2)
+            "Drive and hinges by stroke (ours). τ is the torque the drive applies at O#1 about its axis (sign: the direction of q = 50° − 2φ, which decreases as the ring deploys); peak over t ≤ {}·T. Hinge forces: the largest over every hinge of the ring and every sampled instant (every {} time steps and the last solved one), by two methods: compliant, from the stiffness of the ring's bars (the frame model of its [structure], drive held, mount clamped); minimum-norm, the least-norm rigid-body solution. Both balance every bar",
+            sig(MAIN_STROKE, 2),
+            d.spec.reaction_every
         ),
         head: vec![
             cell("stroke"),
@@ -197,38 +279,54 @@ fn summary_table(d: &DeploymentDynamics) -> DataTable {
             num("peak kinetic energy (J)"),
             num("peak |power| (W)"),
             num("drive work (J)"),
-            num("peak hinge |f| (N), where"),
-            num("peak hinge |m| (N·m)"),
+            num("peak hinge |f| (N), compliant: where, when"),
+            num("peak hinge |m| (N·m), compliant"),
+            num("peak hinge |f| (N), minimum-norm: where, when"),
+            num("peak hinge |m| (N·m), minimum-norm"),
         ],
         rows,
     }
 }
 
 fn hinge_table(d: &DeploymentDynamics) -> DataTable {
-    let mut head = vec![cell("hinge (every unit)")];
+    let mut head = vec![cell("hinge (every unit)"), cell("method")];
     for case in ["space", "1 g"] {
         for s in &d.strokes {
             head.push(num(format!("{}, {}", stroke_name(s), case)));
         }
     }
     let first = &d.strokes[0].space.hinges;
-    let rows = (first.iter().enumerate())
-        .map(|(i, h)| {
-            let mut row = vec![classed(h.joint.clone(), "mono")];
+    let mut rows = Vec::new();
+    for (i, h) in first.iter().enumerate() {
+        for compliant in [true, false] {
+            let mut row = vec![
+                classed(h.joint.clone(), "mono"),
+                cell(if compliant {
+                    "compliant"
+                } else {
+                    "minimum-norm"
+                }),
+            ];
             for space in [true, false] {
                 for s in &d.strokes {
                     let c = if space { &s.space } else { &s.ground };
-                    row.push(num(c
-                        .hinges
-                        .get(i)
-                        .map_or("—".into(), |x| sig(x.force, 4))));
+                    let hs = if compliant {
+                        &c.compliant_hinges
+                    } else {
+                        &c.hinges
+                    };
+                    row.push(num(hs.get(i).map_or("—".into(), |x| sig(x.force, 4))));
                 }
             }
-            row
-        })
-        .collect();
+            rows.push(row);
+        }
+    }
     DataTable {
-        caption: "Peak hinge force |f| (N) over every unit and sampled instant: minimum-norm rigid-body solution of an overconstrained ring (not determinate)".into(),
+        caption: format!(
+            "Peak hinge force |f| (N) over every unit and sampled instant, by method: compliant (from the stiffness of the ring's bars) and the minimum-norm rigid-body solution. The ring is overconstrained: {} of the {} hinges of the table are loaded by some state of self-stress (not determinate), and there the two methods differ by states of self-stress",
+            first.iter().filter(|h| !h.determinate).count(),
+            first.len()
+        ),
         head,
         rows,
     }
