@@ -49,28 +49,13 @@ pub fn solve(a: SolveArgs) -> Result<(), CliError> {
                 .map_err(|e| sensitivity_error(e, &source))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let dynamics = match &inverse {
-        Some(inv) => {
-            let at = "at the solved configuration";
-            let fail = |e| crate::dynamics::dynamics_error(e, &source, at);
-            let drive = inv.at(&k, state).map_err(fail)?;
-            let reactions = inv.reactions(&k, state, &drive).map_err(fail)?;
-            let compliant = crate::dynamics::compliant(&m, &k, inv, state, &drive, &reactions);
-            Some((drive, reactions, compliant))
-        }
-        None => None,
-    };
+    let dynamics = (inverse.as_ref())
+        .map(|inv| screwkit_api::dynamics::SolvedDynamics::at(&m, &k, inv, state, &source))
+        .transpose()?;
     if a.json {
         let mut out = solve_json(&k, &solved, &sensitivities);
-        if let (serde_json::Value::Object(o), Some((drive, reactions, compliant))) =
-            (&mut out, &dynamics)
-        {
-            o.extend(crate::dynamics::json_fields(
-                &k,
-                drive,
-                reactions,
-                compliant.as_ref(),
-            ));
+        if let (serde_json::Value::Object(o), Some(d)) = (&mut out, &dynamics) {
+            o.extend(d.json_fields(&k));
         }
         println!("{out}");
     } else {
@@ -78,10 +63,10 @@ pub fn solve(a: SolveArgs) -> Result<(), CliError> {
         for s in &sensitivities {
             print!("{}", sensitivity_text(&k, s));
         }
-        if let Some((drive, reactions, compliant)) = &dynamics {
+        if let Some(d) = &dynamics {
             print!(
                 "{}",
-                crate::dynamics::text(&k, drive, reactions, compliant.as_ref())
+                crate::dynamics::text(&k, &d.drive, &d.reactions, d.compliant.as_ref())
             );
         }
     }

@@ -9,6 +9,7 @@
 
 #![deny(missing_docs)]
 
+pub mod dynamics;
 pub mod error;
 pub mod load;
 pub mod mechanism;

@@ -113,8 +113,13 @@ impl Mechanism {
         MobilityAnalysis::at_reference(&self.graph, tolerance, &self.source)
     }
 
-    /// One configuration with its motion (`screwkit solve`).
+    /// One configuration with its motion (`screwkit solve`), and its inverse dynamics when
+    /// asked (`solve --dynamics`).
     pub fn solve(&self, request: &SolveRequest) -> Result<Solution, Error> {
+        // Mass properties are checked before anything is solved, as the CLI does.
+        let inverse = (request.dynamics)
+            .then(|| crate::dynamics::inverse_dynamics(&self.graph, &self.source))
+            .transpose()?;
         let mut k = self.kinematics()?;
         if !request.input.is_empty() || k.inputs.is_empty() || request.branch.is_some() {
             let mut chosen = (*k).clone();
@@ -135,10 +140,22 @@ impl Mechanism {
                     .map_err(|e| crate::solve::sensitivity_error(e, &self.source))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let dynamics = (inverse.as_ref())
+            .map(|inv| {
+                crate::dynamics::SolvedDynamics::at(
+                    &self.graph,
+                    &k,
+                    inv,
+                    &solved.state,
+                    &self.source,
+                )
+            })
+            .transpose()?;
         Ok(Solution {
             kinematics: k,
             solved,
             sensitivities,
+            dynamics,
         })
     }
 
@@ -182,6 +199,8 @@ pub struct SolveRequest {
     /// At a singular reference, the motion branch to leave along (`--branch K`, numbered
     /// from 1 as `mobility` lists them).
     pub branch: Option<usize>,
+    /// Also the drive forces, energies and joint wrenches (`solve --dynamics`).
+    pub dynamics: bool,
 }
 
 impl SolveRequest {
@@ -221,6 +240,12 @@ impl SolveRequest {
         self
     }
 
+    /// Also the inverse dynamics: drive forces, energies and joint wrenches.
+    pub fn dynamics(mut self) -> Self {
+        self.dynamics = true;
+        self
+    }
+
     /// The inputs, instead of the file's `[input]`.
     pub fn inputs(mut self, joints: &[&str]) -> Self {
         self.input = joints.iter().map(|j| j.to_string()).collect();
@@ -237,12 +262,18 @@ pub struct Solution {
     pub solved: Solved,
     /// One per asked param, in the order asked.
     pub sensitivities: Vec<screwkit_kinematics::Sensitivity>,
+    /// The inverse dynamics, when asked ([`SolveRequest::dynamics`]).
+    pub dynamics: Option<crate::dynamics::SolvedDynamics>,
 }
 
 impl Solution {
-    /// The document of `screwkit solve --json`.
+    /// The document of `screwkit solve --json` (with `--dynamics` when it was asked).
     pub fn to_json(&self) -> serde_json::Value {
-        crate::solve::solve_json(&self.kinematics, &self.solved, &self.sensitivities)
+        let mut out = crate::solve::solve_json(&self.kinematics, &self.solved, &self.sensitivities);
+        if let (serde_json::Value::Object(o), Some(d)) = (&mut out, &self.dynamics) {
+            o.extend(d.json_fields(&self.kinematics));
+        }
+        out
     }
 
     /// The position, velocity and acceleration of the named point.

@@ -152,7 +152,12 @@ impl Mechanism {
     /// solution's `sensitivity(param)` and `to_dict()["sensitivities"]`, as `solve
     /// --sensitivity`. At a singular reference, `branch` (numbered from 1 as `mobility()`'s
     /// `branch_list`) is the motion branch to leave along, as `solve --branch`.
-    #[pyo3(signature = (set=None, rate=None, accel=None, input=None, sensitivity=None, branch=None))]
+    ///
+    /// `dynamics=True` adds the inverse dynamics, as `solve --dynamics`: the solution's
+    /// `dynamics` (the drive forces `tau`, `kinetic`, `potential`, `power`, every joint's
+    /// wrench under `reactions` and the rank decision under `reactions_rank`) and the same
+    /// fields in `to_dict()`. A file without mass properties raises `GraphError`.
+    #[pyo3(signature = (set=None, rate=None, accel=None, input=None, sensitivity=None, branch=None, dynamics=false))]
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &self,
@@ -163,6 +168,7 @@ impl Mechanism {
         input: Option<Vec<String>>,
         sensitivity: Option<Vec<String>>,
         branch: Option<usize>,
+        dynamics: bool,
     ) -> PyResult<Solution> {
         let sets = values(set, "--set")?;
         let rates = values(rate, "--rate")?;
@@ -177,6 +183,7 @@ impl Mechanism {
                     input,
                     sensitivity: sensitivity.unwrap_or_default(),
                     branch,
+                    dynamics,
                 };
                 let start = std::time::Instant::now();
                 let solution = self.inner.solve(&request)?;

@@ -9,6 +9,7 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use screwkit_api::dynamics::SolvedDynamics;
 use screwkit_api::simulate::{header, row};
 use screwkit_api::solve::{Solved, sensitivities_json, solve_json};
 use screwkit_kinematics::model::KinematicModel;
@@ -21,6 +22,7 @@ pub struct Solution {
     kinematics: Arc<Kinematics>,
     solved: Solved,
     sensitivities: Vec<Sensitivity>,
+    dynamics: Option<SolvedDynamics>,
     /// Seconds spent in the Rust position and motion solve.
     #[pyo3(get)]
     elapsed_s: f64,
@@ -32,6 +34,7 @@ impl Solution {
             kinematics: solution.kinematics,
             solved: solution.solved,
             sensitivities: solution.sensitivities,
+            dynamics: solution.dynamics,
             elapsed_s,
         }
     }
@@ -112,12 +115,29 @@ impl Solution {
         Ok(d)
     }
 
-    /// The document `screwkit solve --json` prints.
+    /// The document `screwkit solve --json` prints (with `--dynamics` when
+    /// `solve(dynamics=True)`).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_python(
-            py,
-            &solve_json(&self.kinematics, &self.solved, &self.sensitivities),
-        )
+        let mut doc = solve_json(&self.kinematics, &self.solved, &self.sensitivities);
+        if let (serde_json::Value::Object(o), Some(d)) = (&mut doc, &self.dynamics) {
+            o.extend(d.json_fields(&self.kinematics));
+        }
+        to_python(py, &doc)
+    }
+
+    /// The inverse dynamics of `solve(dynamics=True)`, else None: a dict with the drive forces
+    /// `tau` (by input), `kinetic` and `potential` (J), `power` (W), `reactions` (every
+    /// joint's wrench on its second body: `force`, `moment`, `at`, `determinate`, `method` —
+    /// `exact`, `compliant` or `minimum_norm`) and `reactions_rank`, the fields `solve
+    /// --dynamics --json` adds.
+    #[getter]
+    fn dynamics<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let Some(d) = &self.dynamics else {
+            return Ok(None);
+        };
+        let doc: serde_json::Map<String, serde_json::Value> =
+            d.json_fields(&self.kinematics).into_iter().collect();
+        to_python(py, &serde_json::Value::Object(doc)).map(Some)
     }
 
     fn __repr__(&self) -> String {
