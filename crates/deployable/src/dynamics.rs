@@ -41,8 +41,9 @@
 //! ones. That is checked sample by sample, and a stroke whose configuration differs gets its
 //! own. The stiffness is *not* reused across configurations: it follows the bars' directions,
 //! which turn by tens of degrees over the stroke, so each hinge-force sample builds and
-//! factors its own frame (about 0.25 s of CPU for the 12-unit ring in a release build, six
-//! cases included: the report's 21 samples add about 5 s to its 12 s). How well every
+//! factors its own frame (0.1–0.25 s of CPU for the 12-unit ring in a release build, six
+//! cases included: the report's 21 samples added 1.8 s and 5.3 s of CPU to its 11.5–17 s in
+//! two measurements on a loaded machine). How well every
 //! `reaction_every`-th sample catches the peaks is checked against every sample in
 //! crates/deployable/tests/dynamics.rs.
 
