@@ -36,8 +36,10 @@ def cli_args(path, sets, rates, accels):
     "path,value,method",
     [
         ("graphs/pendulum.toml", 0.7, "exact"),
-        ("graphs/four-bar.toml", "90 deg", "exact"),
-        ("graphs/slider-crank.toml", 0.4, "exact"),
+        # Planar linkages are overconstrained in space (out-of-plane redundant constraints):
+        # without a [structure], minimum-norm.
+        ("graphs/four-bar.toml", "90 deg", "minimum_norm"),
+        ("graphs/slider-crank.toml", 0.4, "minimum_norm"),
         (None, 0.6, "compliant"),
     ],
 )
