@@ -523,9 +523,18 @@ fn report_escapes_user_text_in_html_svg_and_csv() {
         Vec::<char>::new(),
         "index.html: control characters"
     );
-    // Raw, each of these would be markup (A holds nothing HTML escapes).
+    // Raw, each of these would be markup (A holds nothing HTML escapes). The page's only scripts
+    // are the 3D view's two files beside it, loaded by `src`.
+    let mut rest = html.clone();
+    for tag in [
+        "<script src=\"view-data.js\"></script>",
+        "<script src=\"view.js\"></script>",
+    ] {
+        assert_eq!(html.matches(tag).count(), 1, "index.html: {tag}");
+        rest = rest.replace(tag, "");
+    }
     for raw in ["<script", NAME, GROUND, COUPLER, B, O4, P, PARAM, FILE_STEM] {
-        assert!(!html.contains(raw), "index.html carries `{raw}` raw");
+        assert!(!rest.contains(raw), "index.html carries `{raw}` raw");
     }
     for text in [NAME, GROUND, COUPLER, A, B, O4, P, PARAM, FILE_STEM] {
         assert!(
