@@ -12,11 +12,18 @@ Models (relative to the repository root):
   portal      graphs/portal-frame.toml as it is (Euler-Bernoulli, latched joints)
   tsdam-unit  graphs/tsdam-unit-latched.toml with the [structure] table below (Timoshenko tubes,
               19 revolutes about y left free, a knee load and self-weight)
+  ring24      graphs/tsdam-ring-latched.toml at units = 24 and elements = 8 (issue 14's size:
+              4,944 nodes, 4,608 elements), held at hubB#1 as the file says; 10 modes
+  ring24-hubs the same ring resting on every bottom hub (Q2_L9#k held in all six freedoms, as
+              the study in crates/deployable does): held at one corner the ring is so soft (its
+              scaled stiffness has a smallest eigenvalue near 1e-12 of its largest) that two
+              correct codes may differ in the 5th digit; on its hubs it is well conditioned
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 import json
 import statistics
 import subprocess
@@ -45,13 +52,37 @@ acceleration = [0, 0, -9.80665]
 """
 
 
+RING_UNITS, RING_ELEMENTS, RING_MODES = 24, 8, 10
+
+
+def ring_text(on_hubs):
+    """graphs/tsdam-ring-latched.toml at RING_UNITS units and RING_ELEMENTS elements a member,
+    optionally resting on every bottom hub."""
+    text = (ROOT / "graphs" / "tsdam-ring-latched.toml").read_text()
+    for old, new in ((r"^units = 12 ", f"units = {RING_UNITS} "), (r"^elements = 4$", f"elements = {RING_ELEMENTS}")):
+        text, count = re.subn(old, new, text, count=1, flags=re.M)
+        if count != 1:
+            raise RuntimeError(f"tsdam-ring-latched.toml: no line {old!r} to change")
+    if on_hubs:
+        text += "".join(f'\n[[structure.support]]\nat = "Q2_L9#{k}"\nfix = "all"\n'
+                        for k in range(2, RING_UNITS + 1))
+    return text
+
+
 def models(work: Path):
-    """(name, graph file, description) of every compared model."""
+    """(name, graph file, description, modes) of every compared model (modes None: --modes)."""
     unit = work / "tsdam-unit-structure.toml"
     unit.write_text((ROOT / "graphs" / "tsdam-unit-latched.toml").read_text() + UNIT_STRUCTURE)
+    ring = work / "tsdam-ring-24.toml"
+    ring.write_text(ring_text(False))
+    hubs = work / "tsdam-ring-24-hubs.toml"
+    hubs.write_text(ring_text(True))
+    where = f"units = {RING_UNITS}, elements = {RING_ELEMENTS} (opensees_peer.py)"
     return [
-        ("portal", ROOT / "graphs" / "portal-frame.toml", "graphs/portal-frame.toml"),
-        ("tsdam-unit", unit, "graphs/tsdam-unit-latched.toml + [structure] (opensees_peer.py)"),
+        ("portal", ROOT / "graphs" / "portal-frame.toml", "graphs/portal-frame.toml", None),
+        ("tsdam-unit", unit, "graphs/tsdam-unit-latched.toml + [structure] (opensees_peer.py)", None),
+        ("ring24", ring, f"graphs/tsdam-ring-latched.toml, {where}, held at hubB#1", RING_MODES),
+        ("ring24-hubs", hubs, f"graphs/tsdam-ring-latched.toml, {where}, on every bottom hub", RING_MODES),
     ]
 
 
@@ -100,13 +131,25 @@ def compare(ops, sk):
     return worst, where
 
 
-def one(name, file, desc, a, work):
+def one(name, file, desc, modes, a, work):
     exe = a.screwkit
+    modes = a.modes if modes is None else modes
     script = work / f"{name}-opensees.py"
-    subprocess.run([exe, "export", str(file), "--opensees", "--modes", str(a.modes), "--out", str(script)],
+    subprocess.run([exe, "export", str(file), "--opensees", "--modes", str(modes), "--out", str(script)],
                    cwd=ROOT, check=True, capture_output=True, timeout=a.timeout)
-    sk_out, sk_times = timed([exe, "structure", str(file), "--modes", str(a.modes), "--json"], a.repeat, a.timeout)
-    ops_out, ops_times = timed([sys.executable, str(script)], a.repeat, a.timeout)
+    # Interleaved, so that both see the same machine load.
+    sk_out, sk_times = timed([exe, "structure", str(file), "--modes", str(modes), "--json"], 0, a.timeout)
+    ops_out, ops_times = timed([sys.executable, str(script)], 0, a.timeout)
+    sk_times, ops_times = [], []
+    for _ in range(a.repeat):
+        t0 = time.perf_counter()
+        subprocess.run([exe, "structure", str(file), "--modes", str(modes), "--json"], cwd=ROOT,
+                       capture_output=True, timeout=a.timeout, check=True)
+        sk_times.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, str(script)], cwd=ROOT, capture_output=True, timeout=a.timeout,
+                       check=True)
+        ops_times.append(time.perf_counter() - t0)
     sk, ops = json.loads(sk_out), json_line(ops_out)
     worst, where = compare(ops, sk)
     return {
@@ -129,13 +172,16 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=5, help="timed runs of each command after a warm-up")
     ap.add_argument("--tolerance", type=float, default=1e-6)
     ap.add_argument("--timeout", type=float, default=300)
+    ap.add_argument("--models", nargs="*", help="only these models (default: all)")
     a = ap.parse_args(argv)
     work = Path(a.work)
     work.mkdir(parents=True, exist_ok=True)
     results, errors = [], {}
-    for name, file, desc in models(work):
+    for name, file, desc, modes in models(work):
+        if a.models and name not in a.models:
+            continue
         try:
-            results.append(one(name, file, desc, a, work))
+            results.append(one(name, file, desc, modes, a, work))
         except (RuntimeError, subprocess.SubprocessError, OSError, ValueError, StopIteration) as e:
             errors[name] = str(e)
     print(json.dumps({"results": results, "errors": errors}))

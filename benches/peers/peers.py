@@ -304,7 +304,8 @@ def run_structure(a, peer_env):
     """opensees_peer.py's results, or None and the reason."""
     exe = str(ROOT / "target" / "release" / "screwkit")
     log("frame models: screwkit structure and OpenSees (opensees_peer.py)")
-    ok, out, err, dt = sh([peer_python(a), str(HERE / "opensees_peer.py"), "--screwkit", exe],
+    ok, out, err, dt = sh([peer_python(a), str(HERE / "opensees_peer.py"), "--screwkit", exe,
+                           "--repeat", str(a.structure_repeat)],
                           timeout=a.peer_timeout, env=peer_env)
     log(f"frame models {'done' if ok else 'FAILED: ' + err} in {dt:.0f} s")
     return (json.loads(out), None) if ok else (None, err)
@@ -342,10 +343,12 @@ def structure_section(res, err, started_note):
   `screwkit structure FILE` analyses (every element an `ElasticTimoshenkoBeam` with `-cMass`,
   whose consistent mass has the rotary inertia screwkit's has; Euler–Bernoulli members with
   infinite shear areas; joints as `equalDOF`, supports `fix`, self-weight `-beamUniform`).
-- Times: the mean wall time of the whole command over {res['results'][0]['repeat'] if res and res['results'] else '?'} runs after a warm-up
-  (process start, reading and, for screwkit, the configuration solve and the equilibrium-matrix
+- Times: the mean wall time of the whole command over {res['results'][0]['repeat'] if res and res['results'] else '?'} runs after a warm-up,
+  the two commands alternating so that both see the same load (process start, reading and, for screwkit, the configuration solve and the equilibrium-matrix
   analysis included; Python's start and the OpenSeesPy import for OpenSees), and the script's
   own time to build the model, solve every case and find the modes. Ratio > 1: screwkit is faster.
+  OpenSees solves each case with `UmfPack` and the modes with `eigen` on `BandGen` (the
+  export's choices); screwkit runs single-threaded in the command.
 - Agree: per case, every anchor's translation and rotation within 1e-6 of the case's largest
   (relative), and every frequency within 1e-6 of screwkit's.
 
@@ -404,6 +407,8 @@ def main(argv=None):
     ap.add_argument("--structure-only", action="store_true",
                     help="only the frame models against OpenSees; rewrites only that section of --out")
     ap.add_argument("--no-structure", action="store_true", help="skip the frame models against OpenSees")
+    ap.add_argument("--structure-repeat", type=int, default=3,
+                    help="timed runs of each frame model's two commands, interleaved, after a warm-up")
     ap.add_argument("--inverse-only", action="store_true",
                     help="only the inverse dynamics against MuJoCo's mj_inverse; rewrites only that section of --out")
     ap.add_argument("--python", default=None,
@@ -425,12 +430,14 @@ def main(argv=None):
         peer_env["RAYON_NUM_THREADS"] = str(a.threads)  # screwkit run by opensees_peer.py
 
     def structure_md():
+        load0 = os.getloadavg()[0]
         res, err = run_structure(a, peer_env)
         (work / "structure.json").write_text(json.dumps(res if res is not None else {"error": err}))
         flags = (" --structure-only" if a.structure_only else "") + (f" --python {a.python}" if a.python else "")
         note = (f"`benches/peers/run{flags}` on "
                 f"{datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}, {machine()}; load average "
-                f"{os.getloadavg()[0]:.2f}; threads: {a.threads or 'default (all cores)'}.")
+                f"{load0:.2f} at the start, {os.getloadavg()[0]:.2f} at the end (the cores are shared "
+                f"with other jobs); threads: {a.threads or 'default (all cores)'}.")
         return structure_section(res, err, note)
 
     if a.inverse_only:
@@ -451,7 +458,10 @@ def main(argv=None):
         out = Path(a.out)
         old = out.read_text() if out.exists() else "# Peers in the same run\n\n"
         keep = old.split(STRUCTURE_HEADING)[0].rstrip() + "\n\n"
-        out.write_text(keep + section)
+        # Keep the sections after the frame models' (a later "## " heading) where they are.
+        rest = old.split(STRUCTURE_HEADING, 1)[1] if STRUCTURE_HEADING in old else ""
+        tail = rest[rest.find("\n## ") + 1:] if "\n## " in rest else ""
+        out.write_text(keep + section.rstrip() + "\n" + ("\n" + tail if tail else ""))
         print(section)
         return
 

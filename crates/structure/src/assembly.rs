@@ -8,7 +8,7 @@
 use crate::element::{Frame, Matrix12, Vector12};
 use crate::error::{Freedom, StructureError};
 use crate::model::{ElementId, LinkId, LoadCase, Model, NodeId};
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
 use nalgebra::DMatrix;
 
 /// The sparse matrix type of every assembled operator.
@@ -126,6 +126,21 @@ impl DofMap {
         })
     }
 
+    /// The reduced freedom of each of the element's 12 end freedoms when each is one reduced
+    /// freedom with coefficient 1 (both nodes independent), else `None`.
+    pub fn direct_rows(&self, nodes: [NodeId; 2]) -> Option<[usize; 12]> {
+        let mut idx = [0usize; 12];
+        for (a, n) in nodes.iter().enumerate() {
+            for (d, c) in self.node(*n).iter().enumerate() {
+                match c.as_slice() {
+                    [(i, v)] if *v == 1.0 => idx[6 * a + d] = *i,
+                    _ => return None,
+                }
+            }
+        }
+        Some(idx)
+    }
+
     /// The element's 12 end freedoms (node 1 then node 2) as combinations: the reduced
     /// freedoms they involve and the 12 × that matrix T.
     pub fn element_rows(&self, nodes: [NodeId; 2]) -> (Vec<usize>, DMatrix<f64>) {
@@ -223,13 +238,58 @@ pub fn frames(model: &Model) -> Result<Vec<Frame>, StructureError> {
         .collect()
 }
 
+/// A CSC matrix from triplets, duplicates summed: a counting sort by column, then each column
+/// sorted by row (a few dozen entries). Several times faster than faer's general
+/// `try_new_from_triplets` on the tens of millions of triplets of a large frame.
 fn build(
     n_rows: usize,
     n_cols: usize,
     t: &[Triplet<usize, usize, f64>],
 ) -> Result<SparseColMat<usize, f64>, StructureError> {
-    SparseColMat::try_new_from_triplets(n_rows, n_cols, t)
-        .map_err(|e| StructureError::Numerical(format!("sparse assembly: {e:?}")))
+    if t.iter().any(|x| x.row >= n_rows || x.col >= n_cols) {
+        return Err(StructureError::Numerical(
+            "sparse assembly: a triplet outside the matrix".into(),
+        ));
+    }
+    let mut start = vec![0usize; n_cols + 1];
+    for x in t {
+        start[x.col + 1] += 1;
+    }
+    for j in 0..n_cols {
+        start[j + 1] += start[j];
+    }
+    let mut rows = vec![0usize; t.len()];
+    let mut vals = vec![0.0f64; t.len()];
+    let mut next = start.clone();
+    for x in t {
+        let p = next[x.col];
+        rows[p] = x.row;
+        vals[p] = x.val;
+        next[x.col] += 1;
+    }
+    let mut col_ptr = vec![0usize; n_cols + 1];
+    let mut pairs: Vec<(usize, f64)> = Vec::new();
+    let mut w = 0;
+    for j in 0..n_cols {
+        pairs.clear();
+        pairs.extend((start[j]..start[j + 1]).map(|p| (rows[p], vals[p])));
+        pairs.sort_unstable_by_key(|p| p.0);
+        // w <= start[j]: the column is written over entries already copied into `pairs`.
+        for &(r, v) in &pairs {
+            if w > col_ptr[j] && rows[w - 1] == r {
+                vals[w - 1] += v;
+            } else {
+                rows[w] = r;
+                vals[w] = v;
+                w += 1;
+            }
+        }
+        col_ptr[j + 1] = w;
+    }
+    rows.truncate(w);
+    vals.truncate(w);
+    let symbolic = SymbolicSparseColMat::new_checked(n_rows, n_cols, col_ptr, None, rows);
+    Ok(SparseColMat::new(symbolic, vals))
 }
 
 /// Assemble Σ Tᵀ Kₑ T of every element's world matrix from `matrix`.
@@ -239,10 +299,30 @@ fn assemble(
     frames: &[Frame],
     matrix: impl Fn(&Frame) -> Matrix12,
 ) -> Result<(Csc, Csc), StructureError> {
-    let (mut ff, mut sf) = (Vec::new(), Vec::new());
+    let (mut ff, mut sf) = (Vec::with_capacity(144 * model.elements.len()), Vec::new());
     for (e, f) in model.elements.iter().zip(frames) {
-        let (idx, t) = map.element_rows(e.nodes);
         let k = matrix(f);
+        // An element between two independent nodes: its twelve freedoms are reduced ones.
+        if let Some(idx) = map.direct_rows(e.nodes) {
+            for (q, &j) in idx.iter().enumerate() {
+                if j >= map.free {
+                    continue;
+                }
+                for (p, &i) in idx.iter().enumerate() {
+                    let v = k[(p, q)];
+                    if v == 0.0 {
+                        continue;
+                    }
+                    if i < map.free {
+                        ff.push(Triplet::new(i, j, v));
+                    } else {
+                        sf.push(Triplet::new(i - map.free, j, v));
+                    }
+                }
+            }
+            continue;
+        }
+        let (idx, t) = map.element_rows(e.nodes);
         let k_dyn = DMatrix::from_fn(12, 12, |i, j| k[(i, j)]);
         let kr = t.transpose() * k_dyn * &t;
         for (q, &j) in idx.iter().enumerate() {

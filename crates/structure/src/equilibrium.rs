@@ -69,6 +69,14 @@ pub fn equilibrium(
     model: &Model,
     options: &EquilibriumOptions,
 ) -> Result<EquilibriumAnalysis, StructureError> {
+    // Refuse a model too large by its element count alone before building anything.
+    if 6 * model.elements.len() > DENSE_LIMIT {
+        return Err(StructureError::TooLarge {
+            what: "the equilibrium matrix",
+            size: 6 * model.elements.len(),
+            limit: DENSE_LIMIT,
+        });
+    }
     let map = DofMap::new(model)?;
     let frames = crate::assembly::frames(model)?;
     let ne = frames.len();

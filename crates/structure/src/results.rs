@@ -3,7 +3,9 @@
 //! that is a mechanism. `screwkit structure` prints it; a paper's `task = "structure"` study
 //! answers claims from it. The numbers and the messages are made here, once.
 
-use crate::analysis::{ModalOptions, StaticSolution, modal, solve_static};
+use crate::analysis::factor::Factor;
+use crate::analysis::{ModalOptions, StaticSolution, modal_on, solve_static_on};
+use crate::assembly::{self, DofMap};
 use crate::equilibrium::{EquilibriumAnalysis, EquilibriumOptions, equilibrium};
 use crate::error::{Freedom, StructureError};
 use crate::from_mechanism::{LinkRole, MechanismStructure};
@@ -45,20 +47,30 @@ pub fn analyse(s: &MechanismStructure, modes: usize) -> Result<StructureAnalysis
     {
         return Err(AnalysisError::Mechanism(mechanism_message(s, eq)));
     }
-    let statics = if s.model.cases.is_empty() {
-        Vec::new()
+    // One assembly and one factorisation of the stiffness for the statics and the modes.
+    let (statics, frequencies) = if s.model.cases.is_empty() && modes == 0 {
+        (Vec::new(), Vec::new())
     } else {
-        solve_static(&s.model).map_err(|e| mechanism_or(e, s))?
-    };
-    let frequencies = if modes == 0 {
-        Vec::new()
-    } else {
-        let options = ModalOptions {
-            modes,
-            ..ModalOptions::default()
+        let map = DofMap::new(&s.model)?;
+        let asm = assembly::stiffness(&s.model, &map)?;
+        let factor = Factor::new(&asm.k_ff, &map).map_err(|e| mechanism_or(e, s))?;
+        let statics = if s.model.cases.is_empty() {
+            Vec::new()
+        } else {
+            solve_static_on(&s.model, &map, &asm, &factor).map_err(|e| mechanism_or(e, s))?
         };
-        let m = modal(&s.model, &options).map_err(|e| mechanism_or(e, s))?;
-        m.modes.iter().map(|x| x.frequency).collect()
+        let frequencies = if modes == 0 {
+            Vec::new()
+        } else {
+            let options = ModalOptions {
+                modes,
+                ..ModalOptions::default()
+            };
+            let m = modal_on(&s.model, &map, &asm, Some(&factor), &options)
+                .map_err(|e| mechanism_or(e, s))?;
+            m.modes.iter().map(|x| x.frequency).collect()
+        };
+        (statics, frequencies)
     };
     let mass = s.model.mass()?;
     Ok(StructureAnalysis {

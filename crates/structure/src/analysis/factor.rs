@@ -25,6 +25,8 @@ pub const NULL_TOLERANCE: f64 = 1e-12;
 /// Shift that makes a singular Kₛ factorisable when Cholesky breaks down on it.
 const BREAKDOWN_SHIFT: f64 = 1e-10;
 const PROBE_ITERATIONS: usize = 30;
+/// The probe stops after three iterations when its smallest Ritz value is this many times τ.
+const CLEAR: f64 = 1e3;
 
 pub struct Factor {
     llt: Llt<usize, f64>,
@@ -113,6 +115,21 @@ fn scaled_matrix(
     shift: f64,
 ) -> Result<SparseColMat<usize, f64>, StructureError> {
     let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+    if shift == 0.0 && zero.is_empty() {
+        // The same pattern, values scaled.
+        let mut val = v.to_vec();
+        for j in 0..a.ncols() {
+            for p in cp[j]..cp[j + 1] {
+                val[p] *= s[ri[p]] * s[j];
+            }
+        }
+        return Ok(SparseColMat::new(
+            a.symbolic()
+                .to_owned()
+                .map_err(|e| StructureError::Numerical(format!("sparse assembly: {e:?}")))?,
+            val,
+        ));
+    }
     let mut t = Vec::with_capacity(v.len() + s.len());
     for j in 0..a.ncols() {
         for p in cp[j]..cp[j + 1] {
@@ -165,7 +182,7 @@ fn probe(
     let mut b = n.min(4);
     let mut x = start_vectors(n, b, 1);
     let mut previous = (usize::MAX, f64::INFINITY);
-    for _ in 0..PROBE_ITERATIONS {
+    for iteration in 0..PROBE_ITERATIONS {
         let mut m = Mat::from_fn(n, b, |i, j| x[(i, j)]);
         f.solve_in_place_with_conj(Conj::No, m.as_mut());
         let y = DMatrix::from_fn(n, b, |i, j| m[(i, j)]);
@@ -195,8 +212,14 @@ fn probe(
             previous = (usize::MAX, f64::INFINITY);
             continue;
         }
-        let settled = count == previous.0
-            && (count > 0 || (previous.1 - theta[0]).abs() <= 1e-2 * theta[0].abs());
+        // A null vector of roundoff size (≤ 1e-4 τ) gains a factor of at least 1e4 on every
+        // other component per iteration: after three, the smallest Ritz value would be below
+        // 2τ. One far above τ then proves there is none; what more iterations would refine is
+        // only the estimate of the smallest eigenvalue (an upper bound).
+        let clear = iteration >= 2 && count == 0 && theta[0] > CLEAR * tau;
+        let settled = clear
+            || count == previous.0
+                && (count > 0 || (previous.1 - theta[0]).abs() <= 1e-2 * theta[0].abs());
         previous = (count, theta[0]);
         if settled {
             break;

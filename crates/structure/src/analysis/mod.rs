@@ -5,5 +5,5 @@ pub mod factor;
 pub mod modal;
 pub mod statics;
 
-pub use modal::{ModalOptions, ModalSolution, Mode, modal};
-pub use statics::{ElementStress, StaticSolution, solve_static};
+pub use modal::{ModalOptions, ModalSolution, Mode, modal, modal_on};
+pub use statics::{ElementStress, StaticSolution, solve_static, solve_static_on};

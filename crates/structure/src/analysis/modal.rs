@@ -1,14 +1,19 @@
-//! Natural frequencies and mode shapes: K φ = ω² M φ by shift-invert subspace iteration
-//! (Bathe, *Finite Element Procedures*, §11.6) on the sparse Cholesky factor of K − σM.
+//! Natural frequencies and mode shapes: K φ = ω² M φ by shift-invert block Krylov iteration
+//! (block Lanczos with full reorthogonalisation, Grimes, Lewis & Simon 1994) on the sparse
+//! Cholesky factor of K − σM.
 //!
-//! p = max(2k, k + 8) vectors (at most the number of freedoms) are iterated: Z = (K − σM)⁻¹ M X,
-//! then Rayleigh–Ritz with K̂ = Zᵀ(K − σM)Z = Zᵀ M X and M̂ = Zᵀ M Z, solved densely. The k lowest
-//! Ritz values have converged when each changes by at most `tolerance` relative to itself in one
-//! iteration. Modes are mass-normalised (φᵀ M φ = 1). With σ = 0 a mechanism is refused (as in
-//! statics); a negative σ admits free structures, whose rigid motions appear at 0 Hz.
+//! A block of b = max(k, 2) vectors is expanded by Z = (K − σM)⁻¹ M Q, M-orthonormalised against
+//! the whole basis, and after every block step Rayleigh–Ritz on the expanded basis,
+//! T = Qᵀ M Z, gives the Ritz values θ = 1/(ω² − σ). The k lowest have converged when each ω²
+//! changes by at most `tolerance` relative to itself in one step and every Ritz residual is
+//! small ([`block_krylov`]); a basis of an eigenvalue of multiplicity up to b is found whole
+//! (symmetric sections give pairs). Compared with subspace iteration on 2k vectors this needs
+//! several times fewer solves. Modes are mass-normalised (φᵀ M φ = 1). With σ = 0 a mechanism
+//! is refused (as in statics); a negative σ admits free structures, whose rigid motions appear
+//! at 0 Hz.
 
 use super::factor::{Factor, start_vectors};
-use crate::assembly::{self, DofMap, matvec};
+use crate::assembly::{self, Assembled, DofMap, matvec};
 use crate::error::StructureError;
 use crate::model::{Model, NodeId};
 use faer::sparse::{SparseColMat, Triplet};
@@ -18,8 +23,9 @@ use nalgebra::{DMatrix, DVector};
 pub struct ModalOptions {
     /// How many of the lowest modes.
     pub modes: usize,
-    /// Relative change of each wanted eigenvalue between iterations that counts as converged.
+    /// Relative change of each wanted eigenvalue in one block step that counts as converged.
     pub tolerance: f64,
+    /// Largest number of block steps.
     pub max_iterations: usize,
     /// Shift σ (rad²/s²), zero or negative.
     pub shift: f64,
@@ -53,16 +59,17 @@ pub struct Mode {
 #[derive(Debug, Clone)]
 pub struct ModalSolution {
     pub modes: Vec<Mode>,
+    /// Block steps taken.
     pub iterations: usize,
-    /// Number of iteration vectors p.
+    /// The largest Krylov basis (vectors).
     pub subspace: usize,
     pub tolerance: f64,
     /// Total mass of the elements (kg).
     pub mass: f64,
 }
 
-pub fn modal(model: &Model, options: &ModalOptions) -> Result<ModalSolution, StructureError> {
-    let k_wanted = options.modes;
+/// The shift and the iteration limits make sense.
+fn check(options: &ModalOptions) -> Result<(), StructureError> {
     if !(options.shift <= 0.0 && options.shift.is_finite()) {
         return Err(StructureError::Model(format!(
             "the modal shift must be zero or negative, got {}",
@@ -74,52 +81,46 @@ pub fn modal(model: &Model, options: &ModalOptions) -> Result<ModalSolution, Str
             "the modal tolerance must be positive and the iteration limit at least one".into(),
         ));
     }
+    Ok(())
+}
+
+pub fn modal(model: &Model, options: &ModalOptions) -> Result<ModalSolution, StructureError> {
+    check(options)?;
     let map = DofMap::new(model)?;
+    let asm = assembly::stiffness(model, &map)?;
+    modal_on(model, &map, &asm, None, options)
+}
+
+/// [`modal`] on an assembled model; `factor`, when given, must be the factor of the stiffness
+/// `asm.k_ff` itself (the static solution's), and is used when the shift is zero.
+pub fn modal_on(
+    model: &Model,
+    map: &DofMap,
+    asm: &Assembled,
+    factor: Option<&Factor>,
+    options: &ModalOptions,
+) -> Result<ModalSolution, StructureError> {
+    check(options)?;
+    let k_wanted = options.modes;
     let n = map.free;
     if k_wanted == 0 || k_wanted > n {
         return Err(StructureError::Model(format!(
             "asked for {k_wanted} modes of a model with {n} free freedoms"
         )));
     }
-    let asm = assembly::stiffness(model, &map)?;
-    let m = assembly::mass(model, &map, &asm.frames)?;
-    let shifted = combine(&asm.k_ff, &m, -options.shift)?;
-    let factor = Factor::new(&shifted, &map)?;
-    let p = (2 * k_wanted).max(k_wanted + 8).min(n);
-    let mut x = start_vectors(n, p, 11);
-    let mut previous: Option<Vec<f64>> = None;
-    let mut change = f64::INFINITY;
-    let (mut mu, mut iterations) = (Vec::new(), 0);
-    while iterations < options.max_iterations {
-        iterations += 1;
-        let y = apply(&m, &x);
-        let mut z = y.clone();
-        factor.solve_in_place(&mut z);
-        let kh = symmetric(z.transpose() * &y);
-        let mh = symmetric(z.transpose() * apply(&m, &z));
-        let (values, q) = generalized_eigen(&kh, &mh)?;
-        x = &z * q;
-        mu = values;
-        if let Some(prev) = &previous {
-            change = (0..k_wanted)
-                .map(|i| (mu[i] - prev[i]).abs() / mu[i].abs().max(f64::MIN_POSITIVE))
-                .fold(0.0, f64::max);
-            if change <= options.tolerance {
-                break;
-            }
+    let m = assembly::mass(model, map, &asm.frames)?;
+    let own;
+    let factor = match factor {
+        Some(f) if options.shift == 0.0 => f,
+        _ => {
+            own = Factor::new(&combine(&asm.k_ff, &m, -options.shift)?, map)?;
+            &own
         }
-        previous = Some(mu.clone());
-    }
-    if change > options.tolerance {
-        return Err(StructureError::NotConverged {
-            iterations,
-            change,
-            tolerance: options.tolerance,
-        });
-    }
+    };
+    let (mu, x, iterations, subspace) = block_krylov(factor, &m, k_wanted, options)?;
     let modes = (0..k_wanted)
         .map(|i| {
-            let phi: Vec<f64> = x.column(i).iter().copied().collect();
+            let phi = x[i].clone();
             let omega2 = (mu[i] + options.shift).max(0.0);
             let kphi = matvec(&asm.k_ff, &phi);
             let mphi = matvec(&m, &phi);
@@ -142,7 +143,7 @@ pub fn modal(model: &Model, options: &ModalOptions) -> Result<ModalSolution, Str
     Ok(ModalSolution {
         modes,
         iterations,
-        subspace: p,
+        subspace,
         tolerance: options.tolerance,
         mass: model.mass()?,
     })
@@ -174,39 +175,201 @@ fn combine(
         .map_err(|e| StructureError::Numerical(format!("sparse assembly: {e:?}")))
 }
 
-fn apply(a: &SparseColMat<usize, f64>, x: &DMatrix<f64>) -> DMatrix<f64> {
-    let mut y = DMatrix::zeros(x.nrows(), x.ncols());
-    for j in 0..x.ncols() {
-        let col: Vec<f64> = x.column(j).iter().copied().collect();
-        y.set_column(j, &DVector::from_vec(matvec(a, &col)));
+/// The M-norm below which a vector orthogonalised against the basis counts as in its span
+/// (relative to its norm before): the Krylov space has deflated.
+const DEFLATION: f64 = 1e-10;
+
+/// A growing M-orthonormal basis Q (with M Q) in preallocated columns.
+struct Basis {
+    q: DMatrix<f64>,
+    mq: DMatrix<f64>,
+    len: usize,
+}
+
+impl Basis {
+    fn new(n: usize, capacity: usize) -> Self {
+        Basis {
+            q: DMatrix::zeros(n, capacity),
+            mq: DMatrix::zeros(n, capacity),
+            len: 0,
+        }
     }
-    y
+
+    /// M-orthonormalise the columns of `w` against the basis (block classical Gram–Schmidt,
+    /// twice) and among themselves, appending those not in its span; returns how many.
+    fn append(&mut self, m: &SparseColMat<usize, f64>, mut w: DMatrix<f64>) -> usize {
+        let before: Vec<f64> = (0..w.ncols())
+            .map(|j| {
+                let c: Vec<f64> = w.column(j).iter().copied().collect();
+                w.column(j)
+                    .dot(&DVector::from_vec(matvec(m, &c)))
+                    .max(0.0)
+                    .sqrt()
+            })
+            .collect();
+        let start = self.len;
+        if start > 0 {
+            for _ in 0..2 {
+                let c = self.mq.columns(0, start).transpose() * &w;
+                w -= self.q.columns(0, start) * c;
+            }
+        }
+        for (j, &before) in before.iter().enumerate() {
+            if before == 0.0 || !before.is_finite() || self.len == self.q.ncols() {
+                continue;
+            }
+            let mut v: DVector<f64> = w.column(j).into_owned();
+            for _ in 0..2 {
+                for i in start..self.len {
+                    let c = self.mq.column(i).dot(&v);
+                    v.axpy(-c, &self.q.column(i), 1.0);
+                }
+            }
+            let mv = DVector::from_vec(matvec(m, v.as_slice()));
+            let after = v.dot(&mv).max(0.0).sqrt();
+            if after <= DEFLATION * before {
+                continue;
+            }
+            self.q.column_mut(self.len).copy_from(&(v / after));
+            self.mq.column_mut(self.len).copy_from(&(mv / after));
+            self.len += 1;
+        }
+        self.len - start
+    }
 }
 
-fn symmetric(a: DMatrix<f64>) -> DMatrix<f64> {
-    (&a + a.transpose()) * 0.5
-}
-
-/// K̂ q = μ M̂ q for small dense symmetric K̂ and positive definite M̂: eigenvalues ascending,
-/// eigenvectors M̂-orthonormal in the columns.
-fn generalized_eigen(
-    k: &DMatrix<f64>,
-    m: &DMatrix<f64>,
-) -> Result<(Vec<f64>, DMatrix<f64>), StructureError> {
-    let chol = m.clone().cholesky().ok_or_else(|| {
-        StructureError::Mass("the projected mass lost positive definiteness".into())
-    })?;
-    let l = chol.l();
-    let linv = l
-        .clone()
-        .try_inverse()
-        .ok_or_else(|| StructureError::Mass("the projected mass is singular".into()))?;
-    let c = symmetric(&linv * k * linv.transpose());
-    let size = c.nrows();
-    let eig = c.symmetric_eigen();
-    let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
-    order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
-    let values = order.iter().map(|&i| eig.eigenvalues[i]).collect();
-    let v = DMatrix::from_fn(size, size, |i, j| eig.eigenvectors[(i, order[j])]);
-    Ok((values, linv.transpose() * v))
+/// The `k` largest eigenvalues θ of A = (K − σM)⁻¹M, θ = 1/(ω² − σ), by block Krylov
+/// iteration: block Lanczos with full reorthogonalisation in the M inner product (Grimes, Lewis
+/// & Simon 1994, *SIAM J. Matrix Anal. Appl.* 15, 228), a block of b = max(k, 2) vectors, so
+/// an eigenvalue of multiplicity up to b is found whole, and Rayleigh–Ritz on the expanded
+/// basis (T = Qᵀ M Z, Z = A Q) after every block step. Converged when each wanted μ = 1/θ
+/// changed by at most `tolerance` relative to itself in the last step and each Ritz pair's
+/// residual ‖A y − θ y‖_M / θ is at most 10⁻³ √tolerance (floor 10⁻¹³). The basis restarts
+/// from the current Ritz vectors when it would pass max(12 b, 60) vectors. Returns μ ascending,
+/// the modes (A y, M-normalised: one more inverse iteration, free), the block steps and the
+/// largest basis.
+#[allow(clippy::type_complexity)]
+fn block_krylov(
+    factor: &Factor,
+    m: &SparseColMat<usize, f64>,
+    k: usize,
+    options: &ModalOptions,
+) -> Result<(Vec<f64>, Vec<Vec<f64>>, usize, usize), StructureError> {
+    let n = m.nrows();
+    let b = k.max(2).min(n);
+    let max_basis = (12 * b).max(60).min(n);
+    let residual_tolerance = (1e-3 * options.tolerance.sqrt()).max(1e-13);
+    let mut start = start_vectors(n, b, 11);
+    let (mut steps, mut largest) = (0, 0);
+    let mut previous: Option<Vec<f64>> = None;
+    let mut change = f64::INFINITY;
+    loop {
+        let mut basis = Basis::new(n, max_basis + b);
+        let mut z = DMatrix::<f64>::zeros(n, max_basis + b);
+        let mut t = DMatrix::<f64>::zeros(max_basis + b, max_basis + b);
+        let mut expanded = 0;
+        basis.append(m, start);
+        let restart = loop {
+            let fresh = basis.len - expanded;
+            if fresh == 0 {
+                if expanded < k {
+                    return Err(StructureError::Numerical(format!(
+                        "the Krylov space of the modal analysis closed at {expanded} vectors, fewer than the {k} modes asked for"
+                    )));
+                }
+            } else {
+                steps += 1;
+                let mut rhs = basis.mq.columns(expanded, fresh).into_owned();
+                factor.solve_in_place(&mut rhs);
+                z.columns_mut(expanded, fresh).copy_from(&rhs);
+                let e = expanded + fresh;
+                // T = Qᵀ M Z on the new columns, mirrored.
+                let tc = basis.mq.columns(0, e).transpose() * &rhs;
+                t.view_mut((0, expanded), (e, fresh)).copy_from(&tc);
+                t.view_mut((expanded, 0), (fresh, e))
+                    .copy_from(&tc.transpose());
+                expanded = e;
+                basis.append(m, rhs);
+                largest = largest.max(basis.len);
+            }
+            let e = expanded;
+            let exhausted = basis.len == expanded;
+            if e < k {
+                continue;
+            }
+            let te = t.view((0, 0), (e, e));
+            let eig = ((te + te.transpose()) * 0.5).symmetric_eigen();
+            let mut order: Vec<usize> = (0..e).collect();
+            order.sort_by(|&a, &c| eig.eigenvalues[c].total_cmp(&eig.eigenvalues[a]));
+            let keep = b.min(e);
+            let theta: Vec<f64> = order[..keep].iter().map(|&i| eig.eigenvalues[i]).collect();
+            if theta[..k].iter().any(|&t| t.is_nan() || t <= 0.0) {
+                return Err(StructureError::Numerical(
+                    "the shifted stiffness is not positive definite on the Krylov space of the modal analysis".into(),
+                ));
+            }
+            let mu: Vec<f64> = theta[..k].iter().map(|t| 1.0 / t).collect();
+            if let Some(prev) = &previous {
+                change = (0..k)
+                    .map(|i| (mu[i] - prev[i]).abs() / mu[i].abs().max(f64::MIN_POSITIVE))
+                    .fold(0.0, f64::max);
+            }
+            previous = Some(mu.clone());
+            let full = basis.len + b > max_basis;
+            if !(exhausted || full || change <= options.tolerance) {
+                if steps >= options.max_iterations {
+                    break None;
+                }
+                continue;
+            }
+            // Ritz pairs: Y = Q S, A Y = Z S.
+            let s = DMatrix::from_fn(e, keep, |i, j| eig.eigenvectors[(i, order[j])]);
+            let y = basis.q.columns(0, e) * &s;
+            let ay = z.columns(0, e) * &s;
+            let mut worst = 0.0f64;
+            for (r, th) in theta.iter().enumerate().take(k) {
+                let res: Vec<f64> = ay
+                    .column(r)
+                    .iter()
+                    .zip(y.column(r).iter())
+                    .map(|(a, x)| a - th * x)
+                    .collect();
+                let norm = DVector::from_vec(matvec(m, &res))
+                    .dot(&DVector::from_vec(res))
+                    .max(0.0)
+                    .sqrt();
+                worst = worst.max(norm / th);
+            }
+            if exhausted || (change <= options.tolerance && worst <= residual_tolerance) {
+                let modes = (0..k)
+                    .map(|r| {
+                        let v: Vec<f64> = ay.column(r).iter().copied().collect();
+                        let norm = DVector::from_vec(matvec(m, &v))
+                            .dot(&DVector::from_column_slice(&v))
+                            .max(f64::MIN_POSITIVE)
+                            .sqrt();
+                        v.into_iter().map(|x| x / norm).collect()
+                    })
+                    .collect();
+                return Ok((mu, modes, steps, largest));
+            }
+            change = change.max(worst);
+            if steps >= options.max_iterations {
+                break None;
+            }
+            if full {
+                break Some(ay);
+            }
+        };
+        match restart {
+            Some(ay) => start = ay,
+            None => {
+                return Err(StructureError::NotConverged {
+                    iterations: steps,
+                    change,
+                    tolerance: options.tolerance,
+                });
+            }
+        }
+    }
 }

@@ -2,7 +2,7 @@
 //! the outer fibres, one factorisation for every load case.
 
 use super::factor::Factor;
-use crate::assembly::{self, DofMap, matvec};
+use crate::assembly::{self, Assembled, DofMap, matvec};
 use crate::element::{Frame, Vector12};
 use crate::error::StructureError;
 use crate::model::{Model, NodeId};
@@ -49,10 +49,23 @@ pub fn solve_static(model: &Model) -> Result<Vec<StaticSolution>, StructureError
     let map = DofMap::new(model)?;
     let asm = assembly::stiffness(model, &map)?;
     let factor = Factor::new(&asm.k_ff, &map)?;
+    solve_static_on(model, &map, &asm, &factor)
+}
+
+/// [`solve_static`] on an assembled model and the factor of its stiffness `asm.k_ff`.
+pub fn solve_static_on(
+    model: &Model,
+    map: &DofMap,
+    asm: &Assembled,
+    factor: &Factor,
+) -> Result<Vec<StaticSolution>, StructureError> {
+    if model.cases.is_empty() {
+        return Err(StructureError::Model("the model has no load case".into()));
+    }
     let n = map.free;
     let mut out = Vec::with_capacity(model.cases.len());
     for case in &model.cases {
-        let (f_all, element_loads) = assembly::loads(model, &map, &asm.frames, case);
+        let (f_all, element_loads) = assembly::loads(model, map, &asm.frames, case);
         let f = &f_all[..n];
         let mut u = DMatrix::from_column_slice(n, 1, f);
         factor.solve_in_place(&mut u);
@@ -77,7 +90,7 @@ pub fn solve_static(model: &Model) -> Result<Vec<StaticSolution>, StructureError
         let displacements: Vec<[f64; 6]> = (0..model.nodes.len())
             .map(|i| map.node_displacement(NodeId(i), &u))
             .collect();
-        let reactions = reactions(&map, &asm.k_sf, &u, &f_all[n..]);
+        let reactions = reactions(map, &asm.k_sf, &u, &f_all[n..]);
         let end_forces: Vec<Vector12> = model
             .elements
             .iter()
