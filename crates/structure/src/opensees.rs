@@ -17,6 +17,10 @@
 //!   rotation; a spherical: the three rotations) is `equalDOF` on the freedoms it holds. OpenSees
 //!   ties world freedoms only, so a release along any other direction, or between nodes that do
 //!   not coincide, cannot be written exactly and is refused ([`OpenSeesError`]).
+//!   OpenSees's `Transformation` handler does not follow chains of constraints (a constrained
+//!   node retaining another, as at the TSDAM ring's hubs, where four latched joints meet: its
+//!   results were wrong by a factor 10 in frequency), so a constraint retained by a node that a
+//!   full coincident tie makes move as another is written against that chain's root instead.
 //! - **Supports** `fix`; **loads** one `Plain` pattern per case: nodal `load`s and self-weight as
 //!   `eleLoad -beamUniform` of ρA·a in local axes (OpenSees's fixed-end forces wL/2, wL²/12 are
 //!   our consistent loads); each case solved from rest (`reset` between cases).
@@ -225,12 +229,36 @@ pub fn script(model: &Model, labels: &Labels, modes: usize) -> Result<String, Op
     }
     writeln!(w, "]\n").ok();
 
+    // OpenSees's Transformation handler does not follow a chain of constraints (a constrained
+    // node that is the retained node of another). A link that ties all six freedoms of two
+    // coincident nodes makes its slave move exactly as its master (same point, same six
+    // freedoms), so every constraint retained by such a slave (equalDOF or rigidLink) is written
+    // against the root of its chain of full ties instead: the same constraint, without the chain.
+    let coincident_link = |l: &crate::model::Link| {
+        (model.nodes[l.slave.0] - model.nodes[l.master.0]).norm() <= 1e-12 * size
+    };
+    let mut tied_to: Vec<Option<NodeId>> = vec![None; model.nodes.len()];
+    for l in &model.links {
+        if l.released.is_empty() && coincident_link(l) {
+            tied_to[l.slave.0] = Some(l.master);
+        }
+    }
+    let root = |mut n: NodeId| {
+        // Links form no cycle (the freedom map refuses one), so the chain ends.
+        for _ in 0..model.nodes.len() {
+            match tied_to[n.0] {
+                Some(m) => n = m,
+                None => break,
+            }
+        }
+        n
+    };
     let (mut equal, mut rigid) = (Vec::new(), Vec::new());
     for (k, l) in model.links.iter().enumerate() {
         let what = label(labels, k);
         let distance = (model.nodes[l.slave.0] - model.nodes[l.master.0]).norm();
         let coincident = distance <= 1e-12 * size;
-        let (m, sl) = (tag(l.master), tag(l.slave));
+        let (m, sl) = (tag(root(l.master)), tag(l.slave));
         if l.released.is_empty() && !coincident {
             rigid.push(format!("    ({m}, {sl}),  # {}", comment(&what)));
             continue;
