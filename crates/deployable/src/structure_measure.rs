@@ -14,8 +14,8 @@
 //! and `links_stiffen.N` (1 when none > lower > both).
 
 use crate::structure_study::{
-    Links, RingCase, RingResult, SectionPoint, StructureStudyError, analyse_ring, bending_law,
-    log_slope, observed_order,
+    FREQUENCY_FLOOR, Links, RingCase, RingResult, SectionPoint, StructureStudyError, analyse_ring,
+    bending_law, log_slope, refinement_order,
 };
 use screwkit_validate::tree::Node as Tree;
 use screwkit_validate::{Measurement, Options, tree::Shape};
@@ -258,8 +258,7 @@ pub fn study_tree(s: Option<&StructureStudy>) -> Tree {
     let order = conv
         .and_then(|c| {
             let f: Vec<f64> = c.iter().map(first).collect();
-            let n = f.len();
-            (n >= 3).then(|| observed_order(f[n - 3], f[n - 2], f[n - 1]))?
+            refinement_order(&f, FREQUENCY_FLOOR)
         })
         .unwrap_or(nan);
     let spread = conv.map_or(nan, |c| {

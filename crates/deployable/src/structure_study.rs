@@ -307,13 +307,19 @@ pub fn analyse_ring(case: &RingCase, draw: bool) -> Result<RingResult, Structure
         (None, None)
     };
     let max_deformation = max_translation(&axial.displacements);
-    // The anchor nearest to the node of the largest translation.
-    let (imax, _) = axial
+    // The anchor nearest to the node of the largest translation. A symmetric ring has that
+    // translation at several nodes, equal but for roundoff: the first node within 1e-9 of the
+    // largest is taken, so the name does not follow the last bits of the solve.
+    let squared: Vec<f64> = axial
         .displacements
         .iter()
-        .enumerate()
-        .map(|(i, x)| (i, x[0] * x[0] + x[1] * x[1] + x[2] * x[2]))
-        .fold((0, -1.0), |a, b| if b.1 > a.1 { b } else { a });
+        .map(|x| x[0] * x[0] + x[1] * x[1] + x[2] * x[2])
+        .collect();
+    let top = squared.iter().copied().fold(0.0, f64::max);
+    let imax = squared
+        .iter()
+        .position(|&t| t >= top * (1.0 - 2e-9))
+        .unwrap_or(0);
     let at = s.model.nodes[imax];
     let max_deformation_at = s
         .anchors
@@ -466,6 +472,23 @@ pub fn log_slope(points: &[(f64, f64)]) -> f64 {
         (a + dx * (y.ln() - my), b + dx * dx)
     });
     num / den
+}
+
+/// Relative changes of a frequency below this are not resolved by the eigen-solution: the two
+/// modal solvers this crate has had (subspace iteration, block Lanczos) agree on the refined
+/// ring's first frequency to 2e-9, not to roundoff.
+pub const FREQUENCY_FLOOR: f64 = 1e-8;
+
+/// The observed order of convergence of a refinement sequence `f` (elements doubling): from
+/// the finest three levels whose two changes are both above `floor` relative to the finest
+/// value (a change at the floor measures the solver, not the discretisation). `None` when no
+/// three levels qualify.
+pub fn refinement_order(f: &[f64], floor: f64) -> Option<f64> {
+    let scale = f.last()?.abs().max(f64::MIN_POSITIVE);
+    (2..f.len()).rev().find_map(|i| {
+        let (a, b) = ((f[i - 2] - f[i - 1]).abs(), (f[i - 1] - f[i]).abs());
+        (a > floor * scale && b > floor * scale).then(|| (a / b).log2())
+    })
 }
 
 /// The observed order of convergence from three solutions at h, h/2, h/4:

@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 use screwkit_deployable::geometry::{Scaling, table2_column};
 use screwkit_deployable::lattice::{BARS, TsdamDimensions};
 use screwkit_deployable::structure_study::{
-    Links, RingCase, analyse_ring, bending_law, log_slope, observed_order,
+    Links, RingCase, analyse_ring, bending_law, log_slope, observed_order, refinement_order,
 };
 use screwkit_structure::model::ALL;
 use screwkit_structure::{
@@ -81,6 +81,12 @@ fn log_slope_and_observed_order_on_exact_sequences() {
     let p = observed_order(e(1.0), e(0.5), e(0.25)).unwrap();
     assert!((p - 4.0).abs() < 1e-9, "{p}");
     assert_eq!(observed_order(1.0, 1.0, 1.0), None);
+    // A refinement whose last change is at the solver's floor: the order comes from the three
+    // levels before it (1 + h⁴ at h = 1 … 1/8, then a last value 1e-10 off the one before).
+    let seq = [e(1.0), e(0.5), e(0.25), e(0.125), e(0.125) + 1e-10];
+    let p = refinement_order(&seq, 1e-8).unwrap();
+    assert!((p - 4.0).abs() < 1e-6, "{p}");
+    assert_eq!(refinement_order(&[1.0, 1.0 + 1e-12, 1.0], 1e-8), None);
 }
 
 fn coarse(units: usize, links: Links) -> RingCase {

@@ -111,17 +111,24 @@ fn norm3(d: &[f64; 6]) -> f64 {
 
 /// The summary of one static solution of `s`.
 pub fn case_summary(s: &MechanismStructure, c: &StaticSolution) -> CaseSummary {
-    let (mut max, mut max_at) = (0.0f64, String::new());
     let mut anchors = Vec::with_capacity(s.anchors.len());
     for (_, id, n) in &s.anchors {
-        let d = c.displacements[n.0];
-        let t = norm3(&d);
-        if t > max || max_at.is_empty() {
-            (max, max_at) = (t, id.clone());
-        }
-        let (u, r) = split(&d);
+        let (u, r) = split(&c.displacements[n.0]);
         anchors.push((id.clone(), u, r));
     }
+    // The first anchor within 1e-9 of the largest translation: a symmetric structure has it at
+    // several anchors, equal but for roundoff, and the name should not follow the last bits.
+    let translations: Vec<f64> = s
+        .anchors
+        .iter()
+        .map(|(_, _, n)| norm3(&c.displacements[n.0]))
+        .collect();
+    let max = translations.iter().copied().fold(0.0f64, f64::max);
+    let max_at = translations
+        .iter()
+        .position(|&t| t >= max * (1.0 - 1e-9))
+        .map(|i| s.anchors[i].1.clone())
+        .unwrap_or_default();
     let reactions = c
         .reactions
         .iter()

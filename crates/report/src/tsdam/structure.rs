@@ -358,19 +358,13 @@ fn convergence_table(s: &StructureStudy) -> DataTable {
         prev = Some(r);
     }
     let f: Vec<f64> = s.convergence.iter().map(first).collect();
-    let order = (f.len() >= 3)
-        .then(|| {
-            screwkit_deployable::structure_study::observed_order(
-                f[f.len() - 3],
-                f[f.len() - 2],
-                f[f.len() - 1],
-            )
-        })
-        .flatten();
+    use screwkit_deployable::structure_study::{FREQUENCY_FLOOR, refinement_order};
+    let order = refinement_order(&f, FREQUENCY_FLOOR);
     DataTable {
         caption: format!(
-            "Table 4's question for our model: element refinement of the 12-unit ring with both links (elements per member doubling). Observed order of the first frequency from the last three: {}",
-            order.map_or("at round-off".into(), |p| sig(p, 3))
+            "Table 4's question for our model: element refinement of the 12-unit ring with both links (elements per member doubling). Observed order of the first frequency from the finest three levels whose changes are above the eigen-solution's floor ({:.0e} of f1): {}",
+            FREQUENCY_FLOOR,
+            order.map_or("at the floor".into(), |p| sig(p, 3))
         ),
         head: vec![
             cell("elements a member"),
