@@ -292,6 +292,33 @@ fn build(
     Ok(SparseColMat::new(symbolic, vals))
 }
 
+/// Scatter an element matrix (`value(p, q)` at its rows `idx`) into the free–free and
+/// support–free triplets; columns of supported freedoms and zero entries are skipped.
+fn scatter(
+    idx: &[usize],
+    value: impl Fn(usize, usize) -> f64,
+    free: usize,
+    ff: &mut Vec<Triplet<usize, usize, f64>>,
+    sf: &mut Vec<Triplet<usize, usize, f64>>,
+) {
+    for (q, &j) in idx.iter().enumerate() {
+        if j >= free {
+            continue;
+        }
+        for (p, &i) in idx.iter().enumerate() {
+            let v = value(p, q);
+            if v == 0.0 {
+                continue;
+            }
+            if i < free {
+                ff.push(Triplet::new(i, j, v));
+            } else {
+                sf.push(Triplet::new(i - free, j, v));
+            }
+        }
+    }
+}
+
 /// Assemble Σ Tᵀ Kₑ T of every element's world matrix from `matrix`.
 fn assemble(
     model: &Model,
@@ -304,43 +331,13 @@ fn assemble(
         let k = matrix(f);
         // An element between two independent nodes: its twelve freedoms are reduced ones.
         if let Some(idx) = map.direct_rows(e.nodes) {
-            for (q, &j) in idx.iter().enumerate() {
-                if j >= map.free {
-                    continue;
-                }
-                for (p, &i) in idx.iter().enumerate() {
-                    let v = k[(p, q)];
-                    if v == 0.0 {
-                        continue;
-                    }
-                    if i < map.free {
-                        ff.push(Triplet::new(i, j, v));
-                    } else {
-                        sf.push(Triplet::new(i - map.free, j, v));
-                    }
-                }
-            }
+            scatter(&idx, |p, q| k[(p, q)], map.free, &mut ff, &mut sf);
             continue;
         }
         let (idx, t) = map.element_rows(e.nodes);
         let k_dyn = DMatrix::from_fn(12, 12, |i, j| k[(i, j)]);
         let kr = t.transpose() * k_dyn * &t;
-        for (q, &j) in idx.iter().enumerate() {
-            if j >= map.free {
-                continue;
-            }
-            for (p, &i) in idx.iter().enumerate() {
-                let v = kr[(p, q)];
-                if v == 0.0 {
-                    continue;
-                }
-                if i < map.free {
-                    ff.push(Triplet::new(i, j, v));
-                } else {
-                    sf.push(Triplet::new(i - map.free, j, v));
-                }
-            }
-        }
+        scatter(&idx, |p, q| kr[(p, q)], map.free, &mut ff, &mut sf);
     }
     Ok((
         build(map.free, map.free, &ff)?,

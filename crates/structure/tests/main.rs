@@ -13,14 +13,4 @@ mod reactions;
 mod sections;
 mod statics;
 
-#[test]
-fn every_test_file_is_a_module_of_this_binary() {
-    let missing = screwkit_test_support::unlisted_test_files(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/tests"),
-        include_str!("main.rs"),
-    );
-    assert!(
-        missing.is_empty(),
-        "tests/main.rs does not list {missing:?}: add `mod NAME;` for each, or the file never runs"
-    );
-}
+screwkit_test_support::every_test_file_is_a_module!();

@@ -1,6 +1,7 @@
 //! One integration-test binary per crate: `tests/main.rs` declares each file of `tests/` as a
 //! module (`autotests = false` in the crate's manifest). A file it does not declare compiles into
-//! nothing and its tests never run, so every `main.rs` checks itself with
+//! nothing and its tests never run, so every `main.rs` checks itself: it ends with
+//! [`every_test_file_is_a_module!`](crate::every_test_file_is_a_module), a test over
 //! [`unlisted_test_files`].
 
 use std::path::Path;
@@ -23,6 +24,25 @@ pub fn unlisted_test_files(tests_dir: impl AsRef<Path>, main_rs: &str) -> Vec<St
         .collect();
     missing.sort();
     missing
+}
+
+/// The test that a crate's `tests/main.rs` declares every file of its `tests/` folder: write
+/// `screwkit_test_support::every_test_file_is_a_module!();` at the end of `main.rs`.
+#[macro_export]
+macro_rules! every_test_file_is_a_module {
+    () => {
+        #[test]
+        fn every_test_file_is_a_module_of_this_binary() {
+            let missing = $crate::unlisted_test_files(
+                concat!(env!("CARGO_MANIFEST_DIR"), "/tests"),
+                include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/main.rs")),
+            );
+            assert!(
+                missing.is_empty(),
+                "tests/main.rs does not list {missing:?}: add `mod NAME;` for each, or the file never runs"
+            );
+        }
+    };
 }
 
 #[cfg(test)]
