@@ -340,3 +340,44 @@ fn a_welded_coupler_needs_the_four_bars_drive_torque() {
         assert!((a - b).abs() <= 1e-12 * peak, "sample {i}: {a} vs {b}");
     }
 }
+
+#[test]
+fn the_generic_report_draws_the_pendulums_drive_torque() {
+    // At a constant 1 rad/s the pendulum's hinge needs τ = m g (l/2) sin θ (no angular
+    // acceleration; the centripetal force has no moment about the hinge), the power is τ·1 and
+    // the kinetic energy I/2 with I = m(l² + w²)/12 + m l²/4 — the closed form, not our output.
+    let dir = TempDir::new("report-drive");
+    let out = dir.path("out");
+    run(&["report", PENDULUM, "--out", &out]).status(0);
+    let out = std::path::Path::new(&out);
+    for f in ["drive-force.svg", "drive-power.svg"] {
+        assert!(out.join(f).is_file(), "{f}");
+        let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+        assert!(html.contains(f), "index.html shows {f}");
+    }
+    let (header, rows) = columns(&std::fs::read_to_string(out.join("drive.csv")).unwrap());
+    assert_eq!(header, ["input", "tau:O", "power", "kinetic", "potential"]);
+    assert!(rows.len() > 10, "{} samples", rows.len());
+    let (lc, i) = (L / 2.0, M * (L * L + W * W) / 12.0 + M * L * L / 4.0);
+    // drive.csv has 9 decimals: 1e-9 absolute.
+    for r in &rows {
+        let tau = M * G * lc * r[0].sin();
+        assert!(
+            (r[1] - tau).abs() <= 2e-9,
+            "θ {}: τ {} vs {tau}",
+            r[0],
+            r[1]
+        );
+        assert!((r[2] - r[1]).abs() <= 2e-9, "power = τ at 1 rad/s");
+        assert!((r[3] - 0.5 * i).abs() <= 2e-9, "kinetic {}", r[3]);
+        assert!(
+            (r[4] + M * G * lc * r[0].cos()).abs() <= 2e-9,
+            "potential {}",
+            r[4]
+        );
+    }
+    // A file without mass properties has no drive figures.
+    let plain = dir.path("plain");
+    run(&["report", &common::graph("bennett.toml"), "--out", &plain]).status(0);
+    assert!(!std::path::Path::new(&plain).join("drive.csv").exists());
+}

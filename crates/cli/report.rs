@@ -36,6 +36,11 @@ pub fn report(a: ReportArgs) -> Result<(), CliError> {
         study.branches =
             BranchStudy::compute(&source, &overrides).map_err(|e| kinematics_error(e, &source))?;
     }
+    // With mass properties ([[body]] tables, or the [structure]'s members), the drive forces
+    // along the sweep.
+    if let Some(mass) = crate::dynamics::mass_model(&m, &source)? {
+        study = study.with_drive(&m, mass);
+    }
     let files = generic_report(&m, &study)
         .map_err(|e| CliError::compute(format!("{}: {e}", source.name)))?;
     files.write(&out).map_err(|e| {

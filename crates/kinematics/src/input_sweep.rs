@@ -93,10 +93,7 @@ pub fn sweep(m: &Mechanism, k: &Kinematics, steps: usize) -> Result<Sweep, NoSwe
         return Err(NoSweep::NoInputs);
     };
     let f = &k.model.freedoms[freedom];
-    let linear = matches!(
-        (m.joints[f.joint].kind, f.index),
-        (JointKind::Prismatic, _) | (JointKind::Cylindrical, 1)
-    );
+    let linear = is_translation(m, k, freedom);
     let span = if linear {
         nice(LINEAR_FRACTION * k.model.length_scale)
     } else {
@@ -192,6 +189,16 @@ pub fn nice(x: f64) -> f64 {
         1.0
     };
     m * p
+}
+
+/// Whether freedom `f` of `k` is a translation (a prismatic joint, or a cylindrical joint's
+/// second freedom) rather than a rotation.
+pub fn is_translation(m: &Mechanism, k: &Kinematics, f: usize) -> bool {
+    let f = &k.model.freedoms[f];
+    matches!(
+        (m.joints[f.joint].kind, f.index),
+        (JointKind::Prismatic, _) | (JointKind::Cylindrical, 1)
+    )
 }
 
 #[cfg(test)]

@@ -22,6 +22,7 @@ pub mod branch;
 pub mod branch_study;
 pub mod closure;
 pub mod constraint;
+pub mod drive_sweep;
 pub mod dynamics;
 pub mod engine;
 pub mod error;
@@ -46,6 +47,7 @@ pub mod view_frames;
 pub use branch::{BranchDirection, BranchError, Departure};
 pub use branch_study::BranchStudy;
 pub use constraint::ConstraintMatrix;
+pub use drive_sweep::{DriveSample, DriveSweep};
 pub use dynamics::{
     DriveState, DynamicsError, InverseDynamics, MassModel, MassProperties, Reactions,
     SpatialInertia,

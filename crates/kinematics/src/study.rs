@@ -47,6 +47,10 @@ pub struct ReferenceStudy {
     /// or in the reference configuration alone when there is no sweep; `None` when the
     /// bodies cannot be placed or the mechanism is too large to draw.
     pub view: Option<ViewFrames>,
+    /// The drive forces along the sweep, when the mechanism has mass properties (set by the
+    /// caller, which knows where the masses come from: [`ReferenceStudy::with_drive`]); `Err`
+    /// says why they could not be computed.
+    pub drive: Option<Result<crate::DriveSweep, String>>,
 }
 
 impl ReferenceStudy {
@@ -70,7 +74,17 @@ impl ReferenceStudy {
             sweep,
             branches: None,
             view,
+            drive: None,
         })
+    }
+
+    /// The study with the drive forces along its sweep for the mass properties `mass`
+    /// ([`crate::DriveSweep`]); unchanged when there is no sweep.
+    pub fn with_drive(mut self, m: &Mechanism, mass: crate::dynamics::MassModel<f64>) -> Self {
+        if let Ok(s) = &self.sweep {
+            self.drive = Some(crate::DriveSweep::compute(m, s, mass));
+        }
+        self
     }
 }
 

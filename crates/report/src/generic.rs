@@ -540,11 +540,25 @@ pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFil
             let model = study.model.as_ref().ok_or_else(|| {
                 ReportError::Model("a study with a sweep carries its kinematic model".into())
             })?;
-            let view = motion_section(m, model, s, &mut files)?;
+            let mut view = motion_section(m, model, s, &mut files)?;
             link(
                 "motion.csv",
                 "the sweep's samples: joint values, point positions and velocities",
             );
+            match &study.drive {
+                Some(Ok(d)) => {
+                    view.figures
+                        .extend(crate::drive::drive_figures(s, d, &mut files)?);
+                    link(
+                        "drive.csv",
+                        "the drive forces, power and energies at the sweep's samples",
+                    );
+                }
+                Some(Err(e)) => view
+                    .notes
+                    .push(format!("The drive forces could not be computed: {e}.")),
+                None => {}
+            }
             for f in &view.figures {
                 link(&f.src, &f.alt);
             }

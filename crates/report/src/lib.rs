@@ -30,6 +30,7 @@
 
 pub mod branches;
 pub mod chart;
+pub mod drive;
 pub mod format;
 pub mod generic;
 pub mod html;
