@@ -55,6 +55,15 @@ impl JointKind {
         Self::ALL.into_iter().find(|k| k.name() == name)
     }
 
+    /// Whether freedom `index` of a joint of this kind is a translation (prismatic, or a
+    /// cylindrical joint's second freedom) rather than a rotation.
+    pub fn is_translation(self, index: usize) -> bool {
+        matches!(
+            (self, index),
+            (JointKind::Prismatic, _) | (JointKind::Cylindrical, 1)
+        )
+    }
+
     /// Number of freedoms (joint variables): the relative motions this joint permits.
     pub fn freedoms(self) -> usize {
         match self {

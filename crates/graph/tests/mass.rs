@@ -30,7 +30,15 @@ fn variant(from: &str, to: &str) -> String {
     BASE.replacen(from, to, 1)
 }
 
-fn assert_error(text: &str, kind: ErrorKind, line: usize, column: usize, fragment: &str) {
+/// Assert the error's kind, its line:column and message fragment, and that it has a hint (also
+/// used by `module_mass.rs`).
+pub(crate) fn assert_error(
+    text: &str,
+    kind: ErrorKind,
+    line: usize,
+    column: usize,
+    fragment: &str,
+) {
     let src = Source::new("test.toml", text);
     let e = match load(&src, &[]) {
         Ok(_) => panic!("expected an error for:\n{text}"),

@@ -2,6 +2,7 @@
 //! the placement written out here with nalgebra's own rotation (not the builder's symbolic
 //! Rodrigues), and its bad values refused at their line:column (counted by hand).
 
+use crate::mass::assert_error;
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use screwkit_graph::{ErrorKind, Source, load};
 
@@ -63,23 +64,6 @@ fn every_copy_carries_the_module_body_placed_with_its_transform() {
             v.inertia
         );
     }
-}
-
-fn assert_error(text: &str, kind: ErrorKind, line: usize, column: usize, fragment: &str) {
-    let src = Source::new("arms.toml", text);
-    let e = match load(&src, &[]) {
-        Ok(_) => panic!("expected an error for:\n{text}"),
-        Err(e) => e,
-    };
-    assert_eq!(e.kind, kind, "{e:?}");
-    let span = e.span.clone().unwrap_or_else(|| panic!("no span: {e:?}"));
-    assert_eq!(src.line_col(span.start), (line, column), "{e:?}");
-    assert!(
-        e.message.contains(fragment),
-        "`{}` lacks `{fragment}`",
-        e.message
-    );
-    assert!(!e.help.is_empty(), "no help: {e:?}");
 }
 
 #[test]

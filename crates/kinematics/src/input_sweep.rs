@@ -10,7 +10,7 @@
 use crate::solve::Kinematics;
 use crate::trajectory::{Profile, Trajectory, TrajectorySpec};
 use nalgebra::Vector3;
-use screwkit_graph::{JointKind, Mechanism};
+use screwkit_graph::Mechanism;
 
 /// Each side of a revolute sweep.
 pub const ANGULAR_SPAN: f64 = std::f64::consts::FRAC_PI_3;
@@ -195,10 +195,7 @@ pub fn nice(x: f64) -> f64 {
 /// second freedom) rather than a rotation.
 pub fn is_translation(m: &Mechanism, k: &Kinematics, f: usize) -> bool {
     let f = &k.model.freedoms[f];
-    matches!(
-        (m.joints[f.joint].kind, f.index),
-        (JointKind::Prismatic, _) | (JointKind::Cylindrical, 1)
-    )
+    m.joints[f.joint].kind.is_translation(f.index)
 }
 
 #[cfg(test)]

@@ -128,14 +128,6 @@ fn plural(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
-/// Whether freedom `index` of a joint of `kind` is a translation.
-fn is_linear(kind: JointKind, index: usize) -> bool {
-    matches!(
-        (kind, index),
-        (JointKind::Prismatic, _) | (JointKind::Cylindrical, 1)
-    )
-}
-
 /// The generic report of a mechanism from its study (`ReferenceStudy::compute`): `index.html`
 /// and its figures and data.
 pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFiles, ReportError> {
@@ -738,7 +730,7 @@ fn motion_section(
             .iter()
             .enumerate()
             .filter(|(f, fr)| {
-                *f != s.freedom && is_linear(m.joints[fr.joint].kind, fr.index) == linear
+                *f != s.freedom && m.joints[fr.joint].kind.is_translation(fr.index) == linear
             })
             .map(|(f, _)| f)
             .collect();
