@@ -4,11 +4,11 @@
 use crate::args::ExportArgs;
 use crate::commands::{kinematics_error, load};
 use crate::diagnostics::CliError;
-use screwkit_graph::{JointKind, Topology};
+use screwkit_api::export;
+use screwkit_graph::Topology;
 use screwkit_kinematics::Kinematics;
 use screwkit_structure::from_mechanism::LinkRole;
 use screwkit_structure::opensees::{self, Labels, OpenSeesError};
-use serde_json::{Value, json};
 
 pub fn export(a: ExportArgs) -> Result<(), CliError> {
     if let Some(out) = &a.gltf {
@@ -27,24 +27,15 @@ pub fn export(a: ExportArgs) -> Result<(), CliError> {
     let topology = Topology::new(&m);
     let k = Kinematics::new(&m, &topology).map_err(|e| kinematics_error(e, &source))?;
     let text = if a.mjcf {
-        let anchors = m
-            .joint_positions::<f64>(&m.param_values_f64())
-            .map_err(|e| CliError::graph(e, Some(&source)))?;
-        let kinds: Vec<JointKind> = m.joints.iter().map(|j| j.kind).collect();
-        let mass = crate::dynamics::mass_model(&m, &source)?;
-        screwkit_interop::mjcf_export::model_mjcf(&k, &kinds, &anchors, mass.as_ref())
+        export::mjcf(&m, &k, &source)?
     } else {
-        let kinds: Vec<&str> = m.joints.iter().map(|j| j.kind.name()).collect();
-        format!("{}\n", model_json(&k, &kinds))
+        export::model_json(&m, &k)
     };
     emit(&text, a.out.as_deref())
 }
 
 /// The mechanism as binary glTF into `out`, with the motion of `--input …` as an animation.
 fn gltf(a: &ExportArgs, out: &std::path::Path) -> Result<(), CliError> {
-    use screwkit_api::simulate::{self, DURATION_HELP, VALUE_HELP, value};
-    use screwkit_kinematics::model::body_poses;
-    use screwkit_kinematics::{Trajectory, TrajectorySpec, bodies::Bodies};
     if !a.set.is_empty() || a.modes.is_some() || a.out.is_some() {
         return Err(CliError::input(
             "--set, --modes and --out do not go with --gltf",
@@ -54,44 +45,16 @@ fn gltf(a: &ExportArgs, out: &std::path::Path) -> Result<(), CliError> {
     let (source, m) = load(&a.graph)?;
     let topology = Topology::new(&m);
     let k = Kinematics::new(&m, &topology).map_err(|e| kinematics_error(e, &source))?;
-    let members = m
-        .structure
-        .as_ref()
-        .map(|s| s.members.as_slice())
-        .unwrap_or(&[]);
-    let bodies = Bodies::new(&m, members).map_err(|e| kinematics_error(e, &source))?;
-    let motion = match &a.input {
-        None => None,
-        Some(input) => {
-            let text = |x: &Option<String>| x.clone().unwrap_or_default();
-            let duration = value(&text(&a.duration), "--duration", DURATION_HELP)?;
-            let steps = a.steps.unwrap_or(0);
-            simulate::check_settings(steps, duration)?;
-            let spec = TrajectorySpec {
-                input: input.clone(),
-                from: value(&text(&a.from), "--from", VALUE_HELP)?,
-                to: value(&text(&a.to), "--to", VALUE_HELP)?,
-                duration,
-                steps,
-                profile: simulate::profile(a.profile.as_deref().unwrap_or("quintic"))?,
-            };
-            let traj =
-                Trajectory::new(&k, spec).map_err(|e| simulate::invalid(e, &source, input))?;
-            let kin = traj.kinematics();
-            let samples = traj
-                .run(|_| {})
-                .map_err(|e| CliError::compute(format!("{}: {e}", source.name)))?;
-            Some(screwkit_interop::gltf::Motion {
-                times: samples.iter().map(|s| s.t).collect(),
-                poses: samples
-                    .iter()
-                    .map(|s| body_poses(&kin.model, &kin.geometry, &s.state.q))
-                    .collect(),
-            })
-        }
-    };
-    let glb = screwkit_interop::gltf::model_glb(&m.name, &bodies, motion.as_ref())
-        .map_err(|e| CliError::compute(format!("{}: {e}", source.name)))?;
+    let text = |x: &Option<String>| x.clone().unwrap_or_default();
+    let motion = a.input.as_ref().map(|input| export::MotionText {
+        input: input.clone(),
+        from: text(&a.from),
+        to: text(&a.to),
+        duration: text(&a.duration),
+        steps: a.steps.unwrap_or(0),
+        profile: a.profile.clone(),
+    });
+    let glb = export::gltf(&m, &k, &source, motion.as_ref())?;
     std::fs::write(out, glb).map_err(|e| {
         CliError::input(
             format!("cannot write `{}`: {e}", out.display()),
@@ -146,79 +109,5 @@ fn opensees(a: &ExportArgs) -> Result<String, CliError> {
             ))
         }
         OpenSeesError::Structure(e) => CliError::compute(format!("{}: {e}", source.name)),
-    })
-}
-
-/// The model: the joints, freedoms with their reference screws, loops as signed factor lists in
-/// product order, the spanning tree (each body's parent, the joint and the factors that carry the
-/// parent to it),
-/// points in the reference configuration and the inputs.
-pub fn model_json(k: &Kinematics, joint_kinds: &[&str]) -> Value {
-    let model = &k.model;
-    let freedoms: Vec<Value> = model
-        .freedoms
-        .iter()
-        .enumerate()
-        .map(|(f, fr)| {
-            let s = &k.geometry.screws[f];
-            json!({
-                "label": fr.label,
-                "joint": model.joint_ids[fr.joint],
-                "kind": joint_kinds[fr.joint],
-                "screw": [s.w.x, s.w.y, s.w.z, s.v.x, s.v.y, s.v.z],
-            })
-        })
-        .collect();
-    let factors = |fs: &[screwkit_kinematics::model::Factor]| -> Vec<Value> {
-        fs.iter()
-            .map(|f| json!({"freedom": f.freedom, "sign": f.sign}))
-            .collect()
-    };
-    let loops: Vec<Value> = model
-        .loops
-        .iter()
-        .map(|l| Value::Array(factors(l)))
-        .collect();
-    let tree: Vec<Value> = model.tree_order[1..]
-        .iter()
-        .filter_map(|&b| {
-            let (joint, parent) = model.parent[b]?;
-            Some(json!({
-                "body": model.body_names[b],
-                "parent": model.body_names[parent],
-                "joint": model.joint_ids[joint],
-                "factors": factors(&model.crossing(joint, parent)),
-            }))
-        })
-        .collect();
-    let points: Vec<Value> = model
-        .point_ids
-        .iter()
-        .zip(&model.point_body)
-        .zip(&k.geometry.points)
-        .map(|((id, &b), p)| json!({"id": id, "body": model.body_names[b], "position": [p.x, p.y, p.z]}))
-        .collect();
-    // Every joint, also those without a freedom (a `fixed` weld appears in no freedom's entry).
-    let joints: Vec<Value> = model
-        .joint_ids
-        .iter()
-        .zip(&model.joint_bodies)
-        .zip(joint_kinds)
-        .map(|((id, [a, b]), kind)| {
-            json!({"id": id, "kind": kind, "bodies": [model.body_names[*a], model.body_names[*b]]})
-        })
-        .collect();
-    json!({
-        "mechanism": model.name,
-        "convention": "screws are unit twists (w; v) in the world frame at the reference; a loop's product of exp(sign * q[freedom] * screw), in order, is the identity; a tree entry's factors carry its parent to the body",
-        "ground": model.body_names[model.ground],
-        "bodies": model.body_names,
-        "joints": joints,
-        "freedoms": freedoms,
-        "loops": loops,
-        "tree": tree,
-        "points": points,
-        "inputs": k.inputs.iter().map(|&f| model.freedoms[f].label.clone()).collect::<Vec<_>>(),
-        "conditioning": {"center": [model.center.x, model.center.y, model.center.z], "length_scale": model.length_scale},
     })
 }

@@ -3,8 +3,8 @@
 use crate::args::SolveArgs;
 use crate::commands::{kinematics_error, load};
 use crate::diagnostics::CliError;
+use screwkit_api::solve::{SolveDocument, sensitivity_error, sensitivity_params};
 pub use screwkit_api::solve::{assignment, choose_inputs, per_input};
-use screwkit_api::solve::{sensitivity_error, sensitivity_params, solve_json};
 use screwkit_graph::Topology;
 use screwkit_kinematics::{Kinematics, MotionState, Sensitivity};
 
@@ -53,11 +53,8 @@ pub fn solve(a: SolveArgs) -> Result<(), CliError> {
         .map(|inv| screwkit_api::dynamics::SolvedDynamics::at(&m, &k, inv, state, &source))
         .transpose()?;
     if a.json {
-        let mut out = solve_json(&k, &solved, &sensitivities);
-        if let (serde_json::Value::Object(o), Some(d)) = (&mut out, &dynamics) {
-            o.extend(d.json_fields(&k));
-        }
-        println!("{out}");
+        let doc = SolveDocument::new(&k, &solved, &sensitivities, dynamics.as_ref());
+        println!("{}", doc.to_value());
     } else {
         print!("{}", state_text(&k, state, config.residual, config.steps));
         for s in &sensitivities {

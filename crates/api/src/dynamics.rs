@@ -8,12 +8,13 @@
 //! crates/structure's frame model), the text table the CLI prints.
 
 use crate::Error;
+use crate::solve::{ById, v3};
 use screwkit_graph::{Mechanism, Source};
 use screwkit_kinematics::dynamics::{DriveState, DynamicsError, Reactions};
 use screwkit_kinematics::{InverseDynamics, Kinematics, MassModel, MotionState};
 use screwkit_structure::from_mechanism::BuildError;
 use screwkit_structure::reactions::{CompliantReactions, compliant_reactions};
-use serde_json::{Value, json};
+use serde::Serialize;
 
 /// How to give a file mass properties, for the message when it has none.
 pub const NO_MASS_HELP: &str = "add a [[body]] table for each body that has mass, e.g.\n  \
@@ -127,9 +128,9 @@ impl SolvedDynamics {
         })
     }
 
-    /// The fields `solve --dynamics --json` adds ([`json_fields`]).
-    pub fn json_fields(&self, k: &Kinematics) -> Vec<(String, Value)> {
-        json_fields(k, &self.drive, &self.reactions, self.compliant.as_ref())
+    /// The fields `solve --dynamics --json` adds.
+    pub fn document<'a>(&'a self, k: &'a Kinematics) -> DynamicsDocument<'a> {
+        DynamicsDocument::new(k, &self.drive, &self.reactions, self.compliant.as_ref())
     }
 }
 
@@ -141,63 +142,131 @@ fn method(determinate: bool, compliant: bool) -> &'static str {
         (false, false) => "minimum_norm",
     }
 }
-/// `"tau"`, `"kinetic"`, `"potential"`, `"power"` and `"reactions"` for `solve --json`.
-pub fn json_fields(
-    k: &Kinematics,
-    drive: &DriveState,
-    reactions: &Reactions,
-    compliant: Option<&Result<CompliantReactions, String>>,
-) -> Vec<(String, Value)> {
-    let model = &k.model;
-    let mut tau = serde_json::Map::new();
-    for (i, &f) in k.inputs.iter().enumerate() {
-        tau.insert(model.freedoms[f].label.clone(), json!(drive.tau[i]));
-    }
-    let solved = compliant.and_then(|c| c.as_ref().ok());
-    let v = |x: &nalgebra::Vector3<f64>| json!([x.x, x.y, x.z]);
-    let mut joints = serde_json::Map::new();
-    for (j, r) in reactions.joints.iter().enumerate() {
-        let by_stiffness = solved.filter(|_| !r.determinate).map(|c| &c.joints[j]);
-        let mut o = json!({
-            "force": v(&by_stiffness.map_or(r.force, |c| c.force)),
-            "moment": v(&by_stiffness.map_or(r.moment, |c| c.moment)),
-            "determinate": r.determinate,
-            "at": v(&r.point),
-            "method": method(r.determinate, by_stiffness.is_some()),
-        });
-        if by_stiffness.is_some() {
-            o["minimum_norm"] = json!({"force": v(&r.force), "moment": v(&r.moment)});
+/// `"tau"`, `"kinetic"`, `"potential"`, `"power"`, `"reactions"` and `"reactions_rank"`: the
+/// fields `solve --dynamics --json` adds (shared/design/dynamics.md), and the dict of Python's
+/// `Solution.dynamics`.
+#[derive(Debug, Serialize)]
+pub struct DynamicsDocument<'a> {
+    /// The drive's generalised force by input (N·m for a rotation, N for a slide).
+    tau: ById<'a, f64>,
+    /// Kinetic energy (J).
+    kinetic: f64,
+    /// Potential energy −Σ m g·c (J).
+    potential: f64,
+    /// Drive power Σ τ·q̇ (W).
+    power: f64,
+    reactions: ById<'a, ReactionDocument>,
+    reactions_rank: RankDocument<'a>,
+}
+
+/// One joint's wrench on its second body from its first (world frame, moment about `at`).
+#[derive(Debug, Serialize)]
+struct ReactionDocument {
+    force: [f64; 3],
+    moment: [f64; 3],
+    determinate: bool,
+    at: [f64; 3],
+    /// `exact`, `compliant` or `minimum_norm`.
+    method: &'static str,
+    /// The rigid-body wrench, beside a compliant one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    minimum_norm: Option<WrenchDocument>,
+}
+
+/// A force (N) and a moment (N·m).
+#[derive(Debug, Serialize)]
+struct WrenchDocument {
+    force: [f64; 3],
+    moment: [f64; 3],
+}
+
+/// The rank decision behind the reactions, and the compliant solve's figures or failure.
+#[derive(Debug, Serialize)]
+struct RankDocument<'a> {
+    rank: usize,
+    states_of_self_stress: usize,
+    tolerance: f64,
+    smallest_kept_sigma: Option<f64>,
+    largest_dropped_sigma: Option<f64>,
+    residual: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    compliant: Option<CompliantDocument>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    compliant_error: Option<&'a str>,
+}
+
+/// The compliant solve: its residuals, its conditioning and the frame model's size.
+#[derive(Debug, Serialize)]
+struct CompliantDocument {
+    residual: f64,
+    release_residual: f64,
+    smallest_relative_eigenvalue: f64,
+    nodes: usize,
+    elements: usize,
+    links: usize,
+}
+
+impl<'a> DynamicsDocument<'a> {
+    /// The document of the drive state, the rigid-body reactions and, when computed, the
+    /// compliant ones (or why they could not be).
+    pub fn new(
+        k: &'a Kinematics,
+        drive: &DriveState,
+        reactions: &'a Reactions,
+        compliant: Option<&'a Result<CompliantReactions, String>>,
+    ) -> Self {
+        let model = &k.model;
+        let tau = k
+            .inputs
+            .iter()
+            .zip(&drive.tau)
+            .map(|(&f, &t)| (model.freedoms[f].label.as_str(), t))
+            .collect();
+        let solved = compliant.and_then(|c| c.as_ref().ok());
+        let joints = reactions
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(j, r)| {
+                let by_stiffness = solved.filter(|_| !r.determinate).map(|c| &c.joints[j]);
+                let doc = ReactionDocument {
+                    force: v3(&by_stiffness.map_or(r.force, |c| c.force)),
+                    moment: v3(&by_stiffness.map_or(r.moment, |c| c.moment)),
+                    determinate: r.determinate,
+                    at: v3(&r.point),
+                    method: method(r.determinate, by_stiffness.is_some()),
+                    minimum_norm: by_stiffness.map(|_| WrenchDocument {
+                        force: v3(&r.force),
+                        moment: v3(&r.moment),
+                    }),
+                };
+                (r.joint.as_str(), doc)
+            })
+            .collect();
+        let rank = RankDocument {
+            rank: reactions.rank,
+            states_of_self_stress: reactions.states,
+            tolerance: reactions.tolerance,
+            smallest_kept_sigma: reactions.smallest_kept,
+            largest_dropped_sigma: reactions.largest_dropped,
+            residual: reactions.residual,
+            compliant: solved.map(|c| CompliantDocument {
+                residual: c.residual,
+                release_residual: c.release_residual,
+                smallest_relative_eigenvalue: c.smallest_relative_eigenvalue,
+                nodes: c.size[0],
+                elements: c.size[1],
+                links: c.size[2],
+            }),
+            compliant_error: compliant.and_then(|c| c.as_ref().err()).map(String::as_str),
+        };
+        DynamicsDocument {
+            tau: ById(tau),
+            kinetic: drive.kinetic,
+            potential: drive.potential,
+            power: drive.power,
+            reactions: ById(joints),
+            reactions_rank: rank,
         }
-        joints.insert(r.joint.clone(), o);
     }
-    let mut rank = json!({
-        "rank": reactions.rank,
-        "states_of_self_stress": reactions.states,
-        "tolerance": reactions.tolerance,
-        "smallest_kept_sigma": reactions.smallest_kept,
-        "largest_dropped_sigma": reactions.largest_dropped,
-        "residual": reactions.residual,
-    });
-    match compliant {
-        Some(Ok(c)) => {
-            rank["compliant"] = json!({
-                "residual": c.residual,
-                "release_residual": c.release_residual,
-                "smallest_relative_eigenvalue": c.smallest_relative_eigenvalue,
-                "nodes": c.size[0],
-                "elements": c.size[1],
-                "links": c.size[2],
-            });
-        }
-        Some(Err(e)) => rank["compliant_error"] = json!(e),
-        None => {}
-    }
-    vec![
-        ("tau".to_string(), Value::Object(tau)),
-        ("kinetic".to_string(), json!(drive.kinetic)),
-        ("potential".to_string(), json!(drive.potential)),
-        ("power".to_string(), json!(drive.power)),
-        ("reactions".to_string(), Value::Object(joints)),
-        ("reactions_rank".to_string(), rank),
-    ]
 }

@@ -11,6 +11,7 @@
 
 pub mod dynamics;
 pub mod error;
+pub mod export;
 pub mod load;
 pub mod mechanism;
 pub mod mobility;

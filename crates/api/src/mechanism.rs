@@ -268,12 +268,18 @@ pub struct Solution {
 
 impl Solution {
     /// The document of `screwkit solve --json` (with `--dynamics` when it was asked).
+    pub fn document(&self) -> crate::solve::SolveDocument<'_> {
+        crate::solve::SolveDocument::new(
+            &self.kinematics,
+            &self.solved,
+            &self.sensitivities,
+            self.dynamics.as_ref(),
+        )
+    }
+
+    /// [`Self::document`] as a JSON value.
     pub fn to_json(&self) -> serde_json::Value {
-        let mut out = crate::solve::solve_json(&self.kinematics, &self.solved, &self.sensitivities);
-        if let (serde_json::Value::Object(o), Some(d)) = (&mut out, &self.dynamics) {
-            o.extend(d.json_fields(&self.kinematics));
-        }
-        out
+        self.document().to_value()
     }
 
     /// The position, velocity and acceleration of the named point.

@@ -6,12 +6,16 @@
 //! (crates/kinematics), the text table the CLI prints.
 
 use crate::Error;
+use crate::dynamics::{DynamicsDocument, SolvedDynamics};
 use crate::load::kinematics_error;
+use nalgebra::Vector3;
 use screwkit_graph::{Mechanism, Source};
 use screwkit_kinematics::mobility::DENSE_RANK_ENTRIES;
 use screwkit_kinematics::model::KinematicModel;
+use screwkit_kinematics::position::Conditioning;
 use screwkit_kinematics::{Configuration, Kinematics, KinematicsError, MotionState, Sensitivity};
-use serde_json::{Value, json};
+use serde::Serialize;
+use serde_json::Value;
 
 /// Parse `J=V` where V is a number or an expression of numbers (`90deg`, `pi/2`).
 pub fn assignment(text: &str, flag: &str) -> Result<(String, f64), Error> {
@@ -165,140 +169,266 @@ pub fn solve(
     Ok(Solved { config, state })
 }
 
-/// The whole object `screwkit solve --json` prints: the state, the conditioning, and the
-/// sensitivities when any were asked for.
-pub fn solve_json(k: &Kinematics, solved: &Solved, sensitivities: &[Sensitivity]) -> Value {
-    let config = &solved.config;
-    let mut out = state_json(
-        k,
-        &solved.state,
-        config.residual,
-        config.iterations,
-        config.steps,
-    );
-    if let Value::Object(o) = &mut out {
-        o.insert("conditioning".to_string(), conditioning_json(k, config));
-        if !sensitivities.is_empty() {
-            o.insert(
-                "sensitivities".to_string(),
-                sensitivities_json(k, sensitivities),
-            );
+/// The whole object `screwkit solve --json` prints (docs/solve-json.md): the state, the
+/// conditioning, the sensitivities when any were asked for, and with `--dynamics` the fields
+/// of [`DynamicsDocument`]. Fields in the contract's order.
+#[derive(Debug, Serialize)]
+pub struct SolveDocument<'a> {
+    #[serde(flatten)]
+    state: StateDocument<'a>,
+    /// `null` when neither the solve nor one cheap dense SVD gave it.
+    conditioning: Option<ConditioningDocument>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sensitivities: Option<ById<'a, SensitivityDocument<'a>>>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    dynamics: Option<DynamicsDocument<'a>>,
+}
+
+impl<'a> SolveDocument<'a> {
+    /// The document of `solved` (a solve of `k`), its sensitivities and, if computed, its
+    /// inverse dynamics.
+    pub fn new(
+        k: &'a Kinematics,
+        solved: &'a Solved,
+        sensitivities: &'a [Sensitivity],
+        dynamics: Option<&'a SolvedDynamics>,
+    ) -> Self {
+        let config = &solved.config;
+        SolveDocument {
+            state: StateDocument::new(
+                k,
+                &solved.state,
+                config.residual,
+                config.iterations,
+                config.steps,
+            ),
+            conditioning: conditioning(k, config).map(|c| ConditioningDocument {
+                passive_sigma_min: c.sigma_min,
+                passive_sigma_max: c.sigma_max,
+                ratio: c.ratio,
+                passive_rank: c.rank,
+            }),
+            sensitivities: (!sensitivities.is_empty())
+                .then(|| sensitivity_documents(k, sensitivities)),
+            dynamics: dynamics.map(|d| d.document(k)),
         }
     }
-    out
+
+    /// As a JSON value.
+    pub fn to_value(&self) -> Value {
+        serde_json::to_value(self).expect("a solve document serialises")
+    }
 }
 
 /// How well the passive freedoms are determined where the solve ended (docs/solve-json.md):
 /// the dense solve's own figures, else one dense SVD while that stays cheap (the size up to
-/// which `mobility` decides ranks densely), else null.
-pub fn conditioning_json(k: &Kinematics, config: &Configuration) -> Value {
+/// which `mobility` decides ranks densely), else none.
+pub fn conditioning(k: &Kinematics, config: &Configuration) -> Option<Conditioning> {
     let rows = 6 * k.model.loops.len();
     let passive = k.model.freedom_count() - k.inputs.len();
-    let c = config.conditioning.or_else(|| {
+    config.conditioning.or_else(|| {
         (rows.saturating_mul(passive) <= DENSE_RANK_ENTRIES)
             .then(|| k.passive_conditioning(&config.q).ok())
             .flatten()
-    });
-    match c {
-        Some(c) => json!({
-            "passive_sigma_min": c.sigma_min,
-            "passive_sigma_max": c.sigma_max,
-            "ratio": c.ratio,
-            "passive_rank": c.rank,
-        }),
-        None => Value::Null,
+    })
+}
+
+/// The `conditioning` object: the passive Jacobian's kept singular values.
+#[derive(Debug, Serialize)]
+struct ConditioningDocument {
+    passive_sigma_min: f64,
+    passive_sigma_max: f64,
+    ratio: f64,
+    passive_rank: usize,
+}
+
+/// The `sensitivities` object of `solve --json --sensitivity`, by param (docs/solve-json.md).
+pub fn sensitivity_documents<'a>(
+    k: &'a Kinematics,
+    all: &'a [Sensitivity],
+) -> ById<'a, SensitivityDocument<'a>> {
+    let model = &k.model;
+    ById(
+        all.iter()
+            .map(|s| {
+                let points = model
+                    .point_ids
+                    .iter()
+                    .zip(&s.points)
+                    .map(|(id, p)| {
+                        let motion = PointDocument::new(&p.position, &p.velocity, &p.acceleration);
+                        let speed = p.speed;
+                        (id.as_str(), SensitivityPointDocument { motion, speed })
+                    })
+                    .collect();
+                let doc = SensitivityDocument {
+                    dependents: &s.dependents,
+                    joints: joints(model, &s.q, &s.qd, &s.qdd),
+                    points: ById(points),
+                };
+                (s.param.as_str(), doc)
+            })
+            .collect(),
+    )
+}
+
+/// The derivatives with respect to one param: `{"dependents", "joints", "points"}`.
+#[derive(Debug, Serialize)]
+pub struct SensitivityDocument<'a> {
+    /// The param and the params that follow it through their expressions.
+    dependents: &'a [String],
+    joints: ById<'a, JointDocument>,
+    points: ById<'a, SensitivityPointDocument>,
+}
+
+/// A point's derivatives, and the derivative of its speed (`null` at a kink, at rest).
+#[derive(Debug, Serialize)]
+struct SensitivityPointDocument {
+    #[serde(flatten)]
+    motion: PointDocument,
+    speed: Option<f64>,
+}
+
+/// A JSON object whose keys are ids, in the model's order.
+#[derive(Debug)]
+pub struct ById<'a, T>(pub(crate) Vec<(&'a str, T)>);
+
+impl<T: Serialize> Serialize for ById<'_, T> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_map(self.0.iter().map(|(k, v)| (*k, v)))
     }
 }
 
-/// The `sensitivity` object of `solve --json --sensitivity` (docs/solve-json.md).
-pub fn sensitivities_json(k: &Kinematics, all: &[Sensitivity]) -> Value {
-    let model = &k.model;
-    let mut out = serde_json::Map::new();
-    for s in all {
-        let joints = joints_json(model, &s.q, &s.qd, &s.qdd);
-        let mut points = serde_json::Map::new();
-        for (i, id) in model.point_ids.iter().enumerate() {
-            let p = &s.points[i];
-            let mut entry = point_json(&p.position, &p.velocity, &p.acceleration);
-            entry["speed"] = json!(p.speed);
-            points.insert(id.clone(), entry);
-        }
-        out.insert(
-            s.param.clone(),
-            json!({"dependents": s.dependents, "joints": joints, "points": points}),
-        );
-    }
-    Value::Object(out)
+/// `{"q", "qd", "qdd"}` of one freedom.
+#[derive(Debug, Serialize)]
+pub(crate) struct JointDocument {
+    q: f64,
+    qd: f64,
+    qdd: f64,
 }
 
 /// `{ID: {"q", "qd", "qdd"}}` for every freedom, as the contract's `joints` object.
-fn joints_json(
-    model: &KinematicModel,
+fn joints<'a>(
+    model: &'a KinematicModel,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
-) -> serde_json::Map<String, Value> {
-    let mut joints = serde_json::Map::new();
-    for (f, fr) in model.freedoms.iter().enumerate() {
-        joints.insert(
-            fr.label.clone(),
-            json!({"q": q[f], "qd": qd[f], "qdd": qdd[f]}),
-        );
+) -> ById<'a, JointDocument> {
+    ById(
+        model
+            .freedoms
+            .iter()
+            .enumerate()
+            .map(|(f, fr)| {
+                let doc = JointDocument {
+                    q: q[f],
+                    qd: qd[f],
+                    qdd: qdd[f],
+                };
+                (fr.label.as_str(), doc)
+            })
+            .collect(),
+    )
+}
+
+/// `{"position", "velocity", "acceleration"}` of one point (m, m/s, m/s², ground frame).
+#[derive(Debug, Serialize)]
+pub(crate) struct PointDocument {
+    position: [f64; 3],
+    velocity: [f64; 3],
+    acceleration: [f64; 3],
+}
+
+impl PointDocument {
+    fn new(p: &Vector3<f64>, v: &Vector3<f64>, a: &Vector3<f64>) -> Self {
+        PointDocument {
+            position: v3(p),
+            velocity: v3(v),
+            acceleration: v3(a),
+        }
     }
-    joints
 }
 
-/// `{"position", "velocity", "acceleration"}` of one point.
-fn point_json(
-    p: &nalgebra::Vector3<f64>,
-    v: &nalgebra::Vector3<f64>,
-    a: &nalgebra::Vector3<f64>,
-) -> Value {
-    json!({"position": v3(p), "velocity": v3(v), "acceleration": v3(a)})
+/// A vector as the JSON array `[x, y, z]`.
+pub(crate) fn v3(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
 }
 
-fn v3(v: &nalgebra::Vector3<f64>) -> Value {
-    json!([v.x, v.y, v.z])
+/// A body's pose and motion, ground frame.
+#[derive(Debug, Serialize)]
+struct BodyDocument {
+    /// Row-major.
+    rotation: [[f64; 3]; 3],
+    translation: [f64; 3],
+    angular_velocity: [f64; 3],
+    angular_acceleration: [f64; 3],
 }
 
 /// The state part of `solve --json`: convergence, inputs, joints, points and bodies.
-pub fn state_json(
-    k: &Kinematics,
-    s: &MotionState,
+#[derive(Debug, Serialize)]
+pub struct StateDocument<'a> {
+    /// Always `true`: a solve that does not converge is an error, not a document.
+    converged: bool,
     residual: f64,
     iterations: usize,
     steps: usize,
-) -> Value {
-    let model = &k.model;
-    let joints = joints_json(model, &s.q, &s.qd, &s.qdd);
-    let mut points = serde_json::Map::new();
-    for (i, id) in model.point_ids.iter().enumerate() {
-        let p = &s.points[i];
-        points.insert(
-            id.clone(),
-            point_json(&p.position, &p.velocity, &p.acceleration),
-        );
+    inputs: Vec<&'a str>,
+    idle_freedoms: usize,
+    joints: ById<'a, JointDocument>,
+    points: ById<'a, PointDocument>,
+    bodies: ById<'a, BodyDocument>,
+}
+
+impl<'a> StateDocument<'a> {
+    /// The state `s` of `k` reached with closure `residual` after `iterations` Newton
+    /// iterations of the last of `steps` continuation steps.
+    pub fn new(
+        k: &'a Kinematics,
+        s: &MotionState,
+        residual: f64,
+        iterations: usize,
+        steps: usize,
+    ) -> Self {
+        let model = &k.model;
+        let points = model
+            .point_ids
+            .iter()
+            .zip(&s.points)
+            .map(|(id, p)| {
+                let doc = PointDocument::new(&p.position, &p.velocity, &p.acceleration);
+                (id.as_str(), doc)
+            })
+            .collect();
+        let bodies = model
+            .body_names
+            .iter()
+            .zip(&s.bodies)
+            .map(|(name, m)| {
+                let r = m.pose.rotation;
+                let row = |i: usize| [r[(i, 0)], r[(i, 1)], r[(i, 2)]];
+                let doc = BodyDocument {
+                    rotation: [row(0), row(1), row(2)],
+                    translation: v3(&m.pose.translation),
+                    angular_velocity: v3(&m.twist.w),
+                    angular_acceleration: v3(&m.acceleration.w),
+                };
+                (name.as_str(), doc)
+            })
+            .collect();
+        StateDocument {
+            converged: true,
+            residual,
+            iterations,
+            steps,
+            inputs: k
+                .inputs
+                .iter()
+                .map(|&f| model.freedoms[f].label.as_str())
+                .collect(),
+            idle_freedoms: s.info.idle,
+            joints: joints(model, &s.q, &s.qd, &s.qdd),
+            points: ById(points),
+            bodies: ById(bodies),
+        }
     }
-    let mut bodies = serde_json::Map::new();
-    for (b, name) in model.body_names.iter().enumerate() {
-        let m = &s.bodies[b];
-        let r = m.pose.rotation;
-        bodies.insert(name.clone(), json!({
-            "rotation": [[r[(0,0)], r[(0,1)], r[(0,2)]], [r[(1,0)], r[(1,1)], r[(1,2)]], [r[(2,0)], r[(2,1)], r[(2,2)]]],
-            "translation": v3(&m.pose.translation),
-            "angular_velocity": v3(&m.twist.w),
-            "angular_acceleration": v3(&m.acceleration.w),
-        }));
-    }
-    json!({
-        "converged": true,
-        "residual": residual,
-        "iterations": iterations,
-        "steps": steps,
-        "inputs": k.inputs.iter().map(|&f| model.freedoms[f].label.clone()).collect::<Vec<_>>(),
-        "idle_freedoms": s.info.idle,
-        "joints": joints,
-        "points": points,
-        "bodies": bodies,
-    })
 }

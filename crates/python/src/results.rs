@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use screwkit_api::dynamics::SolvedDynamics;
 use screwkit_api::simulate::{header, row};
-use screwkit_api::solve::{Solved, sensitivities_json, solve_json};
+use screwkit_api::solve::{SolveDocument, Solved, sensitivity_documents};
 use screwkit_kinematics::model::KinematicModel;
 use screwkit_kinematics::{Kinematics, Sample, Sensitivity};
 use std::sync::Arc;
@@ -92,7 +92,11 @@ impl Solution {
                 }
             )));
         };
-        let doc = sensitivities_json(&self.kinematics, std::slice::from_ref(s));
+        let doc = serde_json::to_value(sensitivity_documents(
+            &self.kinematics,
+            std::slice::from_ref(s),
+        ))
+        .expect("a sensitivity document serialises");
         to_python(py, &doc[param])
     }
 
@@ -118,11 +122,13 @@ impl Solution {
     /// The document `screwkit solve --json` prints (with `--dynamics` when
     /// `solve(dynamics=True)`).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let mut doc = solve_json(&self.kinematics, &self.solved, &self.sensitivities);
-        if let (serde_json::Value::Object(o), Some(d)) = (&mut doc, &self.dynamics) {
-            o.extend(d.json_fields(&self.kinematics));
-        }
-        to_python(py, &doc)
+        let doc = SolveDocument::new(
+            &self.kinematics,
+            &self.solved,
+            &self.sensitivities,
+            self.dynamics.as_ref(),
+        );
+        to_python(py, &doc.to_value())
     }
 
     /// The inverse dynamics of `solve(dynamics=True)`, else None: a dict with the drive forces
@@ -135,9 +141,9 @@ impl Solution {
         let Some(d) = &self.dynamics else {
             return Ok(None);
         };
-        let doc: serde_json::Map<String, serde_json::Value> =
-            d.json_fields(&self.kinematics).into_iter().collect();
-        to_python(py, &serde_json::Value::Object(doc)).map(Some)
+        let doc = serde_json::to_value(d.document(&self.kinematics))
+            .expect("a dynamics document serialises");
+        to_python(py, &doc).map(Some)
     }
 
     fn __repr__(&self) -> String {
