@@ -6,7 +6,6 @@
 mod args;
 mod commands;
 mod diagnostics;
-mod dynamics;
 mod export;
 mod import;
 mod report;

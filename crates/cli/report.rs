@@ -1,9 +1,8 @@
 //! `screwkit report`: the HTML report of a graph file.
 
 use crate::args::{GraphArgs, ReportArgs};
-use crate::commands::{kinematics_error, load};
+use crate::commands::load;
 use crate::diagnostics::CliError;
-use screwkit_kinematics::{BranchStudy, ReferenceStudy, StudyOptions};
 use screwkit_report::{ReportError, TsdamError, TsdamOptions, generic_report};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -18,29 +17,16 @@ pub fn report(a: ReportArgs) -> Result<(), CliError> {
         }
         return tsdam(a.out);
     };
-    let out = a.out.unwrap_or_else(|| default_dir(&file));
+    let out = a
+        .out
+        .unwrap_or_else(|| screwkit_api::study::default_dir(&file));
     let graph = GraphArgs {
         file,
         closures: a.closures,
         params: a.params,
     };
     let (source, m) = load(&graph)?;
-    let mut study = ReferenceStudy::compute(&m, &StudyOptions::default())
-        .map_err(|e| kinematics_error(e, &source))?;
-    // A family (a module count param) at a singular reference: its branches over the count.
-    if study.mobility.mobility > 0
-        && screwkit_kinematics::branch_study::module_count_param(&source).is_some()
-        && singular_reference(&m)
-    {
-        let overrides = crate::commands::param_overrides(&graph.params)?;
-        study.branches =
-            BranchStudy::compute(&source, &overrides).map_err(|e| kinematics_error(e, &source))?;
-    }
-    // With mass properties ([[body]] tables, or the [structure]'s members), the drive forces
-    // along the sweep.
-    if let Some(mass) = crate::dynamics::mass_model(&m, &source)? {
-        study = study.with_drive(&m, mass);
-    }
+    let study = screwkit_api::study::reference_study(&m, &source, &graph.params)?;
     let files = generic_report(&m, &study)
         .map_err(|e| CliError::compute(format!("{}: {e}", source.name)))?;
     files.write(&out).map_err(|e| {
@@ -55,27 +41,6 @@ pub fn report(a: ReportArgs) -> Result<(), CliError> {
         files.len()
     );
     Ok(())
-}
-
-/// Whether the finite-mobility analysis finds the reference singular (dense mechanisms only; a
-/// mechanism it cannot analyse counts as not).
-fn singular_reference(m: &screwkit_graph::Mechanism) -> bool {
-    let topology = screwkit_graph::Topology::new(m);
-    screwkit_kinematics::Kinematics::new(m, &topology)
-        .ok()
-        .filter(|k| k.dense_fits())
-        .and_then(|k| k.finite_mobility(&k.reference()).ok())
-        .is_some_and(|f| f.singular)
-}
-
-/// `reports/<file stem>/`.
-fn default_dir(file: &std::path::Path) -> PathBuf {
-    let stem = file
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .filter(|s| !s.is_empty())
-        .unwrap_or_else(|| "report".to_string());
-    PathBuf::from("reports").join(stem)
 }
 
 /// The checkout the TSDAM reproduction reads (`graphs/`, `papers/tsdam/`): the working

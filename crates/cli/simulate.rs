@@ -21,19 +21,13 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     let profile = simulate::profile(&a.profile)?;
     simulate::check_settings(a.steps, duration)?;
     if let Some(out) = &a.out {
-        let dir = out.parent().filter(|d| !d.as_os_str().is_empty());
-        if dir.is_some_and(|d| !d.is_dir()) {
-            return Err(CliError::input(
-                format!("--out `{}`: the directory does not exist", out.display()),
-                "give a file in an existing directory, e.g. --out motion.csv",
-            ));
-        }
+        screwkit_api::load::check_out_dir(out, "motion.csv")?;
     }
 
     let (source, m) = load(&a.graph)?;
     let inverse = a
         .dynamics
-        .then(|| crate::dynamics::inverse_dynamics(&m, &source))
+        .then(|| screwkit_api::dynamics::inverse_dynamics(&m, &source))
         .transpose()?;
     let topology = Topology::new(&m);
     let mut k = Kinematics::new(&m, &topology)
@@ -56,13 +50,7 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
         model.point_ids.iter().map(String::as_str),
     );
     if inverse.is_some() {
-        // `--dynamics` appends its columns to the contract's (dynamics.md).
-        names.extend([
-            format!("tau:{}", traj.spec().input),
-            "kinetic".to_string(),
-            "potential".to_string(),
-            "power".to_string(),
-        ]);
+        names.extend(simulate::dynamics_columns(&traj.spec().input));
     }
     let mut values: Vec<f64> = Vec::with_capacity(traj.len() * names.len());
     let bar = progress_bar(traj.len());
@@ -79,13 +67,13 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
             Some(Ok(d)) => Some(d),
             Some(Err(e)) => {
                 let at = format!("at t = {} s (sample {})", short(s.t), s.index);
-                failed = Some(crate::dynamics::dynamics_error(e, &source, &at));
+                failed = Some(screwkit_api::dynamics::dynamics_error(e, &source, &at).into());
                 return;
             }
         };
         simulate::row_values(&mut values, s);
         if let Some(d) = &drive {
-            values.extend(d.tau.iter().chain(&[d.kinetic, d.potential, d.power]));
+            simulate::dynamics_values(&mut values, d);
         }
         if let Some(b) = &bar {
             b.set_position(s.index as u64 + 1);

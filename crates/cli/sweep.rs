@@ -16,13 +16,7 @@ use std::time::Instant;
 
 pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     if let Some(out) = &a.out {
-        let dir = out.parent().filter(|d| !d.as_os_str().is_empty());
-        if dir.is_some_and(|d| !d.is_dir()) {
-            return Err(CliError::input(
-                format!("--out `{}`: the directory does not exist", out.display()),
-                "give a file in an existing directory, e.g. --out sweep.csv",
-            ));
-        }
+        screwkit_api::load::check_out_dir(out, "sweep.csv")?;
     }
     let request = Request {
         vary: a.vary.clone(),

@@ -4,8 +4,8 @@
 //!
 //! Owns the choice of method for each joint's wrench (exact where determinate, else compliant
 //! from the `[structure]`'s stiffness when the file has one, else minimum-norm) and the
-//! messages of its failures. Not: the numerics (crates/kinematics' inverse dynamics,
-//! crates/structure's frame model), the text table the CLI prints.
+//! messages of its failures, and the JSON fields and text table of `solve --dynamics`. Not:
+//! the numerics (crates/kinematics' inverse dynamics, crates/structure's frame model).
 
 use crate::Error;
 use crate::solve::{ById, v3};
@@ -269,4 +269,78 @@ impl<'a> DynamicsDocument<'a> {
             reactions_rank: rank,
         }
     }
+}
+
+/// The drive forces, energies and joint wrenches as the text `solve --dynamics` prints after
+/// the kinematics.
+pub fn text(
+    k: &Kinematics,
+    drive: &DriveState,
+    reactions: &Reactions,
+    compliant: Option<&Result<CompliantReactions, String>>,
+) -> String {
+    let model = &k.model;
+    let mut out = String::from("\ninput        tau (N·m or N)\n");
+    for (i, &f) in k.inputs.iter().enumerate() {
+        out.push_str(&format!(
+            "{:<12} {:>14.8}\n",
+            model.freedoms[f].label, drive.tau[i]
+        ));
+    }
+    out.push_str(&format!(
+        "kinetic energy {:.8} J, potential energy {:.8} J, drive power {:.8} W\n",
+        drive.kinetic, drive.potential, drive.power
+    ));
+    out.push_str(
+        "\njoint        force on its second body (N)            moment about its point (N·m)\n",
+    );
+    let f = |v: &nalgebra::Vector3<f64>| format!("({:>11.6}, {:>11.6}, {:>11.6})", v.x, v.y, v.z);
+    let solved = compliant.and_then(|c| c.as_ref().ok());
+    for (j, r) in reactions.joints.iter().enumerate() {
+        let by_stiffness = solved.filter(|_| !r.determinate).map(|c| &c.joints[j]);
+        out.push_str(&format!(
+            "{:<12} {} {}{}\n",
+            r.joint,
+            f(&by_stiffness.map_or(r.force, |c| c.force)),
+            f(&by_stiffness.map_or(r.moment, |c| c.moment)),
+            match (r.determinate, by_stiffness.is_some()) {
+                (true, _) => "",
+                (false, true) => "  not determinate (compliant)",
+                (false, false) => "  not determinate",
+            }
+        ));
+    }
+    if reactions.states > 0 {
+        let s = if reactions.states == 1 { "" } else { "s" };
+        let them = if reactions.states == 1 { "it" } else { "them" };
+        out.push_str(&match compliant {
+            Some(Ok(_)) => format!(
+                "  {} state{s} of self-stress: the joints marked carry {them}, their wrenches are \
+                 the compliant solution from the [structure]'s stiffness (inputs held); the \
+                 minimum-norm rigid-body ones:\n",
+                reactions.states
+            ),
+            _ => format!(
+                "  {} state{s} of self-stress: the joints marked carry {them}, their wrenches are \
+                 the minimum-norm solution of the rigid-body equations\n",
+                reactions.states
+            ),
+        });
+        if solved.is_some() {
+            for r in reactions.joints.iter().filter(|r| !r.determinate) {
+                out.push_str(&format!(
+                    "  {:<10} {} {}\n",
+                    r.joint,
+                    f(&r.force),
+                    f(&r.moment)
+                ));
+            }
+        }
+        if let Some(Err(e)) = compliant {
+            out.push_str(&format!(
+                "  (the [structure] gives no compliant solution here: {e})\n"
+            ));
+        }
+    }
+    out
 }

@@ -17,9 +17,10 @@ pub mod mechanism;
 pub mod mobility;
 pub mod simulate;
 pub mod solve;
+pub mod study;
 pub mod sweep;
 pub mod tolerance;
 
 pub use error::Error;
-pub use mechanism::{Mechanism, Solution, SolveRequest};
+pub use mechanism::{Mechanism, Solution, SolveRequest, SolveText};
 pub use mobility::MobilityAnalysis;

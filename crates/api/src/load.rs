@@ -163,3 +163,16 @@ pub fn check_tolerance(tolerance: f64) -> Result<(), Error> {
         ))
     }
 }
+
+/// An `--out` file whose directory does not exist, refused before anything is computed (the
+/// help names `example`, e.g. `motion.csv`).
+pub fn check_out_dir(out: &Path, example: &str) -> Result<(), Error> {
+    let dir = out.parent().filter(|d| !d.as_os_str().is_empty());
+    if dir.is_some_and(|d| !d.is_dir()) {
+        return Err(Error::input(
+            format!("--out `{}`: the directory does not exist", out.display()),
+            format!("give a file in an existing directory, e.g. --out {example}"),
+        ));
+    }
+    Ok(())
+}

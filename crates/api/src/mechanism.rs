@@ -25,7 +25,7 @@ use crate::load::{ModelSource, graph_source, kinematics_error, param_overrides, 
 use crate::mobility::MobilityAnalysis;
 use crate::solve::{Solved, choose_inputs, per_input};
 use screwkit_graph::{LoopClosure, Source, Topology};
-use screwkit_kinematics::{Kinematics, Sample, Trajectory, TrajectorySpec};
+use screwkit_kinematics::{InverseDynamics, Kinematics, Sample, Trajectory, TrajectorySpec};
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
@@ -116,47 +116,21 @@ impl Mechanism {
     /// One configuration with its motion (`screwkit solve`), and its inverse dynamics when
     /// asked (`solve --dynamics`).
     pub fn solve(&self, request: &SolveRequest) -> Result<Solution, Error> {
-        // Mass properties are checked before anything is solved, as the CLI does.
-        let inverse = (request.dynamics)
-            .then(|| crate::dynamics::inverse_dynamics(&self.graph, &self.source))
-            .transpose()?;
-        let mut k = self.kinematics()?;
-        if !request.input.is_empty() || k.inputs.is_empty() || request.branch.is_some() {
-            let mut chosen = (*k).clone();
-            choose_inputs(&mut chosen, &request.input, &request.set, &self.source)?;
-            chosen.branch = request.branch;
-            k = Arc::new(chosen);
-        }
-        let targets = per_input(&k, &request.set, "--set", &self.source)?;
-        let rates = per_input(&k, &request.rate, "--rate", &self.source)?;
-        let accels = per_input(&k, &request.accel, "--accel", &self.source)?;
-        let params =
-            crate::solve::sensitivity_params(&request.sensitivity, &self.graph, &self.source)?;
-        let solved = crate::solve::solve(&k, &targets, &rates, &accels, &self.source)?;
-        let sensitivities = params
-            .iter()
-            .map(|p| {
-                k.sensitivity(&self.graph, &solved.state, p)
-                    .map_err(|e| crate::solve::sensitivity_error(e, &self.source))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let dynamics = (inverse.as_ref())
-            .map(|inv| {
-                crate::dynamics::SolvedDynamics::at(
-                    &self.graph,
-                    &k,
-                    inv,
-                    &solved.state,
-                    &self.source,
-                )
-            })
-            .transpose()?;
-        Ok(Solution {
-            kinematics: k,
-            solved,
-            sensitivities,
-            dynamics,
-        })
+        let (params, inverse) = solve_checks(
+            &request.sensitivity,
+            request.dynamics,
+            &self.graph,
+            &self.source,
+        )?;
+        let k = self.kinematics()?;
+        solve_with(
+            &self.graph,
+            &self.source,
+            k,
+            request,
+            &params,
+            inverse.as_ref(),
+        )
     }
 
     /// A driven motion (`screwkit simulate`): every sample, or the error where it stopped.
@@ -253,6 +227,108 @@ impl SolveRequest {
     }
 }
 
+/// A solve request as typed on the command line: `J=V` assignments (numbers or expressions
+/// of numbers, `90deg`, `pi/2`) parsed once the file is known to make a mechanism.
+#[derive(Debug, Clone, Default)]
+pub struct SolveText {
+    /// `--set J=V`.
+    pub set: Vec<String>,
+    /// `--rate J=V`.
+    pub rate: Vec<String>,
+    /// `--accel J=V`.
+    pub accel: Vec<String>,
+    /// `--input J,…`.
+    pub input: Vec<String>,
+    /// `--sensitivity P`.
+    pub sensitivity: Vec<String>,
+    /// `--branch K`.
+    pub branch: Option<usize>,
+    /// `--dynamics`.
+    pub dynamics: bool,
+}
+
+impl SolveText {
+    /// `screwkit solve` of the resolved file `m`: the `--sensitivity` params and the mass
+    /// properties are checked first, then the kinematics is built, the assignments parsed and
+    /// the configuration solved.
+    pub fn solve(&self, m: &screwkit_graph::Mechanism, source: &Source) -> Result<Solution, Error> {
+        let (params, inverse) = solve_checks(&self.sensitivity, self.dynamics, m, source)?;
+        let topology = Topology::new(m);
+        let k = Kinematics::new(m, &topology).map_err(|e| kinematics_error(e, source))?;
+        let parse = |texts: &[String], flag: &str| {
+            texts
+                .iter()
+                .map(|s| crate::solve::assignment(s, flag))
+                .collect::<Result<Vec<_>, _>>()
+        };
+        let request = SolveRequest {
+            set: parse(&self.set, "--set")?,
+            rate: parse(&self.rate, "--rate")?,
+            accel: parse(&self.accel, "--accel")?,
+            input: self.input.clone(),
+            sensitivity: Vec::new(),
+            branch: self.branch,
+            dynamics: self.dynamics,
+        };
+        solve_with(m, source, Arc::new(k), &request, &params, inverse.as_ref())
+    }
+}
+
+/// What a solve checks before anything is solved: the `--sensitivity` params (repeats
+/// dropped) and, when `dynamics`, the mass properties (a file without them is an input error,
+/// whatever the kinematics would say).
+fn solve_checks(
+    sensitivity: &[String],
+    dynamics: bool,
+    m: &screwkit_graph::Mechanism,
+    source: &Source,
+) -> Result<(Vec<String>, Option<InverseDynamics>), Error> {
+    let params = crate::solve::sensitivity_params(sensitivity, m, source)?;
+    let inverse = dynamics
+        .then(|| crate::dynamics::inverse_dynamics(m, source))
+        .transpose()?;
+    Ok((params, inverse))
+}
+
+/// The solve of `request` with the kinematics `k` of `m` (its inputs replaced when the request
+/// names others or the file has none), the sensitivities to `params`, and the inverse dynamics
+/// when `inverse` is given.
+fn solve_with(
+    m: &screwkit_graph::Mechanism,
+    source: &Source,
+    mut k: Arc<Kinematics>,
+    request: &SolveRequest,
+    params: &[String],
+    inverse: Option<&InverseDynamics>,
+) -> Result<Solution, Error> {
+    if !request.input.is_empty() || k.inputs.is_empty() || request.branch.is_some() {
+        let mut chosen = (*k).clone();
+        choose_inputs(&mut chosen, &request.input, &request.set, source)?;
+        chosen.branch = request.branch;
+        k = Arc::new(chosen);
+    }
+    let targets = per_input(&k, &request.set, "--set", source)?;
+    let rates = per_input(&k, &request.rate, "--rate", source)?;
+    let accels = per_input(&k, &request.accel, "--accel", source)?;
+    let solved = crate::solve::solve(&k, &targets, &rates, &accels, source)?;
+    let sensitivities = params
+        .iter()
+        .map(|p| {
+            k.sensitivity(m, &solved.state, p)
+                .map_err(|e| crate::solve::sensitivity_error(e, source))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let dynamics = inverse
+        .map(|inv| crate::dynamics::SolvedDynamics::at(m, &k, inv, &solved.state, source))
+        .transpose()?;
+    Ok(Solution {
+        kinematics: k,
+        solved,
+        sensitivities,
+        dynamics,
+    })
+}
+
 /// A solved configuration and the kinematics (with the inputs) that solved it.
 #[derive(Debug, Clone)]
 pub struct Solution {
@@ -280,6 +356,16 @@ impl Solution {
     /// [`Self::document`] as a JSON value.
     pub fn to_json(&self) -> serde_json::Value {
         self.document().to_value()
+    }
+
+    /// The text `screwkit solve` prints.
+    pub fn to_text(&self) -> String {
+        crate::solve::solve_text(
+            &self.kinematics,
+            &self.solved,
+            &self.sensitivities,
+            self.dynamics.as_ref(),
+        )
     }
 
     /// The position, velocity and acceleration of the named point.

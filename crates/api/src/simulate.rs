@@ -149,6 +149,22 @@ pub fn columns<'a>(
     cols
 }
 
+/// The columns `--dynamics` appends to the contract's (shared/design/dynamics.md): the drive
+/// force of `input`, the kinetic and potential energy and the drive power.
+pub fn dynamics_columns(input: &str) -> [String; 4] {
+    [
+        format!("tau:{input}"),
+        "kinetic".to_string(),
+        "potential".to_string(),
+        "power".to_string(),
+    ]
+}
+
+/// The values of [`dynamics_columns`] at one sample, appended to `out`.
+pub fn dynamics_values(out: &mut Vec<f64>, d: &screwkit_kinematics::dynamics::DriveState) {
+    out.extend(d.tau.iter().chain(&[d.kinetic, d.potential, d.power]));
+}
+
 /// The header row of the contract: [`columns`] as CSV fields.
 pub fn header<'a>(
     freedoms: impl Iterator<Item = &'a str>,

@@ -2,8 +2,8 @@
 //! and the JSON of `screwkit solve --json` (docs/solve-json.md).
 //!
 //! Owns the choice of inputs (`--input`, the file's `[input]`, the joints set), one value per
-//! input, the messages about joints named by the user, and the JSON builders. Not: the solvers
-//! (crates/kinematics), the text table the CLI prints.
+//! input, the messages about joints named by the user, the JSON document and the text tables.
+//! Not: the solvers (crates/kinematics).
 
 use crate::Error;
 use crate::dynamics::{DynamicsDocument, SolvedDynamics};
@@ -431,4 +431,122 @@ impl<'a> StateDocument<'a> {
             bodies: ById(bodies),
         }
     }
+}
+
+/// The text `screwkit solve` prints: the state's table, each sensitivity's, and with
+/// `--dynamics` the drive forces and joint wrenches ([`crate::dynamics::text`]).
+pub fn solve_text(
+    k: &Kinematics,
+    solved: &Solved,
+    sensitivities: &[Sensitivity],
+    dynamics: Option<&SolvedDynamics>,
+) -> String {
+    let config = &solved.config;
+    let mut out = state_text(k, &solved.state, config.residual, config.steps);
+    for s in sensitivities {
+        out.push_str(&sensitivity_text(k, s));
+    }
+    if let Some(d) = dynamics {
+        out.push_str(&crate::dynamics::text(
+            k,
+            &d.drive,
+            &d.reactions,
+            d.compliant.as_ref(),
+        ));
+    }
+    out
+}
+
+fn sensitivity_text(k: &Kinematics, s: &Sensitivity) -> String {
+    let model = &k.model;
+    let p = &s.param;
+    let mut out = format!("\nsensitivity to {p} (exact, inputs held)");
+    if !s.enters_geometry {
+        out.push_str(": it does not enter the geometry, every derivative is 0\n");
+        return out;
+    }
+    if s.dependents.len() > 1 {
+        out.push_str(&format!(", through {}", s.dependents[1..].join(", ")));
+    }
+    out.push('\n');
+    let head = |what: &str| format!("{what}/d{p}");
+    out.push_str(&format!(
+        "{:<12} {:>14} {:>14} {:>14}\n",
+        "joint",
+        head("dq"),
+        head("dqd"),
+        head("dqdd")
+    ));
+    for (f, fr) in model.freedoms.iter().enumerate() {
+        out.push_str(&format!(
+            "{:<12} {:>14.8} {:>14.8} {:>14.8}\n",
+            fr.label, s.q[f], s.qd[f], s.qdd[f]
+        ));
+    }
+    if !model.point_ids.is_empty() {
+        out.push_str(&format!(
+            "{:<12} {:<36} {:<36} {:<36} {}\n",
+            "point",
+            head("d position"),
+            head("d velocity"),
+            head("d acceleration"),
+            head("d|v|")
+        ));
+        let f =
+            |v: &nalgebra::Vector3<f64>| format!("({:>10.6}, {:>10.6}, {:>10.6})", v.x, v.y, v.z);
+        for (i, id) in model.point_ids.iter().enumerate() {
+            let q = &s.points[i];
+            let speed = q
+                .speed
+                .map_or("kink (at rest)".to_string(), |x| format!("{x:.6}"));
+            out.push_str(&format!(
+                "{:<12} {} {} {} {}\n",
+                id,
+                f(&q.position),
+                f(&q.velocity),
+                f(&q.acceleration),
+                speed
+            ));
+        }
+    }
+    out
+}
+
+fn state_text(k: &Kinematics, s: &MotionState, residual: f64, steps: usize) -> String {
+    let model = &k.model;
+    let mut out = format!(
+        "{}: converged in {steps} continuation step{}, closure residual {residual:.1e}\n",
+        model.name,
+        if steps == 1 { "" } else { "s" }
+    );
+    if s.info.idle > 0 {
+        out.push_str(&format!(
+            "  {} idle freedom(s) held still (their rates are set to 0)\n",
+            s.info.idle
+        ));
+    }
+    out.push_str("\njoint          q              qd             qdd\n");
+    for (f, fr) in model.freedoms.iter().enumerate() {
+        out.push_str(&format!(
+            "{:<12} {:>14.8} {:>14.8} {:>14.8}\n",
+            fr.label, s.q[f], s.qd[f], s.qdd[f]
+        ));
+    }
+    if !model.point_ids.is_empty() {
+        out.push_str("\npoint        position (m)                            velocity (m/s)                          acceleration (m/s²)\n");
+        for (i, id) in model.point_ids.iter().enumerate() {
+            let p = &s.points[i];
+            let f = |v: &nalgebra::Vector3<f64>| {
+                format!("({:>10.6}, {:>10.6}, {:>10.6})", v.x, v.y, v.z)
+            };
+            out.push_str(&format!(
+                "{:<12} {} {} {}\n",
+                id,
+                f(&p.position),
+                f(&p.velocity),
+                f(&p.acceleration)
+            ));
+        }
+    }
+    out
 }

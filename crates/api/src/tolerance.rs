@@ -282,6 +282,38 @@ impl Tolerance {
         statistics(&self.point_ids(), &self.points, seed, results)
     }
 
+    /// The Monte Carlo of `screwkit tolerance --samples N`: designs `0..samples` of `seed` on
+    /// `workers` threads (every core when `None`), in blocks of 64 per worker, `progress`
+    /// told the designs done after each block, and their statistics.
+    pub fn monte_carlo(
+        &self,
+        seed: u64,
+        samples: u64,
+        workers: Option<usize>,
+        mut progress: impl FnMut(u64),
+    ) -> MonteCarlo {
+        let workers = workers.unwrap_or_else(|| {
+            std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+        });
+        let block = 64 * workers as u64;
+        let mut results = Vec::with_capacity(samples as usize);
+        let mut start = 0;
+        while start < samples {
+            let end = (start + block).min(samples);
+            results.extend(self.samples(seed, start..end, workers));
+            progress(end);
+            start = end;
+        }
+        self.statistics(seed, &results)
+    }
+
+    /// The text `screwkit tolerance` prints, headed by `file` (as the user named it): each
+    /// param's σ, each point's first-order scatter and the move of each param's 1σ (mm), and
+    /// the Monte Carlo beside them when run.
+    pub fn to_text(&self, file: &str, mc: Option<&MonteCarlo>) -> String {
+        text(file, self, mc)
+    }
+
     fn param_position(&self, name: &str) -> usize {
         self.mechanism
             .params
@@ -499,4 +531,78 @@ fn sample_rng(seed: u64, index: u64) -> Xoshiro256PlusPlus {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     Xoshiro256PlusPlus::seed_from_u64(z ^ (z >> 31))
+}
+
+fn text(file: &str, t: &Tolerance, mc: Option<&MonteCarlo>) -> String {
+    use std::fmt::Write;
+    let mm = |x: f64| x * 1e3;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{file}: first-order scatter (closure residual {:.1e})",
+        t.residual
+    );
+    for p in &t.params {
+        let follow = if p.dependents.len() > 1 {
+            format!(" (followed by {})", p.dependents[1..].join(", "))
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            s,
+            "  σ({}) = {:.4e} about {:.6}{follow}",
+            p.name, p.sigma, p.value
+        );
+    }
+    for (i, p) in t.points.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "point {}: nominal ({:.6}, {:.6}, {:.6}) m",
+            p.point, p.position[0], p.position[1], p.position[2]
+        );
+        s.push_str(&scatter_line("first order", &p.std, p.rms_distance));
+        for (param, c) in t.params.iter().zip(&p.contributions) {
+            let _ = writeln!(
+                s,
+                "    1σ of {:<10} moves it ({:+.4}, {:+.4}, {:+.4}) mm",
+                param.name,
+                mm(c[0]),
+                mm(c[1]),
+                mm(c[2])
+            );
+        }
+        if let Some(mc) = mc {
+            let q = &mc.points[i];
+            s.push_str(&scatter_line("monte carlo", &q.std, q.rms_distance));
+        }
+    }
+    if let Some(mc) = mc {
+        let n = mc.samples - mc.failed;
+        let _ = writeln!(
+            s,
+            "monte carlo: {} designs (seed {}), {} solved, {} failed; a standard deviation's \
+             sampling error is about {:.1} %",
+            mc.samples,
+            mc.seed,
+            n,
+            mc.failed,
+            100.0 / (2.0 * (n.max(2) - 1) as f64).sqrt()
+        );
+        for f in &mc.failures {
+            let _ = writeln!(s, "  failed: {f}");
+        }
+    }
+    s
+}
+
+/// `  LABEL:  std x … y … z … mm, rms distance … mm`.
+fn scatter_line(label: &str, std: &[f64; 3], rms: f64) -> String {
+    format!(
+        "  {:<13} std x {:.4} y {:.4} z {:.4} mm, rms distance {:.4} mm\n",
+        format!("{label}:"),
+        std[0] * 1e3,
+        std[1] * 1e3,
+        std[2] * 1e3,
+        rms * 1e3
+    )
 }
