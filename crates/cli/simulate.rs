@@ -44,37 +44,12 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     let traj = Trajectory::new(&k, spec).map_err(|e| simulate::invalid(e, &source, &a.input))?;
 
     let format = simulate::table_format(a.format.as_deref(), a.out.as_deref())?;
-    let model = &traj.kinematics().model;
-    let mut names = simulate::columns(
-        model.freedoms.iter().map(|f| f.label.as_str()),
-        model.point_ids.iter().map(String::as_str),
-    );
-    if inverse.is_some() {
-        names.extend(simulate::dynamics_columns(&traj.spec().input));
-    }
-    let mut values: Vec<f64> = Vec::with_capacity(traj.len() * names.len());
+    let nothing = match a.out.as_deref() {
+        Some(p) => format!("nothing was written to `{}`", p.display()),
+        None => "no CSV was written".to_string(),
+    };
     let bar = progress_bar(traj.len());
-    let mut failed: Option<CliError> = None;
-    let run = traj.run(|s| {
-        if failed.is_some() {
-            return;
-        }
-        let drive = match inverse
-            .as_ref()
-            .map(|inv| inv.at(traj.kinematics(), &s.state))
-        {
-            None => None,
-            Some(Ok(d)) => Some(d),
-            Some(Err(e)) => {
-                let at = format!("at t = {} s (sample {})", short(s.t), s.index);
-                failed = Some(screwkit_api::dynamics::dynamics_error(e, &source, &at).into());
-                return;
-            }
-        };
-        simulate::row_values(&mut values, s);
-        if let Some(d) = &drive {
-            simulate::dynamics_values(&mut values, d);
-        }
+    let table = simulate::run_table(&traj, inverse.as_ref(), &source, &nothing, |s| {
         if let Some(b) = &bar {
             b.set_position(s.index as u64 + 1);
             b.set_message(format!("t = {:.3} s", s.t));
@@ -83,23 +58,11 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let samples = match run {
-        Ok(samples) => samples,
-        Err(e) => {
-            let nothing = match a.out.as_deref() {
-                Some(p) => format!("nothing was written to `{}`", p.display()),
-                None => "no CSV was written".to_string(),
-            };
-            return Err(simulate::stopped(&e, &traj, &source, &nothing).into());
-        }
-    };
-    if let Some(e) = failed {
-        return Err(e);
-    }
+    let table = table?;
 
     let bytes = match format {
-        TableFormat::Csv => simulate::csv(&names, &values).into_bytes(),
-        TableFormat::Npy => simulate::npy(&names, &values),
+        TableFormat::Csv => simulate::csv(&table.names, &table.values).into_bytes(),
+        TableFormat::Npy => simulate::npy(&table.names, &table.values),
     };
     match &a.out {
         Some(path) => {
@@ -112,7 +75,7 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
             eprintln!(
                 "{}: wrote {} samples of {} from {} to {} over {} s ({}) to {}",
                 source.name,
-                samples.len(),
+                table.samples,
                 traj.spec().input,
                 short(from),
                 short(to),

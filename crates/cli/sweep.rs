@@ -7,8 +7,7 @@
 
 use crate::args::{SweepArgs, SweepFormat, SweepTask};
 use crate::diagnostics::CliError;
-use screwkit_api::sweep::run::plural;
-use screwkit_api::sweep::{Request, Row, Task};
+use screwkit_api::sweep::{Request, Task};
 use std::io::{IsTerminal, Write as _};
 use std::time::Instant;
 
@@ -57,25 +56,12 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     };
     write_output(&text, a.out.as_deref())?;
 
-    let failed: Vec<&Row> = rows.iter().filter(|r| r.error().is_some()).collect();
-    let timing = format!("{wall:.2} s on {jobs} worker{}", plural(jobs));
-    match failed.first() {
-        None => {
-            eprintln!(
-                "sweep: {} configuration{} in {timing}, all ok",
-                rows.len(),
-                plural(rows.len())
-            );
+    match sweep.summary(wall, jobs) {
+        Ok(line) => {
+            eprintln!("{line}");
             Ok(())
         }
-        Some(first) => Err(CliError::compute(format!(
-            "sweep: {} of {} configuration{} failed ({timing}; their rows say why); the first, {}: {}",
-            failed.len(),
-            rows.len(),
-            plural(rows.len()),
-            sweep.label(&first.values),
-            first.error().unwrap_or_default()
-        ))),
+        Err(failure) => Err(CliError::compute(failure)),
     }
 }
 

@@ -8,7 +8,9 @@
 use crate::Error;
 use screwkit_graph::Source;
 use screwkit_kinematics::trajectory::{profile_names, short};
-use screwkit_kinematics::{InvalidTrajectory, KinematicsError, Profile, Sample, Trajectory};
+use screwkit_kinematics::{
+    InvalidTrajectory, InverseDynamics, KinematicsError, Profile, Sample, Trajectory,
+};
 use std::fmt::Write as _;
 
 /// Help for a displacement value.
@@ -119,6 +121,69 @@ pub fn stopped(
         "{}: the simulation stopped {}{last}; {done} of {total} samples were computed and {nothing}",
         source.name, e.failure
     ))
+}
+
+/// The table of a driven motion: the contract's columns (and `--dynamics`' when computed), the
+/// values row by row, and how many samples (rows) it has.
+#[derive(Debug, Clone)]
+pub struct Table {
+    /// The column names.
+    pub names: Vec<String>,
+    /// The values, `names.len()` per sample, in time order.
+    pub values: Vec<f64>,
+    /// The number of samples.
+    pub samples: usize,
+}
+
+/// Run `traj` of `source`'s mechanism into its [`Table`], with the drive forces and energies
+/// of `inverse` at every sample when given; `progress` sees each sample once its row is in.
+/// A run that stops, or whose dynamics fail at a sample, is an error and no table: `nothing`
+/// says what was therefore not written (the stop is told before a dynamics failure).
+pub fn run_table(
+    traj: &Trajectory,
+    inverse: Option<&InverseDynamics>,
+    source: &Source,
+    nothing: &str,
+    mut progress: impl FnMut(&Sample),
+) -> Result<Table, Error> {
+    let model = &traj.kinematics().model;
+    let mut names = columns(
+        model.freedoms.iter().map(|f| f.label.as_str()),
+        model.point_ids.iter().map(String::as_str),
+    );
+    if inverse.is_some() {
+        names.extend(dynamics_columns(&traj.spec().input));
+    }
+    let mut values: Vec<f64> = Vec::with_capacity(traj.len() * names.len());
+    let mut failed: Option<Error> = None;
+    let run = traj.run(|s| {
+        if failed.is_some() {
+            return;
+        }
+        let drive = match inverse.map(|inv| inv.at(traj.kinematics(), &s.state)) {
+            None => None,
+            Some(Ok(d)) => Some(d),
+            Some(Err(e)) => {
+                let at = format!("at t = {} s (sample {})", short(s.t), s.index);
+                failed = Some(crate::dynamics::dynamics_error(e, source, &at));
+                return;
+            }
+        };
+        row_values(&mut values, s);
+        if let Some(d) = &drive {
+            dynamics_values(&mut values, d);
+        }
+        progress(s);
+    });
+    let samples = run.map_err(|e| stopped(&e, traj, source, nothing))?;
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    Ok(Table {
+        names,
+        values,
+        samples: samples.len(),
+    })
 }
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break (quotes doubled).

@@ -51,6 +51,31 @@ impl Sweep<'_> {
             .join(", ")
     }
 
+    /// The closing line of a run that took `wall` seconds on `jobs` workers: `Ok` the summary
+    /// when every configuration succeeded, else `Err` the failure (how many, and the first
+    /// with its message), which makes the run a failed computation.
+    pub fn summary(&self, wall: f64, jobs: usize) -> Result<String, String> {
+        let rows = self.rows;
+        let timing = format!("{wall:.2} s on {jobs} worker{}", plural(jobs));
+        let failed: Vec<&Row> = rows.iter().filter(|r| r.error().is_some()).collect();
+        match failed.first() {
+            None => Ok(format!(
+                "sweep: {} configuration{} in {timing}, all ok",
+                rows.len(),
+                plural(rows.len())
+            )),
+            Some(first) => Err(format!(
+                "sweep: {} of {} configuration{} failed ({timing}; their rows say why); the \
+                 first, {}: {}",
+                failed.len(),
+                rows.len(),
+                plural(rows.len()),
+                self.label(&first.values),
+                first.error().unwrap_or_default()
+            )),
+        }
+    }
+
     fn task_name(&self) -> &'static str {
         match self.job.task {
             Task::Mobility => "mobility",
