@@ -190,7 +190,7 @@ pub fn mjcf(m: &Mechanism, k: &Kinematics, source: &Source) -> Result<String, Er
         .joint_positions::<f64>(&m.param_values_f64())
         .map_err(|e| Error::graph(e, Some(source)))?;
     let mass = crate::dynamics::mass_model(m, source)?;
-    Ok(screwkit_interop::mjcf_export::model_mjcf(
+    Ok(screwkit_interop::model_mjcf(
         k,
         &kinds(m),
         &anchors,
@@ -256,7 +256,7 @@ pub fn gltf(
             let samples = traj
                 .run(|_| {})
                 .map_err(|e| Error::compute(format!("{}: {e}", source.name)))?;
-            Some(screwkit_interop::gltf::Motion {
+            Some(screwkit_interop::Motion {
                 times: samples.iter().map(|s| s.t).collect(),
                 poses: samples
                     .iter()
@@ -265,6 +265,6 @@ pub fn gltf(
             })
         }
     };
-    screwkit_interop::gltf::model_glb(&m.name, &bodies, motion.as_ref())
+    screwkit_interop::model_glb(&m.name, &bodies, motion.as_ref())
         .map_err(|e| Error::compute(format!("{}: {e}", source.name)))
 }

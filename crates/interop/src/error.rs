@@ -57,8 +57,11 @@ pub enum InFile {
 #[derive(Debug, Clone, thiserror::Error)]
 #[error("{message}")]
 pub struct ImportError {
+    /// Which rule of the import it breaks (the caller maps it to an exit status).
     pub kind: ImportErrorKind,
+    /// The file the span is in: the model, or a URDF's closure file.
     pub file: InFile,
+    /// What is wrong, as the user reads it.
     pub message: String,
     /// Where in the file, when the error has a place.
     pub span: Option<Span>,
@@ -69,6 +72,7 @@ pub struct ImportError {
 }
 
 impl ImportError {
+    /// An error of `kind` in the model file, without a place or a hint yet.
     pub fn new(kind: ImportErrorKind, message: impl Into<String>) -> Self {
         Self {
             kind,
@@ -80,12 +84,14 @@ impl ImportError {
         }
     }
 
+    /// The same error, placed at `span` with `label` shown under it.
     pub fn at(mut self, span: Span, label: impl Into<String>) -> Self {
         self.span = Some(span);
         self.label = label.into();
         self
     }
 
+    /// The same error, with how to fix it.
     pub fn help(mut self, help: impl Into<String>) -> Self {
         self.help = help.into();
         self

@@ -25,22 +25,37 @@ use std::collections::BTreeMap;
 /// A motion to animate: sample times (s, increasing) and, per sample, every body's pose in the
 /// order of [`Bodies::bodies`].
 pub struct Motion {
+    /// The sample times (s), strictly increasing.
     pub times: Vec<f64>,
+    /// Per sample, every body's pose (ground frame), as many as `times`.
     pub poses: Vec<Vec<Transform<f64>>>,
 }
 
+/// A [`Motion`] that does not fit the mechanism, or a file that could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum GltfError {
+    /// The motion's times and pose sets differ in number.
     #[error("the motion has {times} sample times but {poses} pose sets")]
-    Samples { times: usize, poses: usize },
+    Samples {
+        /// Sample times given.
+        times: usize,
+        /// Pose sets given.
+        poses: usize,
+    },
+    /// A sample's pose set has not one pose per body.
     #[error("sample {sample} has {got} body poses, the mechanism {want} bodies")]
     Bodies {
+        /// The sample's index.
         sample: usize,
+        /// Poses given.
         got: usize,
+        /// Bodies of the mechanism.
         want: usize,
     },
+    /// This sample's time is not after the previous one's.
     #[error("the sample times must increase (sample {0})")]
     Times(usize),
+    /// The glTF JSON chunk could not be serialised.
     #[error("the glTF JSON could not be written: {0}")]
     Json(String),
 }

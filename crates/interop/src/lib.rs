@@ -1,8 +1,8 @@
 //! Robot and simulation models in: URDF and MJCF files read into screwkit graph files.
 //!
-//! Owns: writing a mechanism as MJCF ([`mjcf_export`], `screwkit export --mjcf`), with its
+//! Owns: writing a mechanism as MJCF ([`model_mjcf`], `screwkit export --mjcf`), with its
 //! mass properties when it has them, and as binary glTF 2.0 with a motion as an animation
-//! ([`gltf`], `screwkit export --gltf`; the bodies' bars come from `kinematics::bodies`); reading URDF (with the closure file that gives its loops) and MJCF models — their
+//! ([`model_glb`], `screwkit export --gltf`; the bodies' bars come from `kinematics::bodies`); reading URDF (with the closure file that gives its loops) and MJCF models — their
 //! XML, pose chains composed into world coordinates at the reference configuration, the
 //! joints, closures, points and inputs screwkit can use — and writing the equivalent graph file
 //! (TOML text that [`screwkit_graph::load`] reads); refusing what cannot be used with the
@@ -13,21 +13,25 @@
 //! Does not own: the graph format and its checks (the graph crate: the import is checked again
 //! when the graph file is loaded), assembling a model whose loops are open at the reference
 //! (that needs the kinematics; the readers refuse such models), reading files from disk or printing (the CLI) — callers pass
-//! [`Source`](screwkit_graph::Source)s.
+//! [`Source`]s.
 
-pub mod closures;
-pub mod error;
-pub mod gltf;
-pub mod mjcf;
+#![deny(missing_docs)]
+
+mod closures;
+mod error;
+mod gltf;
+mod mjcf;
 mod mjcf_defaults;
-pub mod mjcf_export;
+mod mjcf_export;
 mod mjcf_groups;
-pub mod model;
-pub mod pose;
-pub mod urdf;
-pub mod xml;
+mod model;
+mod pose;
+mod urdf;
+mod xml;
 
 pub use error::{ImportError, ImportErrorKind, InFile, Span};
+pub use gltf::{GltfError, Motion, model_glb};
+pub use mjcf_export::model_mjcf;
 pub use model::Imported;
 
 use screwkit_graph::Source;
@@ -38,7 +42,9 @@ use std::path::Path;
 pub enum Format {
     /// A screwkit graph file (TOML): anything that is not a model.
     Graph,
+    /// A URDF robot description (a tree; loops come from a closure file).
     Urdf,
+    /// A MuJoCo MJCF model (loops from its equality constraints).
     Mjcf,
 }
 
@@ -59,6 +65,7 @@ impl Format {
         }
     }
 
+    /// The format's name in messages: `graph file`, `URDF`, `MJCF`.
     pub fn name(self) -> &'static str {
         match self {
             Format::Graph => "graph file",

@@ -64,7 +64,7 @@ const INPUT_ARMATURE: f64 = 10.0;
 ///   - a spherical chord is one `<connect>` named after the chord at its `at` point (3
 ///     constraints: the joint's three rotations stay free);
 ///   - a revolute chord is two `<connect>`s named `ID` and `ID~2` at two points on its axis,
-///     `at` ± h·axis with h [`REVOLUTE_ARM`] times the bodies' mean arm (5 independent
+///     `at` ± h·axis with h `REVOLUTE_ARM` (0.5) times the bodies' mean arm (5 independent
 ///     constraints of 6: the rotation about the axis stays free, the redundant row is the
 ///     distance between the two points, which both bodies keep anyway);
 ///   - any other chord — and a revolute or spherical one carrying an input, which MuJoCo can
@@ -86,8 +86,8 @@ const INPUT_ARMATURE: f64 = 10.0;
 /// - Mass: with `mass` (the file's `[[body]]` tables or its `[structure]` members), each
 ///   body's `<inertial>` is its centre of mass (in the body frame), mass and `fullinertia`
 ///   (the tensor's entries Ixx Iyy Izz, then its off-diagonal entries, world axes = body axes
-///   at the reference), massless bodies and closure bodies [`NEGLIGIBLE_MASS`], and `<option>`
-///   has the file's gravity. Without, every body has the uniform [`BODY_MASS`]. The inputs'
+///   at the reference), massless bodies and closure bodies `NEGLIGIBLE_MASS` (1e-9 kg and kg m²), and `<option>`
+///   has the file's gravity. Without, every body has the uniform `BODY_MASS` (0.1 kg). The inputs'
 ///   armature is written either way (`mj_inverse` adds armature·q̈ to an input's force).
 /// - Options: no gravity (without `mass`), no contacts (the geoms are thin capsules for display only), the
 ///   `implicitfast` integrator, a 1 ms step, welds at `solref = 2 ms` and an impedance of

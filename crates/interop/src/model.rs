@@ -111,7 +111,9 @@ pub struct Builder {
 /// elements left out and why).
 #[derive(Debug, Clone)]
 pub struct Imported {
+    /// The graph file (TOML) that [`screwkit_graph::load`] reads.
     pub toml: String,
+    /// What the import merged or left out, one sentence each.
     pub notes: Vec<String>,
 }
 
@@ -148,15 +150,6 @@ impl Builder {
 
     pub fn body_name(&self, b: usize) -> &str {
         &self.bodies[b].name
-    }
-
-    pub fn body_count(&self) -> usize {
-        self.bodies.len()
-    }
-
-    /// `want` is free as a body name.
-    pub fn body_name_free(&self, want: &str) -> bool {
-        !self.body_names.contains(want)
     }
 
     pub fn joint(&mut self, j: Joint) {

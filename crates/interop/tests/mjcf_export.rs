@@ -6,7 +6,7 @@
 
 use nalgebra::Vector3;
 use screwkit_graph::{JointKind, Source, load};
-use screwkit_interop::mjcf_export::model_mjcf;
+use screwkit_interop::model_mjcf;
 use screwkit_kinematics::MassModel;
 
 fn export(m: &screwkit_graph::Mechanism, with_mass: bool) -> String {
