@@ -6,7 +6,7 @@
 use crate::ReportError;
 use crate::ReportFiles;
 use crate::chart::{LineChart, Series, SpectrumChart};
-use crate::format::{csv_field, fixed, sci, sig, snap};
+use crate::format::{csv_field, degrees, fixed, sci, sig, snap};
 use crate::html::{Figure, KeyValue, SectionLink, engine, render};
 use crate::projection::{Scene, mechanism_svg};
 use crate::svg::colour;
@@ -677,7 +677,7 @@ fn motion_section(
         if s.linear {
             format!("{} m", sig(x, 3))
         } else {
-            format!("{}°", sig(x.to_degrees(), 3))
+            degrees(x, 3)
         }
     };
     let signed = |x: f64| {

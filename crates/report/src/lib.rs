@@ -4,42 +4,44 @@
 //! (plotters), equations as MathML. Reports are self-contained, offline and deterministic.
 //!
 //! Does not own: any kinematics (it renders what the kinematics and deployable crates
-//! computed) or argument parsing (the CLI). The TSDAM reproduction ([`tsdam`]) and a paper
-//! validation ([`validation`]) are pure renderers of models computed elsewhere
+//! computed) or argument parsing (the CLI). The TSDAM reproduction ([`build_tsdam`]) and a paper
+//! validation ([`validation_report`]) are pure renderers of models computed elsewhere
 //! (`screwkit_deployable::report_data::TsdamData`, `screwkit_validate::Report`), and so is
-//! the generic report of a graph file ([`generic`], of `screwkit_kinematics::ReferenceStudy`).
+//! the generic report of a graph file ([`generic_report`], of `screwkit_kinematics::ReferenceStudy`).
 //! No solver runs here.
 //!
 //! # Rules every report keeps
 //! - **Offline**: one `index.html` with its CSS inline, SVG figures and CSV data beside it,
 //!   equations as native MathML; no web font, no external URL, and no script but the 3D
-//!   view's two files beside the page, `view.js` and `view-data.js` ([`view`]; no inline
+//!   view's two files beside the page, `view.js` and `view-data.js` (`view.rs`; no inline
 //!   script, nothing fetched), the SVG drawings staying for print (the only `http`
 //!   text in any file is the SVG namespace name `xmlns="http://www.w3.org/2000/svg"`, which
 //!   a standalone SVG file needs and nothing fetches). It opens from `file://`.
 //! - **Deterministic**: the same input gives the same bytes — no timestamps, no hash-map
-//!   order, every number printed with a fixed format ([`format`]).
+//!   order, every number printed with a fixed format (`format.rs`).
 //! - **Escaped**: user text (mechanism names, ids) reaches HTML through tera's autoescape and
-//!   SVG/MathML through [`svg::escape`] / `screwkit_graph::equations::mathml_escape`.
+//!   SVG/MathML through `svg::escape` / `screwkit_graph::equations::mathml_escape`.
 //! - **Readable figures**: every chart has a title, axis labels with units and a legend
-//!   ([`chart`]); every comparison with a paper is a row of its audit, with the one verdict
+//!   (`chart.rs`); every comparison with a paper is a row of its audit, with the one verdict
 //!   rule of `screwkit_validate` (paper, ours, verdict, and the reason that says the deviation
 //!   and the tolerance).
 //!
-//! The generic report of any graph file is [`generic::generic_report`].
+//! The generic report of any graph file is [`generic_report`].
 
-pub mod branches;
-pub mod chart;
-pub mod drive;
-pub mod format;
-pub mod generic;
-pub mod html;
-pub mod projection;
-pub mod svg;
-pub mod topology;
-pub mod tsdam;
-pub mod validation;
-pub mod view;
+#![deny(missing_docs)]
+
+mod branches;
+mod chart;
+mod drive;
+mod format;
+mod generic;
+mod html;
+mod projection;
+mod svg;
+mod topology;
+mod tsdam;
+mod validation;
+mod view;
 
 pub use generic::generic_report;
 pub use tsdam::{TsdamError, TsdamOptions, TsdamSummary, build_tsdam, tsdam_report};
@@ -56,6 +58,7 @@ pub struct ReportFiles {
 }
 
 impl ReportFiles {
+    /// No files.
     pub fn new() -> Self {
         Self::default()
     }
@@ -65,6 +68,7 @@ impl ReportFiles {
         self.files.insert(name.into(), bytes.into());
     }
 
+    /// The bytes of the file `name`, if the report has it.
     pub fn get(&self, name: &str) -> Option<&[u8]> {
         self.files.get(name).map(Vec::as_slice)
     }
@@ -74,10 +78,12 @@ impl ReportFiles {
         self.files.iter().map(|(n, b)| (n.as_str(), b.as_slice()))
     }
 
+    /// How many files.
     pub fn len(&self) -> usize {
         self.files.len()
     }
 
+    /// Whether the report has no file.
     pub fn is_empty(&self) -> bool {
         self.files.is_empty()
     }
@@ -104,14 +110,26 @@ pub enum ReportError {
     Model(String),
     /// A template did not render (a bug in the report crate, not in the input).
     #[error("the report template `{template}` did not render: {message}")]
-    Template { template: String, message: String },
+    Template {
+        /// The template's name.
+        template: String,
+        /// tera's message.
+        message: String,
+    },
     /// A chart could not be drawn.
     #[error("the chart `{chart}` could not be drawn: {message}")]
-    Chart { chart: String, message: String },
+    Chart {
+        /// The chart's title.
+        chart: String,
+        /// The drawing backend's message.
+        message: String,
+    },
     /// A file could not be written.
     #[error("cannot write `{}`: {source}", path.display())]
     Io {
+        /// The file or directory.
         path: PathBuf,
+        /// The system's error.
         source: std::io::Error,
     },
 }

@@ -81,14 +81,6 @@ impl Svg {
         }
     }
 
-    pub fn width(&self) -> f64 {
-        self.width
-    }
-
-    pub fn height(&self) -> f64 {
-        self.height
-    }
-
     /// A straight line; `dash` is an SVG dash array such as `"6 3"`.
     #[allow(clippy::too_many_arguments)]
     pub fn line(

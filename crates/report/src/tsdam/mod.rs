@@ -40,10 +40,13 @@ pub struct TsdamSummary {
     pub index: PathBuf,
     /// Files written (the page, figures and data).
     pub files: usize,
-    /// Audit rows and their verdicts.
+    /// Rows of the paper's audit.
     pub audit_rows: usize,
+    /// Rows whose value ours matches within its tolerance.
     pub reproduced: usize,
+    /// Rows ours does not match, or whose paper's own numbers disagree.
     pub inconsistent: usize,
+    /// Rows that need what the paper does not give.
     pub not_reproducible: usize,
     /// Why the deployment stopped short of the lock, if it did.
     pub deployment_failure: Option<String>,
@@ -52,6 +55,7 @@ pub struct TsdamSummary {
 /// Why the TSDAM report could not be rendered.
 #[derive(Debug, thiserror::Error)]
 pub enum TsdamError {
+    /// The report could not be built or written.
     #[error(transparent)]
     Report(#[from] ReportError),
 }
