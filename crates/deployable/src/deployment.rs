@@ -188,18 +188,29 @@ impl DeploymentSpec {
 /// Why a deployment could not start.
 #[derive(Debug, thiserror::Error)]
 pub enum DeploymentError {
+    /// The settings are out of range.
     #[error("deployment settings: {0}")]
     Spec(String),
+    /// The unit or ring file could not be read or resolved.
     #[error("graph file: {0}")]
     Graph(String),
+    /// The kinematics could not be built or driven.
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// A unit's or the ring's frame could not be built from its nodes.
     #[error("frame: {0}")]
     Frame(#[from] screwkit_kinematics::frames::FrameError),
+    /// The closed-form lattice refused the dimensions or the angle.
     #[error(transparent)]
     Lattice(#[from] LatticeError),
+    /// The first sample does not solve, so there is no deployment at all.
     #[error("the first sample (scissor {scissor_deg}°) cannot be solved: {cause}")]
-    Start { scissor_deg: f64, cause: String },
+    Start {
+        /// Its scissor angle (deg).
+        scissor_deg: f64,
+        /// The solver's message.
+        cause: String,
+    },
 }
 
 /// One node of one unit, and where the engine has it.
@@ -223,10 +234,15 @@ pub struct NodeId {
 /// those of the node's bar (see [`NodeId::bar`]) relative to the frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct NodeKinematics {
+    /// m.
     pub position: [f64; 3],
+    /// m/s.
     pub velocity: [f64; 3],
+    /// m/s².
     pub acceleration: [f64; 3],
+    /// The bar's, rad/s.
     pub angular_velocity: [f64; 3],
+    /// The bar's, rad/s².
     pub angular_acceleration: [f64; 3],
 }
 
@@ -235,15 +251,19 @@ fn norm(v: &[f64; 3]) -> f64 {
 }
 
 impl NodeKinematics {
+    /// |v| (m/s).
     pub fn speed(&self) -> f64 {
         norm(&self.velocity)
     }
+    /// |ω| (rad/s).
     pub fn angular_speed(&self) -> f64 {
         norm(&self.angular_velocity)
     }
+    /// |a| (m/s²).
     pub fn acceleration_magnitude(&self) -> f64 {
         norm(&self.acceleration)
     }
+    /// |α| (rad/s²).
     pub fn angular_acceleration_magnitude(&self) -> f64 {
         norm(&self.angular_acceleration)
     }
@@ -267,6 +287,7 @@ pub struct LockApproach {
 /// A computed deployment.
 #[derive(Debug, Clone, Serialize)]
 pub struct Deployment {
+    /// What was asked.
     pub spec: DeploymentSpec,
     /// Number of units (1 for the single-unit file).
     pub units: usize,
@@ -773,10 +794,15 @@ pub fn knee_closed_form(
 /// (degrees), |β̇| (rad/s) and |β̈| (rad/s²); `None` where the knee is at the lock.
 #[derive(Debug, Clone, Serialize)]
 pub struct KneeSeries {
+    /// The drive's profile name (`quintic`, `constant`).
     pub profile: String,
+    /// s.
     pub times: Vec<f64>,
+    /// deg.
     pub scissor_deg: Vec<f64>,
+    /// |β̇| (rad/s).
     pub angular_speed: Vec<Option<f64>>,
+    /// |β̈| (rad/s²).
     pub angular_acceleration: Vec<Option<f64>>,
 }
 

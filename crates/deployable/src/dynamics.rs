@@ -76,6 +76,7 @@ pub struct DynamicsSpec {
     pub units: usize,
     /// Start and end scissor angles, degrees (12.54 stowed, 80 the lock).
     pub from_scissor_deg: f64,
+    /// End scissor angle, degrees.
     pub to_scissor_deg: f64,
     /// Stroke durations, s (53, 10, 2).
     pub strokes: Vec<f64>,
@@ -111,28 +112,42 @@ impl Default for DynamicsSpec {
 /// Why the dynamics study failed.
 #[derive(Debug, thiserror::Error)]
 pub enum DynamicsStudyError {
+    /// The settings are out of range.
     #[error("dynamics settings: {0}")]
     Spec(String),
+    /// The ring file could not be read or resolved.
     #[error("graph file: {0}")]
     Graph(String),
+    /// The bars' masses could not be derived from the file's `[structure]`.
     #[error("member masses: {0}")]
     Mass(String),
+    /// The kinematics could not be built.
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// A sample of a stroke does not solve.
     #[error("the {duration} s stroke at t = {t} s: {cause}")]
     Sample {
+        /// The stroke's duration (s).
         duration: f64,
+        /// The sample's time (s).
         t: f64,
+        /// The solver's message.
         cause: String,
     },
+    /// The inverse dynamics failed.
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
+    /// The ring's frame could not be built from its nodes.
     #[error(transparent)]
     Frame(#[from] screwkit_kinematics::frames::FrameError),
+    /// The compliant hinge forces failed at a sample.
     #[error("compliant hinge forces, the {duration} s stroke at t = {t} s: {cause}")]
     Compliant {
+        /// The stroke's duration (s).
         duration: f64,
+        /// The sample's time (s).
         t: f64,
+        /// The frame model's message.
         cause: String,
     },
 }
@@ -140,6 +155,7 @@ pub enum DynamicsStudyError {
 /// A value and when it occurs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Peak {
+    /// In the unit of the quantity.
     pub value: f64,
     /// s.
     pub t: f64,
@@ -153,7 +169,9 @@ pub struct HingePeak {
     pub joint: String,
     /// |f| (N), where and when.
     pub force: f64,
+    /// The copy that carries it (`O#3`).
     pub force_joint: String,
+    /// When (s).
     pub force_t: f64,
     /// |m| about the hinge's point (N·m).
     pub moment: f64,
@@ -180,7 +198,9 @@ pub struct LoadCase {
     pub peak_tau: Peak,
     /// τ at the last solved sample (the approach to the lock).
     pub last_tau: Peak,
+    /// The largest kinetic energy (J).
     pub peak_kinetic: Peak,
+    /// The power of largest magnitude (W).
     pub peak_power: Peak,
     /// The force the mount exerts on the ring at each sample with hinge forces (N): the
     /// determinate sum of its hinges' forces.
@@ -192,6 +212,7 @@ pub struct LoadCase {
     /// At each sample with hinge forces, the largest hinge |f| over the ring (N): minimum-norm
     /// and compliant.
     pub largest_force: Vec<f64>,
+    /// The same, compliant.
     pub largest_compliant_force: Vec<f64>,
 }
 
@@ -203,32 +224,44 @@ pub struct StrokeDynamics {
     /// Every solved sample: time (s), fraction t/T, scissor angle (deg), input value (rad)
     /// and rate (rad/s).
     pub times: Vec<f64>,
+    /// t/T.
     pub fraction: Vec<f64>,
+    /// deg.
     pub scissor_deg: Vec<f64>,
+    /// rad.
     pub q: Vec<f64>,
+    /// rad/s.
     pub qd: Vec<f64>,
     /// The samples with hinge forces.
     pub reaction_samples: Vec<usize>,
+    /// No gravity.
     pub space: LoadCase,
+    /// 1 g along −z, the ring held by its mount.
     pub ground: LoadCase,
 }
 
 /// The study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DeploymentDynamics {
+    /// What was asked.
     pub spec: DynamicsSpec,
     /// kg, every bar.
     pub total_mass: f64,
     /// Bodies with mass (bars) of all bodies.
     pub massive_bodies: usize,
+    /// Every body of the ring.
     pub bodies: usize,
     /// `al7075-t6` and its density (kg/m³); the section as text (`tube 40 × 2 mm`).
     pub material: String,
+    /// kg/m³.
     pub density: f64,
+    /// The bars' tube, as text.
     pub section: String,
+    /// One per duration of the spec, in its order.
     pub strokes: Vec<StrokeDynamics>,
     /// States of self-stress at the hinge-force samples (the fewest and the most found).
     pub self_stress_min: usize,
+    /// The most.
     pub self_stress_max: usize,
     /// Largest angle between the ring axis (centroid of the top shared nodes minus that of the
     /// bottom ones) and world z over the first stroke, rad.

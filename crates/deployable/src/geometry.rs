@@ -57,14 +57,29 @@ pub const PAPER_APERTURE: f64 = 25.0;
 /// What can go wrong computing the geometry or the mobility table.
 #[derive(Debug, thiserror::Error)]
 pub enum GeometryError {
+    /// The closed-form lattice refused the dimensions or the angle.
     #[error(transparent)]
     Lattice(#[from] LatticeError),
+    /// A graph file could not be read or resolved.
     #[error("{file}: {message}")]
-    File { file: String, message: String },
+    File {
+        /// The file.
+        file: String,
+        /// Why.
+        message: String,
+    },
+    /// A configuration of a graph file does not solve.
     #[error("{file}: {message}")]
-    Solve { file: String, message: String },
+    Solve {
+        /// The file.
+        file: String,
+        /// The solver's message.
+        message: String,
+    },
+    /// The file names no point of that id.
     #[error("a measurement needs point `{0}`, which the configuration does not name")]
     MissingPoint(String),
+    /// The diameter across the hubs was asked of a ring with an odd number of units.
     #[error("the diameter across the hubs needs an even number of units, got {0}")]
     OddUnits(usize),
 }
@@ -276,6 +291,7 @@ pub fn load_graph(path: &Path, overrides: &[String]) -> Result<Mechanism, Geomet
 /// A ring configuration solved by the kinematics engine.
 #[derive(Debug, Clone)]
 pub struct SolvedRing {
+    /// Units of the ring.
     pub units: usize,
     /// The half scissor angle driven to (rad).
     pub phi: f64,
@@ -374,11 +390,15 @@ impl std::fmt::Display for Scaling {
 /// One column of Table 2 as our mechanism gives it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table2Column {
+    /// Units of the ring.
     pub units: usize,
+    /// How Table 1's lengths are scaled.
     pub scaling: Scaling,
     /// Length scale applied to Table 1 (1 for [`Scaling::Table1`]).
     pub scale: f64,
+    /// The ring at the lock.
     pub deployed: RingMeasure,
+    /// The ring stowed.
     pub stowed: RingMeasure,
 }
 
@@ -401,9 +421,11 @@ impl Table2Column {
         })
     }
 
+    /// The deployed ring's bounding volume (m³).
     pub fn deployed_volume(&self) -> f64 {
         self.deployed.bounding_volume()
     }
+    /// The stowed ring's bounding volume (m³).
     pub fn stowed_volume(&self) -> f64 {
         self.stowed.bounding_volume()
     }
@@ -488,7 +510,9 @@ pub fn printed_half_ulp(text: &str) -> f64 {
 /// numbers (25 m, N, the printed or text values) and geometry.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FormulaRow {
+    /// The Table 2 row (as [`Table2Column::quantity`] names it).
     pub quantity: &'static str,
+    /// Units of the ring.
     pub units: usize,
     /// As printed.
     pub paper: f64,
@@ -713,19 +737,29 @@ pub fn table2_formula(quantity: &str, units: usize) -> Option<FormulaRow> {
 pub struct MobilityRow {
     /// What it is, e.g. `ring N = 12, phi = 40 deg (lock), knees latched`.
     pub mechanism: String,
+    /// The graph file, relative to `graphs/`.
     pub file: String,
     /// Ring units; `None` for a single unit.
     pub units: Option<usize>,
     /// Half scissor angle of the configuration, degrees.
     pub phi_deg: f64,
+    /// The knees latched (the `*-latched.toml` files).
     pub latched: bool,
+    /// As `screwkit mobility` counts them.
     pub bodies: usize,
+    /// Joint freedoms.
     pub freedoms: usize,
+    /// Independent loops.
     pub loops: usize,
+    /// Rank of the loop-closure Jacobian.
     pub rank: usize,
+    /// Instantaneous mobility: freedoms − rank.
     pub mobility: usize,
+    /// 6·loops − rank.
     pub redundant_constraints: usize,
+    /// The smallest singular value counted in the rank.
     pub smallest_kept_sigma: Option<f64>,
+    /// The largest singular value counted out of it.
     pub largest_dropped_sigma: Option<f64>,
 }
 

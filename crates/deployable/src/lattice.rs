@@ -36,8 +36,11 @@ pub enum LatticeError {
     /// A design input is not a positive finite number (or an angle is not in (0°, 180°)).
     #[error("design input `{name}` = {value} is out of range: {expected}")]
     BadInput {
+        /// The input's name.
         name: &'static str,
+        /// Its value.
         value: f64,
+        /// The range it must be in.
         expected: &'static str,
     },
     /// The chords cannot reach: beyond the dead-centre lock the knees do not exist.
@@ -45,8 +48,11 @@ pub enum LatticeError {
         "phi = {phi_deg}° is beyond the dead-centre lock at {lock_deg}°: the chords (L3 = {chord} m) cannot span the corners"
     )]
     BeyondLock {
+        /// The half scissor angle asked for (deg).
         phi_deg: f64,
+        /// The lock's half scissor angle (deg).
         lock_deg: f64,
+        /// The chord length L3 (m).
         chord: f64,
     },
     /// A ring needs at least three units.

@@ -8,6 +8,8 @@
 //! Does not own: file parsing, topology or solvers (the graph and kinematics crates), or
 //! rendering (the report crate).
 
+#![deny(missing_docs)]
+
 pub mod deployment;
 pub mod dynamics;
 pub mod eq9;

@@ -390,12 +390,16 @@ impl Measurement for DeploymentMeasure {
 /// Every TSDAM measurement, for a validation run (`screwkit validate`, the report).
 #[derive(Default)]
 pub struct TsdamMeasurements {
+    /// Table 2's lengths, volumes and storage ratios, and the mobility table.
     pub geometry: Geometry,
+    /// The deployment's node statistics (Table 6, Figs. 13–16).
     pub deployment: DeploymentMeasure,
+    /// The frame analyses of the latched ring (Table 5).
     pub structure: crate::structure_measure::StructureMeasure,
 }
 
 impl TsdamMeasurements {
+    /// The measurements at the paper's options, nothing run yet.
     pub fn new() -> Self {
         Self::default()
     }

@@ -55,16 +55,22 @@ impl TsdamOptions {
 /// Why the TSDAM data could not be computed.
 #[derive(Debug, thiserror::Error)]
 pub enum TsdamDataError {
+    /// Table 2 or the mobility table.
     #[error("geometry: {0}")]
     Geometry(#[from] GeometryError),
+    /// The deployment of the ring.
     #[error("deployment: {0}")]
     Deployment(#[from] DeploymentError),
+    /// The validation run of the paper file.
     #[error("the audit (papers/tsdam/paper.toml): {0}")]
     Validate(#[from] screwkit_validate::ValidateError),
+    /// The drive torque and hinge forces.
     #[error("deployment dynamics: {0}")]
     Dynamics(#[from] DynamicsStudyError),
+    /// The check of Eq. 9's screw.
     #[error("eq. 9: {0}")]
     Eq9(String),
+    /// The frame analyses of Table 5.
     #[error("structure: {0}")]
     Structure(#[from] StructureStudyError),
 }
@@ -78,20 +84,29 @@ pub const KNEE_STEPS: usize = 1060;
 pub struct TsdamData {
     /// The unit file's mechanism (its loop equations are printed).
     pub unit: screwkit_graph::Mechanism,
+    /// Table 2's columns as our mechanism gives them.
     pub table2: Vec<Table2Column>,
+    /// The formulas that recover Table 2's printed numbers.
     pub formulas: Vec<FormulaRow>,
+    /// `screwkit mobility` of the unit and ring files.
     pub mobility: Vec<MobilityRow>,
+    /// Eq. 9's screw against the unit file's.
     pub eq9: Eq9Check,
     /// The validation run of the paper file: the audit's rows, checks and conclusions.
     pub validation: screwkit_validate::Report,
+    /// The ring's deployment.
     pub deployment: Arc<Deployment>,
+    /// What it was asked.
     pub spec: DeploymentSpec,
     /// Every unit's statistics, unit frame then ring frame.
     pub stats: Vec<NodeStat>,
+    /// Units 1 and 2 compared in the ring frame.
     pub adjacent_ring: AdjacentUnits,
+    /// The same in the unit frames.
     pub adjacent_unit: AdjacentUnits,
     /// The knees under the deployment's profile and under a constant rate, densely sampled.
     pub knee_profile: KneeSeries,
+    /// The same at a constant rate.
     pub knee_constant: KneeSeries,
     /// Drive torque, energy and hinge forces over three strokes, space and 1 g (ours: the
     /// paper gives no dynamics).

@@ -16,7 +16,9 @@ use serde::Serialize;
 ///   Z along the axis (centroid of the E# minus centroid of the E2#), X towards unit 1's O.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum Frame {
+    /// Unit k's own frame.
     Unit,
+    /// The ring's frame.
     Ring,
 }
 
@@ -32,7 +34,9 @@ impl std::fmt::Display for Frame {
 /// Maximum, minimum and time average of one magnitude over a deployment.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Stat {
+    /// The largest sample.
     pub max: f64,
+    /// The smallest sample.
     pub min: f64,
     /// Time average, (1/(t_n − t_0)) ∫ x dt by the trapezoidal rule over the samples.
     pub avg: f64,
@@ -81,14 +85,19 @@ impl Stat {
 /// `w`; only the knees B and H (on L3, L5) differ.
 #[derive(Debug, Clone, Serialize)]
 pub struct NodeStat {
+    /// The frame the magnitudes are relative to.
     pub frame: Frame,
     /// 1-based unit number (1 for the single unit).
     pub unit: usize,
     /// The paper's node letter (E2, Q2 for the lower edge nodes).
     pub node: String,
+    /// |v| (m/s).
     pub v: Stat,
+    /// |ω| of the node's bar (rad/s).
     pub w: Stat,
+    /// |a| (m/s²).
     pub a: Stat,
+    /// |α| of the node's bar (rad/s²).
     pub e: Stat,
 }
 

@@ -25,6 +25,7 @@ use std::sync::{Arc, Mutex};
 pub const UNITS: [usize; 3] = [12, 18, 24];
 /// Outer diameters (m) of the scaling at the file's 2 mm wall, and walls (m) at 50 mm.
 pub const OUTERS: [f64; 5] = [0.030, 0.040, 0.050, 0.060, 0.080];
+/// Walls (m) of the wall scaling, at the 50 mm outer diameter.
 pub const WALLS: [f64; 4] = [0.001, 0.002, 0.003, 0.004];
 /// Half scissor angles (deg) at which the 12-unit ring is latched along the deployment.
 pub const DEPLOYMENT_PHI: [f64; 6] = [15.0, 20.0, 25.0, 30.0, 35.0, 40.0];
@@ -44,7 +45,9 @@ pub const MODES: usize = 6;
 pub struct StructureStudy {
     /// Every N × links, N major; the 12-unit rings keep their drawings.
     pub rings: Vec<RingResult>,
+    /// The 12-unit ring at each of [`OUTERS`] (2 mm wall).
     pub outer: Vec<SectionPoint>,
+    /// The 12-unit ring at each of [`WALLS`] (50 mm outer diameter).
     pub wall: Vec<SectionPoint>,
     /// The 12-unit ring with both links latched at [`DEPLOYMENT_PHI`].
     pub deployment: Vec<RingResult>,
@@ -53,6 +56,7 @@ pub struct StructureStudy {
 }
 
 impl StructureStudy {
+    /// The ring of `units` units with `links`, if the study analysed it.
     pub fn ring(&self, units: usize, links: Links) -> Option<&RingResult> {
         self.rings
             .iter()

@@ -43,14 +43,20 @@ pub const LATERAL_CASE: &str = "1g-lateral";
 /// Why the study could not be computed.
 #[derive(Debug, thiserror::Error)]
 pub enum StructureStudyError {
+    /// The ring file could not be read or resolved.
     #[error("the ring file: {0}")]
     Graph(String),
+    /// The ring's configuration does not solve.
     #[error(transparent)]
     Geometry(#[from] GeometryError),
+    /// A frame analysis failed.
     #[error("the ring of {units} units ({links}): {message}")]
     Analysis {
+        /// Units of the ring.
         units: usize,
+        /// Its links ([`Links::name`]).
         links: &'static str,
+        /// The frame model's message.
         message: String,
     },
 }
@@ -67,6 +73,7 @@ pub enum Links {
 }
 
 impl Links {
+    /// The three, in Table 5's order.
     pub const ALL: [Links; 3] = [Links::None, Links::Lower, Links::Both];
 
     /// The name in the study's paths.
@@ -91,7 +98,9 @@ impl Links {
 /// One analysis of the ring.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RingCase {
+    /// Units of the ring.
     pub units: usize,
+    /// Which chords it has.
     pub links: Links,
     /// Half scissor angle at which the ring is latched (deg; the lock is 40).
     pub phi_deg: f64,
@@ -123,7 +132,9 @@ impl RingCase {
 /// The frame drawn: node positions, element ends, the `1g` displacement and mode shapes.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RingDrawing {
+    /// Node positions (m).
     pub nodes: Vec<[f64; 3]>,
+    /// Each element's two nodes (indices into `nodes`).
     pub elements: Vec<[usize; 2]>,
     /// Translation of every node under the axial self-weight case (m).
     pub displacement: Vec<[f64; 3]>,
@@ -134,10 +145,13 @@ pub struct RingDrawing {
 /// One analysis' results.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RingResult {
+    /// What was analysed.
     pub case: RingCase,
     /// The Table 2 scale applied to Table 1's unit (25 m across the hubs).
     pub scale: f64,
+    /// Nodes of the frame model.
     pub nodes: usize,
+    /// Its elements.
     pub elements: usize,
     /// Free freedoms of the stiffness (after supports and links).
     pub dofs: usize,
@@ -145,6 +159,7 @@ pub struct RingResult {
     pub mass: f64,
     /// Largest node translation under `1g` (m), and the anchor nearest to it.
     pub max_deformation: f64,
+    /// That anchor's id.
     pub max_deformation_at: String,
     /// Largest node translation under `1g-lateral` (m).
     pub max_deformation_lateral: f64,
@@ -160,6 +175,7 @@ pub struct RingResult {
     pub supported: Option<(f64, f64)>,
     /// ‖f − K u‖ / ‖f‖ of the `1g` solve.
     pub residual: f64,
+    /// The drawing (kept for the 12-unit rings).
     pub drawing: Option<RingDrawing>,
 }
 
@@ -444,10 +460,15 @@ pub const FLOOR_GYRATION: f64 = 20.0;
 /// One point of the section scaling.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SectionPoint {
+    /// The tube's outer diameter (m).
     pub outer: f64,
+    /// Its wall (m).
     pub wall: f64,
+    /// Largest node translation under `1g` (m).
     pub max_deformation: f64,
+    /// Lowest natural frequency (Hz).
     pub first_frequency: f64,
+    /// Bars only (kg).
     pub mass: f64,
 }
 
