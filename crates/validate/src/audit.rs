@@ -18,13 +18,21 @@ pub const AUDIT_CSV_HEADER: &str = "id,source,quantity,paper,ours,unit,verdict,r
 /// One claim's row of the audit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Row {
+    /// The claim's id.
     pub id: String,
+    /// Where the paper prints it.
     pub source: String,
+    /// What the number is.
     pub quantity: String,
+    /// The number as printed (or the statement).
     pub paper: String,
+    /// Ours in the printed unit, or `-`.
     pub ours: String,
+    /// The printed unit.
     pub unit: String,
+    /// The verdict.
     pub verdict: Verdict,
+    /// Why, generated.
     pub reason: String,
     /// What answers it: the `ours` expression, or `needs: …`.
     pub answer: String,
@@ -35,52 +43,77 @@ pub struct Row {
 /// One `[[check]]` and its outcome.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CheckRow {
+    /// Its id.
     pub id: String,
+    /// The claims it names.
     pub claims: Vec<String>,
+    /// Whether their printed numbers agree (or its relation holds).
     pub agree: bool,
+    /// Why, generated.
     pub detail: String,
+    /// Its note, or empty.
     pub note: String,
 }
 
 /// One study, summarised.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StudyRow {
+    /// Its id.
     pub id: String,
+    /// Its task (`mobility`, `solve`, `simulate`, `measure`).
     pub task: String,
+    /// The graph file, or empty.
     pub graph: String,
+    /// Its settings, as text.
     pub settings: String,
+    /// What it found, in one line.
     pub summary: String,
+    /// Its note, or empty.
     pub note: String,
 }
 
 /// How many claims got each verdict.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub struct Counts {
+    /// Every claim.
     pub claims: usize,
+    /// Reproduced.
     pub reproduced: usize,
+    /// Inconsistent.
     pub inconsistent: usize,
+    /// Not reproducible.
     pub not_reproducible: usize,
 }
 
 /// The report model.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Report {
+    /// The paper's title.
     pub title: String,
+    /// How to cite it.
     pub citation: String,
+    /// The file's note, or empty.
     pub note: String,
     /// The paper file as given.
     pub file: String,
+    /// How many claims got each verdict.
     pub counts: Counts,
+    /// The studies, in file order.
     pub studies: Vec<StudyRow>,
+    /// The audit: one row per claim, in file order.
     pub rows: Vec<Row>,
+    /// The checks and their outcomes.
     pub checks: Vec<CheckRow>,
+    /// The conclusions and their standing.
     pub conclusions: Vec<ConclusionRow>,
 }
 
 /// A claim a conclusion rests on, with its verdict.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ConclusionClaim {
+    /// The claim's id.
     pub id: String,
+    /// Its verdict.
     pub verdict: Verdict,
 }
 
@@ -89,20 +122,25 @@ pub struct ConclusionClaim {
 /// `not-reproducible`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ConclusionRow {
+    /// Its id.
     pub id: String,
+    /// The conclusion as the paper draws it.
     pub text: String,
+    /// Its standing by rule.
     pub standing: Verdict,
     /// The claims, in the order listed.
     pub claims: Vec<ConclusionClaim>,
     /// `3 claims: 1 reproduced, 2 inconsistent`.
     pub counts: String,
+    /// Its note, or empty.
     pub note: String,
 }
 
-/// Judge every claim (`ours` in SI, one per claim) and every check into the report model.
 /// Study values named by relations, per check and per claim (in file order).
 pub struct Constants<'a> {
+    /// Per check, in file order.
     pub checks: &'a [Vec<(String, f64)>],
+    /// Per claim, in file order.
     pub claims: &'a [Vec<(String, f64)>],
 }
 
@@ -148,6 +186,9 @@ fn decide(
     }
 }
 
+/// Judge every claim and every check of the paper in `file` into the report model.
+/// `values` are each claim's expressions evaluated (SI; ours, then its readings, then its
+/// relation's sides), `results` the studies' result trees in file order.
 pub fn report(
     file: &Path,
     paper: &Paper,

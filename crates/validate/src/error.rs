@@ -42,15 +42,20 @@ pub enum PaperErrorKind {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{message}")]
 pub struct PaperError {
+    /// Which rule the file broke.
     pub kind: PaperErrorKind,
+    /// What is wrong, as the user reads it.
     pub message: String,
+    /// Where in the file, when the error has a place.
     pub span: Option<Span>,
     /// Shown under the span.
     pub label: String,
+    /// How to fix it.
     pub help: String,
 }
 
 impl PaperError {
+    /// An error of `kind`, without a place or a hint yet.
     pub fn new(kind: PaperErrorKind, message: impl Into<String>) -> Self {
         Self {
             kind,
@@ -61,12 +66,14 @@ impl PaperError {
         }
     }
 
+    /// The same error, placed at `span` with `label` shown under it.
     pub fn at(mut self, span: Span, label: impl Into<String>) -> Self {
         self.span = Some(span);
         self.label = label.into();
         self
     }
 
+    /// The same error, with how to fix it.
     pub fn help(mut self, help: impl Into<String>) -> Self {
         self.help = help.into();
         self
@@ -78,29 +85,47 @@ impl PaperError {
 pub enum ValidateError {
     /// The paper file cannot be read.
     #[error("cannot read `{path}`: {message}")]
-    Read { path: String, message: String },
+    Read {
+        /// The path as given.
+        path: String,
+        /// The system's error.
+        message: String,
+    },
     /// The paper file is wrong: exit status 2, at `file:line:column`.
     #[error("{}: {error}", location(file, error.span.as_ref()))]
     Paper {
+        /// The paper file.
         file: Box<Source>,
+        /// What is wrong in it.
         error: Box<PaperError>,
     },
     /// A graph file a study names is wrong: exit status 2, located in that file (or, for a
     /// `params` override, with the study).
     #[error("study `{study}`: {error}")]
     Graph {
+        /// The study that names the file.
         study: String,
+        /// The graph file (or the study's text, for a `params` override).
         file: Box<Source>,
+        /// What is wrong in it.
         error: Box<GraphError>,
     },
     /// A study that cannot be computed: exit status 1.
     #[error("study `{study}` cannot be computed: {message}")]
-    Study { study: String, message: String },
+    Study {
+        /// The study's id.
+        study: String,
+        /// Why.
+        message: String,
+    },
     /// A claim whose expression has no value on the computed results: exit status 1.
     #[error("{location}: claim `{claim}`: {message}")]
     Evaluation {
+        /// The claim's id.
         claim: String,
+        /// `FILE:line:column` of the failing part of the claim's expression.
         location: String,
+        /// Why the expression has no value.
         message: String,
     },
 }

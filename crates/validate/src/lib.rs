@@ -14,8 +14,10 @@
 //! (the CLI), nor the structure task (`task = "structure"` is refused until the structure crate
 //! can answer it) or any paper-specific measurement.
 
+#![deny(missing_docs)]
+
 pub mod audit;
-pub mod error;
+mod error;
 pub mod expr;
 pub mod measure;
 pub mod paper;
@@ -26,12 +28,11 @@ pub mod units;
 pub mod verdict;
 
 pub use audit::{AUDIT_CSV_HEADER, Report, audit_csv};
-pub use error::{PaperError, PaperErrorKind, ValidateError};
+pub use error::{PaperError, PaperErrorKind, Span, ValidateError};
 pub use measure::{Measurement, Measurements, Options};
 pub use paper::{Paper, name_of, paper_file};
 pub use verdict::Verdict;
 
-use crate::error::Span;
 use crate::paper::Claim;
 use crate::study::{Prepared, RunError};
 use crate::tree::{Node, Shape, Type};
@@ -40,6 +41,7 @@ use std::path::Path;
 
 /// A finished validation: the report model (its rows are the audit, in file order).
 pub struct Outcome {
+    /// The report model: the audit's rows, the checks and the conclusions.
     pub report: Report,
 }
 

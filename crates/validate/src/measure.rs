@@ -76,10 +76,12 @@ pub trait Measurement: Send + Sync {
 pub struct Measurements<'a>(pub Vec<&'a dyn Measurement>);
 
 impl<'a> Measurements<'a> {
+    /// No measurement (a run of the generic tasks only).
     pub fn none() -> Self {
         Self(Vec::new())
     }
 
+    /// The measurement called `name`, if the run has it.
     pub fn find(&self, name: &str) -> Option<&'a dyn Measurement> {
         self.0.iter().copied().find(|m| m.name() == name)
     }

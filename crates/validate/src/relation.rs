@@ -8,14 +8,20 @@ use crate::expr::{self, Expr, ExprError, Span};
 /// A comparison.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Op {
+    /// `<=`
     Le,
+    /// `>=`
     Ge,
+    /// `<`
     Lt,
+    /// `>`
     Gt,
+    /// `==`
     Eq,
 }
 
 impl Op {
+    /// The operator as written.
     pub fn text(self) -> &'static str {
         match self {
             Op::Le => "<=",
@@ -40,9 +46,13 @@ impl Op {
 /// A parsed relation; spans are offsets into its text.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Relation {
+    /// The relation as written.
     pub text: String,
+    /// The left side.
     pub lhs: Expr,
+    /// The comparison.
     pub op: Op,
+    /// The right side.
     pub rhs: Expr,
 }
 

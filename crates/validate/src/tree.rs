@@ -8,6 +8,7 @@ use std::sync::Arc;
 /// A value at a leaf of a result, or of an expression.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {
+    /// A number (SI).
     Num(f64),
     /// A vector in the ground frame (a position, a velocity): three components.
     Vector(Vec<f64>),
@@ -15,7 +16,9 @@ pub enum Value {
     List(Vec<f64>),
     /// Values at the sample times `t` of one simulate study; items are numbers or vectors.
     Series {
+        /// The sample times (s), shared by the study's series.
         t: Arc<[f64]>,
+        /// One item per sample time.
         items: Vec<Value>,
     },
 }
@@ -24,13 +27,23 @@ pub enum Value {
 /// share the time base.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Type {
+    /// A number.
     Num,
+    /// A three-component vector.
     Vector,
+    /// A list of numbers.
     List,
-    Series { study: String, item: Box<Type> },
+    /// A series of one study's samples.
+    Series {
+        /// The study whose time base it has.
+        study: String,
+        /// The type of each item.
+        item: Box<Type>,
+    },
 }
 
 impl Type {
+    /// `a number`, `a series of vectors`, …, for messages.
     pub fn describe(&self) -> String {
         match self {
             Type::Num => "a number".to_string(),
@@ -51,23 +64,30 @@ impl Type {
 /// finite mobility of a mechanism too large for the dense analysis).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Node {
+    /// Named children, in the task's order.
     Map(Vec<(String, Node)>),
+    /// A value.
     Leaf(Value),
+    /// No value here in this case; the text says why.
     Null(String),
 }
 
 /// The shape of a result tree.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Shape {
+    /// Named children.
     Map(Vec<(String, Shape)>),
+    /// A value of this type.
     Leaf(Type),
 }
 
 impl Node {
+    /// A number leaf.
     pub fn num(x: f64) -> Node {
         Node::Leaf(Value::Num(x))
     }
 
+    /// A vector leaf.
     pub fn vector(v: &[f64]) -> Node {
         Node::Leaf(Value::Vector(v.to_vec()))
     }
@@ -100,14 +120,18 @@ fn type_of(v: &Value, study: &str) -> Type {
 /// One step of a resolved path.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Step {
+    /// A map's key (it may hold dots).
     Key(String),
+    /// A vector's or a list's component, from 0.
     Component(usize),
 }
 
 /// Why a path does not resolve: the prefix that did, what is there instead.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct PathError {
+    /// What does not resolve.
     pub message: String,
+    /// The paths there are instead.
     pub help: String,
 }
 

@@ -12,20 +12,32 @@ use std::f64::consts::PI;
 pub enum Dimension {
     /// A pure number (`-`, `%`): counts, ratios.
     Number,
+    /// m.
     Length,
     /// Angles are kept apart from pure numbers, so that a check cannot compare degrees with
     /// a count.
     Angle,
+    /// s.
     Time,
+    /// m/s.
     Velocity,
+    /// m/s².
     Acceleration,
+    /// rad/s.
     AngularVelocity,
+    /// rad/s².
     AngularAcceleration,
+    /// Hz.
     Frequency,
+    /// N.
     Force,
+    /// Pa.
     Pressure,
+    /// kg.
     Mass,
+    /// m².
     Area,
+    /// m³.
     Volume,
     /// Mass per length (bars).
     LinearDensity,
@@ -38,6 +50,7 @@ pub struct Unit {
     pub name: &'static str,
     /// SI value of one of this unit.
     pub to_si: f64,
+    /// What it measures.
     pub dimension: Dimension,
 }
 

@@ -18,8 +18,11 @@ use std::fmt;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Verdict {
+    /// Ours lies within the tolerance of the printed value.
     Reproduced,
+    /// It does not, or a check naming the claim failed.
     Inconsistent,
+    /// The claim needs what the paper does not give.
     NotReproducible,
 }
 
@@ -43,6 +46,7 @@ impl fmt::Display for Verdict {
 /// A number exactly as the paper prints it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Printed {
+    /// As printed.
     pub text: String,
     /// Its value, in the printed unit.
     pub value: f64,
@@ -147,8 +151,11 @@ fn within(dev: f64, bound: f64, paper: f64) -> bool {
 /// What a claim brings to the rule.
 #[derive(Debug, Clone)]
 pub struct ClaimInput<'a> {
+    /// The printed number.
     pub paper: &'a Printed,
+    /// Its unit.
     pub unit: Unit,
+    /// Its tolerance.
     pub tolerance: Tolerance,
     /// Ours in SI, when the claim has `ours`.
     pub ours: Option<f64>,
@@ -158,6 +165,7 @@ pub struct ClaimInput<'a> {
     pub statement: Option<StatementInput<'a>>,
     /// What the paper omits, when the claim has `needs`.
     pub needs: Option<&'a str>,
+    /// The claim's note, appended to the reason.
     pub note: Option<&'a str>,
     /// The reasons of the failed checks that name this claim.
     pub failed_checks: Vec<String>,
@@ -166,13 +174,17 @@ pub struct ClaimInput<'a> {
 /// A reading and its value (SI).
 #[derive(Debug, Clone)]
 pub struct ReadingInput<'a> {
+    /// The reading's name.
     pub name: &'a str,
+    /// What the reading claims of the value.
     pub kind: ReadingKind,
+    /// Its value.
     pub value: f64,
     /// A [`ReadingKind::Holds`] reading: whether its relation holds, and why.
     pub decided: Option<Decided>,
     /// The reading's own tolerance, if it has one.
     pub tolerance: Option<Tolerance>,
+    /// Shown, not judged.
     pub informative: bool,
 }
 
@@ -180,7 +192,9 @@ pub struct ReadingInput<'a> {
 /// tolerances ([`check_relation`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Decided {
+    /// Whether the relation holds.
     pub holds: bool,
+    /// The values compared and the outcome, for the reason.
     pub detail: String,
 }
 
@@ -204,18 +218,22 @@ impl Decided {
 /// A statement: its text, and (with `holds`) its decided relation.
 #[derive(Debug, Clone)]
 pub struct StatementInput<'a> {
+    /// The statement as the paper makes it.
     pub text: &'a str,
+    /// Its relation decided, when it has one.
     pub holds: Option<Decided>,
 }
 
 /// A claim's verdict.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Judgement {
+    /// The verdict.
     pub verdict: Verdict,
     /// Ours in the printed unit, as text, or `-` without ours.
     pub ours: String,
     /// ours − paper in the printed unit.
     pub deviation: Option<f64>,
+    /// Why, generated: ours, the printed value, the deviation, the tolerance, what failed, the note.
     pub reason: String,
 }
 
@@ -394,9 +412,13 @@ pub fn judge(c: &ClaimInput) -> Judgement {
 /// One claim named by a `[[check]]`.
 #[derive(Debug, Clone)]
 pub struct CheckMember<'a> {
+    /// The claim's id.
     pub id: &'a str,
+    /// Its printed number.
     pub paper: &'a Printed,
+    /// Its unit.
     pub unit: Unit,
+    /// Its tolerance.
     pub tolerance: Tolerance,
 }
 
@@ -404,10 +426,13 @@ pub struct CheckMember<'a> {
 /// within every claim's tolerance of its printed value (in SI). `detail` says why not.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckOutcome {
+    /// Whether one value lies within every member's tolerance.
     pub agree: bool,
+    /// The intervals, and why they do not meet.
     pub detail: String,
 }
 
+/// Judge a `[[check]]`: whether its members' printed numbers can be one value ([`CheckOutcome`]).
 pub fn check(members: &[CheckMember]) -> CheckOutcome {
     let intervals: Vec<(f64, f64, f64)> = members
         .iter()

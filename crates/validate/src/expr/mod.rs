@@ -28,26 +28,39 @@ pub type Span = std::ops::Range<usize>;
 /// A parsed expression node.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Expr {
+    /// What it is.
     pub kind: Kind,
+    /// Where it is in the expression string.
     pub span: Span,
 }
 
 #[derive(Debug, Clone, PartialEq)]
+/// The kinds of expression node.
 pub enum Kind {
+    /// A number literal.
     Number(f64),
+    /// `pi`.
     Pi,
     /// A dotted name, as written (without backticks).
     Name(String),
+    /// `-x`.
     Neg(Box<Expr>),
     /// The operand times π/180.
     Deg(Box<Expr>),
+    /// `lhs op rhs`.
     Binary {
+        /// The operator.
         op: BinOp,
+        /// The left operand.
         lhs: Box<Expr>,
+        /// The right operand.
         rhs: Box<Expr>,
     },
+    /// `func(args…)`.
     Call {
+        /// The function.
         func: Function,
+        /// Its arguments.
         args: Vec<Expr>,
     },
 }
@@ -55,16 +68,24 @@ pub enum Kind {
 /// The functions: the graph language's and the ones over vectors and series.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Function {
+    /// A function of the graph language, on numbers.
     Graph(Func),
+    /// `norm(v)`: a vector's length.
     Norm,
+    /// `max(series)` or `max(a, b, …)`.
     Max,
+    /// `min(series)` or `min(a, b, …)`.
     Min,
+    /// `mean(series)`: the time average (trapezoids over `t`).
     Mean,
+    /// `first(series)`: the first sample.
     First,
+    /// `last(series)`: the last sample.
     Last,
 }
 
 impl Function {
+    /// The function called `name`, if any.
     pub fn from_name(name: &str) -> Option<Function> {
         Some(match name {
             "norm" => Function::Norm,
@@ -77,6 +98,7 @@ impl Function {
         })
     }
 
+    /// Its name as written.
     pub fn name(self) -> &'static str {
         match self {
             Function::Graph(f) => f.name(),
@@ -108,12 +130,16 @@ pub const FUNCTIONS: &str =
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{message}")]
 pub struct ExprError {
+    /// What is wrong.
     pub message: String,
+    /// Where.
     pub span: Span,
+    /// How to fix it.
     pub help: String,
 }
 
 impl ExprError {
+    /// An error at `span` with its help.
     pub fn new(message: impl Into<String>, span: Span, help: impl Into<String>) -> Self {
         Self {
             message: message.into(),

@@ -2,7 +2,7 @@
 //! [`Paper`] whose every error points at the offending value with a hint.
 //!
 //! Names inside `ours` are resolved later, against the studies' result shapes
-//! ([`crate::resolve`]); here they are only parsed.
+//! (`resolve` in the crate root); here they are only parsed.
 
 use crate::error::{PaperError, PaperErrorKind as K, Span};
 use crate::expr::{self, Expr};
@@ -166,12 +166,19 @@ impl<'de> Deserialize<'de> for Entries {
 /// The checked paper.
 #[derive(Debug, Clone)]
 pub struct Paper {
+    /// The paper's title.
     pub title: String,
+    /// How to cite it.
     pub citation: String,
+    /// A note on the file as a whole.
     pub note: Option<String>,
+    /// The computations, in file order.
     pub studies: Vec<Study>,
+    /// The printed numbers and statements, in file order (tables' rows expanded).
     pub claims: Vec<Claim>,
+    /// The `[[check]]`s.
     pub checks: Vec<Check>,
+    /// The conclusions.
     pub conclusions: Vec<Conclusion>,
 }
 
@@ -179,31 +186,45 @@ pub struct Paper {
 /// verdicts ([`crate::audit::ConclusionRow`]).
 #[derive(Debug, Clone)]
 pub struct Conclusion {
+    /// Its id.
     pub id: String,
+    /// The conclusion as the paper draws it.
     pub text: String,
     /// Indices into [`Paper::claims`].
     pub claims: Vec<usize>,
+    /// A note shown with it.
     pub note: Option<String>,
 }
 
 /// One printed number and what answers it.
 #[derive(Debug, Clone)]
 pub struct Claim {
+    /// Its id (a table's rows: the table's id and the row's).
     pub id: String,
+    /// Where it is in the file.
     pub span: Span,
+    /// Where the paper prints it (`Table 2`, `abstract`).
     pub source: String,
+    /// What the number is.
     pub quantity: String,
+    /// The number as printed.
     pub paper: Printed,
+    /// Its printed unit.
     pub unit: Unit,
+    /// How far ours may lie from it, in the printed unit.
     pub tolerance: Tolerance,
+    /// The expression over study values that answers it.
     pub ours: Option<Ours>,
     /// Answers under different readings of an ambiguous paper ([`Reading`]).
     pub readings: Vec<Reading>,
     /// A statement (`statement = "…"` instead of a printed number) and the relation over
     /// study values that decides it.
     pub statement: Option<String>,
+    /// The relation that decides the statement.
     pub holds: Option<Holds>,
+    /// What the paper omits that the claim needs (the verdict is then `not-reproducible`).
     pub needs: Option<String>,
+    /// A note appended to the reason.
     pub note: Option<String>,
     /// For a claim from a `[[table]]`: the CSV file and line it comes from.
     pub row: Option<String>,
@@ -215,20 +236,28 @@ pub struct Claim {
 /// choice of ours, such as our drive profile).
 #[derive(Debug, Clone)]
 pub struct Reading {
+    /// Its name.
     pub name: String,
+    /// What it claims of the value.
     pub kind: ReadingKind,
+    /// The expression of ours under it.
     pub expr: Ours,
     /// The right-hand side of a [`ReadingKind::Holds`] relation.
     pub rhs: Option<Ours>,
     /// This reading's own tolerance (how a printed number is read: rounded or truncated).
     pub tolerance: Option<Tolerance>,
+    /// Shown, not judged.
     pub informative: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What a reading claims of the printed value.
 pub enum ReadingKind {
+    /// Ours under this reading must match it within the tolerance.
     Value,
+    /// The printed value is at least ours.
     AtLeast,
+    /// The printed value is at most ours.
     AtMost,
     /// A statement under this reading: the relation `expr OP rhs` must hold.
     Holds(crate::relation::Op),
@@ -237,9 +266,13 @@ pub enum ReadingKind {
 /// A statement's relation: both sides are `ours` expressions over study values.
 #[derive(Debug, Clone)]
 pub struct Holds {
+    /// The relation as written.
     pub text: String,
+    /// Its comparison.
     pub op: crate::relation::Op,
+    /// The left side.
     pub lhs: Ours,
+    /// The right side.
     pub rhs: Ours,
 }
 
@@ -247,9 +280,13 @@ pub struct Holds {
 /// are file offsets; `whole` is the string's span, used when the text has escapes).
 #[derive(Debug, Clone)]
 pub struct Ours {
+    /// The expression as written (escapes undone).
     pub text: String,
+    /// Parsed.
     pub expr: Expr,
+    /// The file offset of the text's first character; `None` when the text has escapes (offsets then do not map).
     pub base: Option<usize>,
+    /// The string's span in the file.
     pub whole: Span,
 }
 
@@ -266,7 +303,9 @@ impl Ours {
 /// Printed numbers that must agree.
 #[derive(Debug, Clone)]
 pub struct Check {
+    /// Its id.
     pub id: String,
+    /// Where it is in the file.
     pub span: Span,
     /// Indices into [`Paper::claims`].
     pub claims: Vec<usize>,
@@ -276,6 +315,7 @@ pub struct Check {
     /// Names in `holds` that are study values (`STUDY.PATH`), not claims: exact, no
     /// tolerance.
     pub study_names: Vec<String>,
+    /// A note appended to the reason.
     pub note: Option<String>,
 }
 

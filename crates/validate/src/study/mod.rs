@@ -24,68 +24,101 @@ use std::sync::Arc;
 /// A `[[study]]`.
 #[derive(Debug, Clone)]
 pub struct Study {
+    /// Its id, which claims name (`STUDY.PATH`).
     pub id: String,
+    /// The table's span in the file.
     pub span: Span,
+    /// The id's span.
     pub id_span: Span,
     /// Resolved against the paper's directory.
     pub graph: PathBuf,
     /// As written.
     pub graph_text: String,
+    /// The path's span.
     pub graph_span: Span,
+    /// The `--param` overrides of the graph file.
     pub params: Vec<Override>,
+    /// What it computes.
     pub task: Task,
+    /// The task's span.
     pub task_span: Span,
+    /// A note shown with it.
     pub note: Option<String>,
 }
 
 /// A `params` entry: a `--param` override.
 #[derive(Debug, Clone)]
 pub struct Override {
+    /// The param.
     pub name: String,
+    /// Its value, as a graph-file expression.
     pub value: String,
+    /// Where it is in the file.
     pub span: Span,
 }
 
 /// `J = V` in `set`, `rate`, `accel` (SI).
 #[derive(Debug, Clone)]
 pub struct Assign {
+    /// The joint freedom.
     pub joint: String,
+    /// Its value (rad or m, per second for a rate, per second² for an acceleration).
     pub value: f64,
+    /// Where it is in the file.
     pub span: Span,
 }
 
 #[derive(Debug, Clone)]
+/// What a study computes.
 pub enum Task {
+    /// `screwkit mobility` at the reference.
     Mobility {
+        /// Relative rank tolerance.
         rank_tolerance: f64,
         /// Whether to run the finite-mobility analysis (`finite = false` skips it: its fields
         /// are null; it steps the solver and costs seconds at a large singular configuration).
         finite: bool,
     },
+    /// `screwkit solve`: one configuration with its motion.
     Solve {
+        /// The inputs' values.
         set: Vec<Assign>,
+        /// Their rates.
         rate: Vec<Assign>,
+        /// Their accelerations.
         accel: Vec<Assign>,
-        /// `inputs`: the input joints (default: the file's [input], else the `set` joints).
+        /// `inputs`: the input joints (default: the file's `[input]`, else the `set` joints).
         inputs: Vec<(String, Span)>,
     },
     /// A named measurement plugin ([`crate::measure`]).
     Measure {
+        /// The plugin's name.
         name: String,
+        /// The name's span.
         name_span: Span,
+        /// The study's other fields, for the plugin.
         options: crate::measure::Options,
     },
+    /// `screwkit simulate`: a driven motion of one input.
     Simulate {
+        /// The driven joint freedom.
         input: String,
+        /// Its span.
         input_span: Span,
+        /// Start value (rad or m).
         from: f64,
+        /// End value.
         to: f64,
+        /// Duration (s).
         duration: f64,
+        /// Time steps (steps + 1 samples).
         steps: usize,
+        /// The motion profile.
         profile: Profile,
     },
     /// The latched structure at the configuration `set` reaches (`screwkit structure`).
     Structure {
+        /// The inputs' values that reach the configuration.
         set: Vec<Assign>,
         /// How many of the lowest natural frequencies.
         modes: usize,
@@ -96,6 +129,7 @@ pub enum Task {
 pub const DEFAULT_MODES: usize = 6;
 
 impl Task {
+    /// The task's name as `paper.toml` writes it.
     pub fn name(&self) -> &'static str {
         match self {
             Task::Mobility { .. } => "mobility",
@@ -109,8 +143,11 @@ impl Task {
 
 /// A study with its graph loaded and its inputs checked: ready to give its shape and run.
 pub struct Prepared {
+    /// The graph file's text.
     pub source: Source,
+    /// The resolved mechanism (with the study's overrides).
     pub mechanism: Mechanism,
+    /// Its spanning tree and loops.
     pub topology: Topology,
     /// Solve and simulate: the kinematics with the solve's inputs chosen.
     pub kinematics: Option<Kinematics>,
@@ -359,7 +396,9 @@ pub fn shape(s: &Study, p: &Prepared) -> Shape {
 /// computation that failed (exit 1).
 #[derive(Debug)]
 pub enum RunError {
+    /// The paper's fault: exit status 2, at the study.
     Input(String),
+    /// A computation that failed: exit status 1.
     Compute(String),
 }
 
