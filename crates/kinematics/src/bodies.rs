@@ -31,7 +31,9 @@ pub enum Shape {
     /// Members between sites (indices into [`Body::sites`]), and whether they were listed in
     /// the file (`true`) or follow from the geometry.
     Members {
+        /// Pairs of sites.
         members: Vec<[usize; 2]>,
+        /// Listed in the file (`true`) or following from the geometry.
         listed: bool,
     },
     /// Three or more sites not on one line and no member listed.
@@ -39,8 +41,11 @@ pub enum Shape {
 }
 
 #[derive(Debug, Clone)]
+/// One body: its anchors grouped into sites, and how it is drawn and built.
 pub struct Body {
+    /// The body's name.
     pub name: String,
+    /// Its anchors: the `at` points of the joints that touch it (file order), then its named points.
     pub anchors: Vec<Anchor>,
     /// Each anchor's position in the reference configuration (world frame).
     pub reference: Vec<Vector3<f64>>,
@@ -48,6 +53,7 @@ pub struct Body {
     pub site_of: Vec<usize>,
     /// Each site's first anchor (index into `anchors`).
     pub sites: Vec<usize>,
+    /// How it is built from its sites.
     pub shape: Shape,
 }
 
@@ -100,6 +106,7 @@ impl Body {
 /// Every body's anchors and members, in the order of [`Mechanism::bodies`].
 #[derive(Debug, Clone)]
 pub struct Bodies {
+    /// One per body.
     pub bodies: Vec<Body>,
 }
 

@@ -40,47 +40,77 @@ pub enum BranchError {
         "branch {given} does not exist: the reference configuration has {count} motion branch{} (numbered 1 … {count} as `screwkit mobility` lists them)",
         if *count == 1 { "" } else { "es" }
     )]
-    OutOfRange { given: usize, count: usize },
+    /// No branch of that number.
+    OutOfRange {
+        /// The number asked for.
+        given: usize,
+        /// Branches at the configuration.
+        count: usize,
+    },
     #[error(
         "branch {given} was asked for, but the reference configuration is regular: one motion passes through it and there is no branch to choose (drop the branch choice)"
     )]
-    Regular { given: usize },
+    /// A branch was asked for at a regular configuration.
+    Regular {
+        /// The number asked for.
+        given: usize,
+    },
     #[error(
         "the inputs cannot tell the motion branches apart at this singular configuration: branches {} {} move {inputs} as asked; choose one by number (`--branch K`, numbered as `screwkit mobility` lists them)",
         list(branches),
         if branches.len() == 2 { "both" } else { "all" }
     )]
+    /// The inputs move as asked along more than one branch.
     Ambiguous {
+        /// Those branches (numbered from 1).
         branches: Vec<usize>,
+        /// The inputs, as named.
         inputs: String,
     },
     #[error(
         "branch {branch} does not move {inputs} as asked (along it {inputs} {what}); drive a joint that turns along it: {turning}"
     )]
+    /// The chosen branch does not move the inputs as asked.
     NotAlong {
+        /// The branch (from 1).
         branch: usize,
+        /// The inputs, as named.
         inputs: String,
+        /// What they do along it.
         what: String,
+        /// The joints that turn along it.
         turning: String,
     },
     #[error(
         "no motion branch through this singular configuration moves {inputs}: it is locked for these inputs (see `screwkit mobility`)"
     )]
-    NoBranch { inputs: String },
+    /// No branch moves the inputs: the configuration is locked for them.
+    NoBranch {
+        /// The inputs, as named.
+        inputs: String,
+    },
     #[error(
         "branch {branch} keeps the rank deficient along its whole length (first-order mobility {first_order} next to it, real motion {dimension}): the rate equations along it never fix the motion, so the solver cannot follow it"
     )]
+    /// The branch stays rank-deficient, so the rate equations never fix the motion along it.
     RankDeficient {
+        /// The branch (from 1).
         branch: usize,
+        /// The first-order mobility next to the configuration.
         first_order: usize,
+        /// The branch's real dimension.
         dimension: usize,
     },
     #[error(
         "could not leave the singular configuration along branch {branch}: no step down to {smallest:.1e} of the travel landed on it ({why})"
     )]
+    /// No step off the singular configuration landed on the branch.
     Departure {
+        /// The branch (from 1).
         branch: usize,
+        /// The smallest step tried, as a fraction of the travel.
         smallest: f64,
+        /// Why the last step failed.
         why: String,
     },
 }
@@ -120,7 +150,9 @@ pub struct BranchDirection {
 /// other branches that could move the inputs alike (which the first step must not land on).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Departure {
+    /// The chosen branch and its direction.
     pub direction: BranchDirection,
+    /// The other branches' rate directions that move the inputs alike.
     pub others: Vec<Vec<f64>>,
 }
 

@@ -20,22 +20,31 @@ pub const LARGEST_COUNT: usize = 6;
 /// One branch, named.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamedBranch {
+    /// Its dimension (the finite mobility along it).
     pub dimension: usize,
+    /// Whether the rank stays deficient along it.
     pub rank_deficient: bool,
     /// The ground joints (pivots on the fixed body) that turn along the branch's first tangent,
     /// and those that stay, in file order.
     pub turn: Vec<String>,
+    /// The ground joints that stay still along it.
     pub stay: Vec<String>,
 }
 
 /// The analysis at one count.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CountRow {
+    /// The module count.
     pub count: usize,
+    /// Joint freedoms at that count.
     pub freedoms: usize,
+    /// First-order (instantaneous) mobility.
     pub first_order: usize,
+    /// Finite mobility.
     pub finite: usize,
+    /// Whether the reference is singular.
     pub singular: bool,
+    /// Its branches, as `mobility` lists them.
     pub branches: Vec<NamedBranch>,
     /// Wall time of the finite-mobility analysis (model built, analysed), milliseconds.
     pub millis: f64,
@@ -46,9 +55,11 @@ pub struct CountRow {
 /// The family study: which param was varied, at which other settings, and one row per count.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BranchStudy {
+    /// The module-count param.
     pub param: String,
     /// The `--param` overrides the family was analysed with (the count's own excepted).
     pub settings: Vec<String>,
+    /// One per count, 1 … [`LARGEST_COUNT`].
     pub rows: Vec<CountRow>,
 }
 

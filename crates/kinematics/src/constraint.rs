@@ -16,6 +16,7 @@ use screwkit_screw::Twist;
 /// The stacked 6·loops × freedoms constraint matrix of a mechanism at one configuration.
 #[derive(Debug, Clone)]
 pub struct ConstraintMatrix {
+    /// 6·loops rows (each loop's twist rows) by the freedoms.
     pub matrix: Mat<f64>,
     /// Column of each joint's first freedom.
     pub offsets: Vec<usize>,

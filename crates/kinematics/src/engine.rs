@@ -78,13 +78,17 @@ pub fn evaluate(model: &KinematicModel, geo: &Geometry<f64>, q: &[f64]) -> LoopS
 /// say more), or a failure of the position problem.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SparseStop {
+    /// The sparse solve itself failed.
     Sparse(SparseFailure),
+    /// The position problem failed (no convergence, a singular configuration).
     Position(Failure),
 }
 
 /// A converged configuration with a factorisation near it.
 pub struct Converged<'s> {
+    /// The joint values.
     pub q: Vec<f64>,
+    /// Newton iterations to converge.
     pub iterations: usize,
     /// The loops evaluated at `q`.
     pub state: LoopState,
@@ -92,6 +96,7 @@ pub struct Converged<'s> {
     /// polishing step before it when true (then rate solves take one chord correction against
     /// `state`, see [`refine`]).
     pub factor: SparseFactor<'s>,
+    /// Whether `factor` is one step before `q` (see there).
     pub chord: bool,
 }
 

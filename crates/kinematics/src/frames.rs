@@ -41,8 +41,11 @@ pub enum FrameError {
     /// A point or body index out of range.
     #[error("{what} index {index} is out of range (the mechanism has {count})")]
     BadIndex {
+        /// `point` or `body`.
         what: &'static str,
+        /// The index given.
         index: usize,
+        /// How many there are.
         count: usize,
     },
     /// A centroid of no points.
@@ -50,14 +53,24 @@ pub enum FrameError {
     NoPoints,
     /// The primary direction vanishes, or the hint is parallel to it.
     #[error("the frame's {what} is degenerate (length {length:.3e})")]
-    Degenerate { what: &'static str, length: f64 },
+    Degenerate {
+        /// Which direction.
+        what: &'static str,
+        /// Its length before normalisation.
+        length: f64,
+    },
 }
 
 /// A direction used to build a frame.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Direction {
     /// From the centroid of `from` to the centroid of `to` (point indices).
-    Between { from: Vec<usize>, to: Vec<usize> },
+    Between {
+        /// Point indices of the start.
+        from: Vec<usize>,
+        /// Point indices of the end.
+        to: Vec<usize>,
+    },
     /// From the frame's origin towards the centroid of these points.
     Toward(Vec<usize>),
     /// Fixed in the ground frame.
@@ -65,7 +78,9 @@ pub enum Direction {
     /// Fixed in a body: `direction` is given in ground coordinates at the reference
     /// configuration and turns with the body.
     Body {
+        /// The body (index into the mechanism's bodies).
         body: usize,
+        /// Ground coordinates at the reference.
         direction: Vector3<f64>,
     },
 }
@@ -86,8 +101,11 @@ pub enum Primary {
 pub struct FrameSpec {
     /// Point indices whose centroid is the origin.
     pub origin: Vec<usize>,
+    /// The X direction.
     pub x: Direction,
+    /// The Z direction (the hint).
     pub z: Direction,
+    /// Which of the two is kept exactly.
     pub primary: Primary,
 }
 
@@ -176,7 +194,9 @@ pub fn point_index(model: &KinematicModel, name: &str) -> Result<usize, FrameErr
 /// second time derivative at t = 0), ground frame.
 #[derive(Debug, Clone)]
 pub struct PathState {
+    /// Every body's pose, in the order of the mechanism's bodies.
     pub poses: Vec<Transform<D2>>,
+    /// Every named point, in file order.
     pub points: Vec<Vector3<D2>>,
 }
 
@@ -274,8 +294,11 @@ impl PathState {
 /// Position, velocity and acceleration, in the frame's coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RelativePoint {
+    /// m.
     pub position: Vector3<f64>,
+    /// m/s.
     pub velocity: Vector3<f64>,
+    /// m/s².
     pub acceleration: Vector3<f64>,
 }
 
@@ -283,8 +306,11 @@ pub struct RelativePoint {
 /// it (or, for [`MovingFrame::absolute`], relative to and expressed in the ground).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RelativeRotation {
+    /// The orientation: its columns are the body's axes in the frame's coordinates.
     pub rotation: Matrix3<f64>,
+    /// rad/s.
     pub angular_velocity: Vector3<f64>,
+    /// rad/s².
     pub angular_acceleration: Vector3<f64>,
 }
 
@@ -292,7 +318,9 @@ pub struct RelativeRotation {
 /// `Dual2_64`.
 #[derive(Debug, Clone)]
 pub struct MovingFrame {
+    /// Ground coordinates.
     pub origin: Vector3<D2>,
+    /// Columns X, Y, Z in ground coordinates.
     pub axes: Matrix3<D2>,
 }
 
@@ -351,13 +379,16 @@ impl MovingFrame {
 }
 
 /// Relative motion of chosen points and bodies in one frame.
+/// Every point and body of the mechanism relative to a moving frame.
 #[derive(Debug, Clone)]
 pub struct RelativeMotion {
     /// The frame's origin (ground position, velocity, acceleration).
     pub origin: RelativePoint,
     /// The frame's axes and angular motion relative to the ground.
     pub frame: RelativeRotation,
+    /// Every named point, in file order.
     pub points: Vec<RelativePoint>,
+    /// Every body, in the order of the mechanism's bodies.
     pub bodies: Vec<RelativeRotation>,
 }
 

@@ -53,6 +53,7 @@ pub struct SweepStop {
     pub reached: f64,
     /// The value it was stepping to.
     pub target: f64,
+    /// Why it stopped.
     pub reason: String,
 }
 
@@ -61,11 +62,13 @@ pub struct SweepStop {
 pub struct Sweep {
     /// The driven freedom (index into the model's freedoms) and its label.
     pub freedom: usize,
+    /// The driven freedom's label.
     pub label: String,
     /// Whether the input is a translation (m) rather than a rotation (rad).
     pub linear: bool,
     /// The span asked for on each side, and the steps to it.
     pub span: f64,
+    /// Steps to the span on each side.
     pub steps: usize,
     /// Samples in increasing input order, the reference among them.
     pub samples: Vec<SweepSample>,

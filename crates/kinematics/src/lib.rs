@@ -17,6 +17,8 @@
 //! Does not own: the file format, topology or symbolic equations (the graph crate), screw
 //! algebra (the screw crate), or any printing (the CLI and report crates).
 
+#![deny(missing_docs)]
+
 pub mod bodies;
 pub mod branch;
 pub mod branch_study;

@@ -14,9 +14,13 @@ pub struct LeastSquares {
     u: Mat<f64>,
     s: Vec<f64>,
     v: Mat<f64>,
+    /// Singular values kept.
     pub rank: usize,
+    /// Rows of the matrix.
     pub rows: usize,
+    /// Its columns.
     pub cols: usize,
+    /// Singular values at or below this times the largest are dropped.
     pub tolerance: f64,
 }
 
@@ -71,12 +75,14 @@ impl LeastSquares {
         }
     }
 
+    /// The smallest kept singular value relative to the largest (`None` at rank 0).
     pub fn smallest_kept(&self) -> Option<f64> {
         self.rank
             .checked_sub(1)
             .map(|i| self.relative_singular_values()[i])
     }
 
+    /// The largest dropped one relative to the largest (`None` at full rank).
     pub fn largest_dropped(&self) -> Option<f64> {
         self.relative_singular_values().get(self.rank).copied()
     }

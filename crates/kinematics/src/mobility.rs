@@ -53,15 +53,25 @@ impl std::fmt::Display for RankMethod {
 /// The mobility analysis of a mechanism at one configuration.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Mobility {
+    /// The mechanism's name.
     pub mechanism: String,
+    /// Bodies, the ground among them.
     pub bodies: usize,
+    /// Joints.
     pub joints: usize,
+    /// Joint freedoms.
     pub freedoms: usize,
+    /// Independent loops.
     pub loops: usize,
+    /// Rank of the 6·loops × freedoms constraint matrix.
     pub rank: usize,
+    /// Instantaneous mobility: freedoms − rank.
     pub mobility: usize,
+    /// 6·loops − rank: the constraints that repeat others.
     pub redundant_constraints: usize,
+    /// The Grübler–Kutzbach count 6(bodies − 1) − Σ(6 − freedoms of each joint), blind to special geometry.
     pub gruebler_kutzbach: i64,
+    /// The relative rank tolerance used.
     pub tolerance: f64,
     /// Smallest singular value counted in the rank, relative to the largest.
     pub smallest_kept_sigma: Option<f64>,

@@ -17,6 +17,7 @@ use screwkit_screw::{Scalar, Transform, Twist};
 /// One joint variable.
 #[derive(Debug, Clone)]
 pub struct Freedom {
+    /// Index of its joint.
     pub joint: usize,
     /// Which of the joint's freedoms (0 for one-freedom joints).
     pub index: usize,
@@ -27,20 +28,28 @@ pub struct Freedom {
 /// One factor exp(sign · q_f · ξ_f) of a loop product or a tree path.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Factor {
+    /// Index of the freedom.
     pub freedom: usize,
+    /// +1 or −1: the direction the loop or path crosses the joint.
     pub sign: f64,
 }
 
 /// What is fixed about a mechanism while it moves: freedoms, loops, tree, and points.
 #[derive(Debug, Clone)]
 pub struct KinematicModel {
+    /// The mechanism's name.
     pub name: String,
+    /// Every joint variable, joints in file order.
     pub freedoms: Vec<Freedom>,
     /// First freedom of each joint.
     pub offsets: Vec<usize>,
+    /// Joint ids, in file order.
     pub joint_ids: Vec<String>,
+    /// Each joint's two bodies (first, second).
     pub joint_bodies: Vec<[usize; 2]>,
+    /// Body names, in file order.
     pub body_names: Vec<String>,
+    /// Index of the ground body.
     pub ground: usize,
     /// Each loop's factors in product order.
     pub loops: Vec<Vec<Factor>>,
@@ -48,10 +57,13 @@ pub struct KinematicModel {
     pub tree_order: Vec<usize>,
     /// For each body its tree joint and parent body (`None` for the ground).
     pub parent: Vec<Option<(usize, usize)>>,
+    /// Named point ids, in file order.
     pub point_ids: Vec<String>,
+    /// The body each point is on.
     pub point_body: Vec<usize>,
     /// Centre and length scale for conditioning (see [`crate::constraint`]).
     pub center: Vector3<f64>,
+    /// m: the linear rows are divided by it.
     pub length_scale: f64,
 }
 
@@ -65,6 +77,7 @@ pub struct Geometry<T: Scalar> {
 }
 
 impl KinematicModel {
+    /// The model of `m` with the spanning tree and cycle basis of `topology`.
     pub fn new(m: &Mechanism, topology: &Topology) -> Result<Self, KinematicsError> {
         let mut freedoms = Vec::with_capacity(m.freedoms());
         let offsets = m.freedom_offsets();
@@ -121,6 +134,7 @@ impl KinematicModel {
         })
     }
 
+    /// How many joint variables.
     pub fn freedom_count(&self) -> usize {
         self.freedoms.len()
     }

@@ -40,12 +40,19 @@ enum Rhs {
 /// The world-frame constraint matrix at an assembled configuration, conditioned, split into
 /// passive and input columns.
 pub struct VelocityProblem {
+    /// Every freedom's screw in the world frame at `q`.
     pub screws: Vec<Twist<f64>>,
+    /// Every body's displacement from its reference pose.
     pub poses: Vec<Transform<f64>>,
+    /// The passive freedoms, in order.
     pub passive: Vec<usize>,
+    /// The input freedoms, in order.
     pub inputs: Vec<usize>,
+    /// The conditioned constraint matrix's passive columns.
     pub j_passive: Mat<f64>,
+    /// Its input columns.
     pub j_inputs: Mat<f64>,
+    /// The truncated SVD of `j_passive`.
     pub factor: LeastSquares,
     /// (Σ_f |J_f| |q̇_f|)² of the last velocity solve (f64 bits): the size of the Lie-bracket
     /// terms that make up the acceleration bias, so the scale of its roundoff. The bias itself
@@ -64,6 +71,7 @@ pub struct VelocityInfo {
 }
 
 impl VelocityProblem {
+    /// The problem at `q` with the input freedoms `inputs`.
     pub fn new(
         model: &KinematicModel,
         geo: &Geometry<f64>,
@@ -331,8 +339,11 @@ pub fn dual_bias(model: &KinematicModel, geo: &Geometry<f64>, q: &[f64], qd: &[f
 /// Motion of one named point, ground frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointMotion {
+    /// m.
     pub position: Vector3<f64>,
+    /// m/s.
     pub velocity: Vector3<f64>,
+    /// m/s².
     pub acceleration: Vector3<f64>,
 }
 
@@ -340,19 +351,28 @@ pub struct PointMotion {
 /// spatial acceleration (angular parts are the angular velocity and acceleration).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BodyMotion {
+    /// Displacement from the reference pose.
     pub pose: Transform<f64>,
+    /// Spatial twist (rad/s, m/s).
     pub twist: Twist<f64>,
+    /// Spatial acceleration (rad/s², m/s²).
     pub acceleration: Twist<f64>,
 }
 
 /// Everything about one instant of a motion.
 #[derive(Debug, Clone)]
 pub struct MotionState {
+    /// Every freedom's value (rad or m).
     pub q: Vec<f64>,
+    /// Rates.
     pub qd: Vec<f64>,
+    /// Accelerations.
     pub qdd: Vec<f64>,
+    /// Every body, in file order.
     pub bodies: Vec<BodyMotion>,
+    /// Every named point, in file order.
     pub points: Vec<PointMotion>,
+    /// What the velocity solve found out about the inputs.
     pub info: VelocityInfo,
 }
 
@@ -506,7 +526,9 @@ pub fn dual_jacobian(
 /// Joint rates and accelerations by the num-dual method (b).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DualMotion {
+    /// Joint rates.
     pub qd: Vec<f64>,
+    /// Joint accelerations.
     pub qdd: Vec<f64>,
 }
 

@@ -30,6 +30,7 @@ pub struct SolverOptions {
     /// Converged when every conditioned residual component is below this (radians; metres over
     /// the length scale).
     pub tolerance: f64,
+    /// Newton iterations per corrector before giving up.
     pub max_iterations: usize,
     /// Largest input increment per continuation step (radians, or length-scale units).
     pub max_step: f64,
@@ -62,6 +63,7 @@ pub const CONDITIONING_CUTOFF: f64 = 1e-6;
 pub struct Conditioning {
     /// Smallest kept singular value (0 when none is kept).
     pub sigma_min: f64,
+    /// Largest singular value.
     pub sigma_max: f64,
     /// σ_min/σ_max: 1 for a perfectly conditioned solve, towards 0 at a dead centre; 1 when
     /// there are no passive freedoms.
@@ -100,6 +102,7 @@ pub fn passive_conditioning(
 /// A converged configuration.
 #[derive(Debug, Clone)]
 pub struct Configuration {
+    /// Every freedom's value (rad or m).
     pub q: Vec<f64>,
     /// Largest raw residual component (radians and metres).
     pub residual: f64,

@@ -37,7 +37,9 @@ pub struct SelfStress {
 /// How many independent states of self-stress one joint carries.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct JointStates {
+    /// The joint's id.
     pub joint: String,
+    /// Independent states that load it.
     pub states: usize,
 }
 

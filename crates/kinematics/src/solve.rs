@@ -33,11 +33,15 @@ type StructureCache = Arc<Mutex<Option<(Vec<usize>, Arc<Result<SparseStructure, 
 /// A mechanism ready to be solved: model, geometry at the file's params, and the input freedoms.
 #[derive(Debug, Clone)]
 pub struct Kinematics {
+    /// Freedoms, loops, tree and points.
     pub model: KinematicModel,
+    /// The geometry at the file's params.
     pub geometry: Geometry<f64>,
     /// Input freedoms, in order.
     pub inputs: Vec<usize>,
+    /// Tolerances and step sizes of the position solver.
     pub options: SolverOptions,
+    /// Which solver (dense, sparse or by size).
     pub engine: Engine,
     /// The motion branch (numbered from 1 as `mobility` lists them) along which a solve leaves
     /// the reference configuration when it is singular; `None`: the one the inputs single out

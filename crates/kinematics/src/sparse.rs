@@ -94,15 +94,26 @@ struct Block {
 #[derive(Debug, Clone, PartialEq)]
 pub enum SparseFailure {
     /// A passive freedom appears in no loop: nothing determines it.
-    Unconstrained { freedom: usize },
+    Unconstrained {
+        /// The freedom.
+        freedom: usize,
+    },
     /// The normal matrix is not positive definite: the passive columns are dependent.
     NotPositiveDefinite,
     /// The solve left a relative residual above the consistency tolerance on the original rows.
-    Inconsistent { residual: f64 },
+    Inconsistent {
+        /// The relative residual.
+        residual: f64,
+    },
     /// The refined normal equations left `residual` and the sparse QR that would resolve it is
     /// above the structure's memory limit for it (`qr_memory` bytes, [`QR_MEMORY`] unless set):
     /// too ill-conditioned for this solver.
-    IllConditioned { residual: f64, qr_memory: usize },
+    IllConditioned {
+        /// The relative residual left.
+        residual: f64,
+        /// The QR's memory limit (bytes).
+        qr_memory: usize,
+    },
     /// faer reported something other than a numerical failure (out of memory, index overflow).
     Factorization(String),
 }

@@ -22,10 +22,13 @@ use faer::Mat;
 /// What the sparse rank decision found.
 #[derive(Debug, Clone)]
 pub struct SparseRank {
+    /// The rank decided.
     pub rank: usize,
     /// Relative to σ_max: the Ritz singular values of the final block, increasing.
     pub smallest: Vec<f64>,
+    /// σ/σ_max of the smallest kept singular value.
     pub smallest_kept: Option<f64>,
+    /// σ/σ_max of the largest dropped one.
     pub largest_dropped: Option<f64>,
     /// Freedoms that are in no loop (free: they add to the mobility without a rank test).
     pub unconstrained: usize,

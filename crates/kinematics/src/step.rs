@@ -32,8 +32,11 @@ pub const MAX_CHORD_ITERATIONS: usize = 8;
 /// accelerations (every freedom), and the time since it.
 #[derive(Debug, Clone, Copy)]
 pub struct StepFrom<'a> {
+    /// Joint values.
     pub q: &'a [f64],
+    /// Joint rates.
     pub qd: &'a [f64],
+    /// Joint accelerations.
     pub qdd: &'a [f64],
     /// Seconds from the previous sample to this one (> 0).
     pub dt: f64,

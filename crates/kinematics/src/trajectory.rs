@@ -200,6 +200,7 @@ impl std::fmt::Display for Profile {
     profile_names()
 )]
 pub struct UnknownProfile {
+    /// The name as given.
     pub given: String,
 }
 
@@ -231,11 +232,19 @@ impl std::str::FromStr for Profile {
 #[derive(Debug, thiserror::Error)]
 pub enum InvalidTrajectory {
     #[error("the number of steps must be at least 1 (got 0)")]
+    /// Zero steps.
     NoSteps,
     #[error("the duration must be a positive number of seconds (got {0})")]
+    /// A duration that is not positive.
     Duration(f64),
+    /// A start or end value that is not finite.
     #[error("the {which} value must be a finite number (got {value})")]
-    Value { which: &'static str, value: f64 },
+    Value {
+        /// `start` or `end`.
+        which: &'static str,
+        /// The value.
+        value: f64,
+    },
     /// The input is not a freedom of the mechanism.
     #[error(transparent)]
     Input(KinematicsError),
@@ -255,6 +264,7 @@ pub struct TrajectorySpec {
     pub duration: f64,
     /// Number of steps N: N + 1 samples.
     pub steps: usize,
+    /// How the input moves between the end values.
     pub profile: Profile,
 }
 
@@ -287,7 +297,12 @@ pub enum StepFailure {
     #[error(
         "the {what} is not finite ({value}); the mechanism is at or near a singular configuration"
     )]
-    NonFinite { what: String, value: f64 },
+    NonFinite {
+        /// Which number.
+        what: String,
+        /// Its value.
+        value: f64,
+    },
 }
 
 /// A sample that failed: when, and why.
@@ -302,6 +317,7 @@ pub struct SampleError {
     pub approach: bool,
     /// The input label and the value it was being driven to.
     pub input: String,
+    /// The value it was being driven to.
     pub value: f64,
     /// Boxed to keep `Result`s small. (The message includes it; it is not repeated as the
     /// error's `source()`.)
@@ -456,6 +472,7 @@ impl<'k> Trajectory<'k> {
             .collect()
     }
 
+    /// What it does.
     pub fn spec(&self) -> &TrajectorySpec {
         &self.spec
     }

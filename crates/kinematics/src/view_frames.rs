@@ -26,6 +26,7 @@ pub const VERTEX_TOLERANCE: f64 = 1e-6;
 /// A body as the view draws it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewBody {
+    /// The body's name.
     pub name: String,
     /// Its vertices (indices into [`ViewFrames::vertex_names`]), one per site.
     pub vertices: Vec<usize>,
@@ -36,6 +37,7 @@ pub struct ViewBody {
 /// A quantity that labels the frames, e.g. the driven input (rad) or the time (s).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewQuantity {
+    /// Its name.
     pub name: String,
     /// SI unit symbol, or `deg` for an angle given in degrees.
     pub unit: String,
@@ -53,12 +55,15 @@ pub struct ViewFrame {
 /// The bars of a mechanism at a sequence of configurations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewFrames {
+    /// Every body drawn.
     pub bodies: Vec<ViewBody>,
     /// The ground body (index into `bodies`), when it is drawn in the world frame.
     pub ground: Option<usize>,
     /// Each vertex's name: the joints and points at it.
     pub vertex_names: Vec<String>,
+    /// What labels each frame.
     pub quantities: Vec<ViewQuantity>,
+    /// The configurations, in order.
     pub frames: Vec<ViewFrame>,
     /// The diagonal of the box around every vertex of every frame (m).
     pub size: f64,

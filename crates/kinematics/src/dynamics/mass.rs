@@ -16,7 +16,9 @@ use screwkit_screw::{Scalar, Transform, Twist, Wrench};
 /// (world frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassProperties<T: Scalar> {
+    /// kg.
     pub mass: T,
+    /// Centre of mass (m).
     pub com: Vector3<T>,
     /// About the centre of mass, world axes: `[[Ixx, −Ixy, −Ixz], …]` with Ixy = ∫ x y dm.
     pub inertia: Matrix3<T>,
@@ -32,6 +34,7 @@ impl<T: Scalar> MassProperties<T> {
         }
     }
 
+    /// No mass and no inertia.
     pub fn is_massless(&self) -> bool {
         self.mass.value() == 0.0 && self.inertia.iter().all(|x| x.value() == 0.0)
     }
@@ -73,8 +76,11 @@ impl<T: Scalar> MassProperties<T> {
 /// the world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpatialInertia<T: Scalar> {
+    /// kg.
     pub mass: T,
+    /// Centre of mass (m).
     pub com: Vector3<T>,
+    /// About the centre of mass (kg m²).
     pub inertia: Matrix3<T>,
 }
 

@@ -51,12 +51,16 @@ pub enum DynamicsError {
          configuration is singular, or a body needs a moment about a freedom nothing drives \
          (an idle spin with inertia)"
     )]
-    Unbalanced { residual: f64 },
+    Unbalanced {
+        /// The relative residual of the equilibrium equations.
+        residual: f64,
+    },
 }
 
 /// A mechanism's mass properties with what the reactions need of its geometry.
 #[derive(Debug, Clone)]
 pub struct InverseDynamics {
+    /// Every body's mass properties.
     pub mass: MassModel<f64>,
     /// Every joint's `at` point at the reference configuration (world frame).
     pub joint_at: Vec<Vector3<f64>>,

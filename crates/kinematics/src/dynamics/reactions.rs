@@ -41,6 +41,7 @@ const BALANCE_TOLERANCE: f64 = 1e-7;
 /// The wrench one joint transmits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reaction {
+    /// The joint's id.
     pub joint: String,
     /// The joint's `at` point in this configuration (world frame), where `moment` is taken.
     pub point: Vector3<f64>,
@@ -55,6 +56,7 @@ pub struct Reaction {
 /// Every joint's wrench, in file order, with the rank decision behind them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reactions {
+    /// One per joint.
     pub joints: Vec<Reaction>,
     /// Independent states of self-stress at this configuration (6·loops − rank).
     pub states: usize,
@@ -64,6 +66,7 @@ pub struct Reactions {
     pub tolerance: f64,
     /// σ/σ_max of the smallest singular value kept and the largest dropped: the gap.
     pub smallest_kept: Option<f64>,
+    /// σ/σ_max of the largest singular value dropped (`None` at full rank).
     pub largest_dropped: Option<f64>,
     /// Relative residual of the freedom equations.
     pub residual: f64,

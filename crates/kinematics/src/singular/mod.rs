@@ -143,6 +143,7 @@ impl Default for SingularOptions {
 /// A joint-rate direction, component by freedom label.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Tangent {
+    /// (freedom label, component), freedoms in order.
     pub components: Vec<(String, f64)>,
 }
 
@@ -170,6 +171,7 @@ pub struct StepRecord {
     pub residual: f64,
     /// |corrected − predicted| over the step length.
     pub relative_correction: f64,
+    /// Newton iterations of the corrector.
     pub iterations: usize,
     /// Rank of J at the corrected configuration.
     pub rank: usize,
@@ -184,6 +186,7 @@ pub struct Probe {
     pub direction: Vec<f64>,
     /// The freedom held at each corrector.
     pub held: String,
+    /// The corrector steps, in order.
     pub steps: Vec<StepRecord>,
     /// Every step converged close to its prediction.
     pub confirmed: bool,
@@ -196,6 +199,7 @@ pub struct Probe {
     #[serde(skip)]
     pub end: Vec<f64>,
     #[serde(skip)]
+    /// The tangent followed there.
     pub end_tangent: Vec<f64>,
 }
 
@@ -224,6 +228,7 @@ pub struct Branch {
     pub smallest_kept_sigma_nearby: f64,
     /// The second-order forms are degenerate along this branch (the test alone did not decide).
     pub second_order_degenerate: bool,
+    /// The probes that confirmed it.
     pub evidence: Vec<Probe>,
 }
 
@@ -237,6 +242,7 @@ pub struct SecondOrder {
     /// Largest |(I − J J⁺) b| over the polarised basis pairs, relative to the largest squared
     /// column norm of J: about 1e-16 at a regular point, of order 1 at a singular one.
     pub largest_form: f64,
+    /// Relative threshold of a nonzero form.
     pub tolerance: f64,
     /// Candidate directions (or subspaces) it proposed.
     pub candidates: usize,
@@ -249,14 +255,20 @@ pub struct FiniteMobility {
     pub first_order: usize,
     /// Dimension of the real motion through the configuration, idle freedoms included.
     pub finite: usize,
+    /// Whether the configuration is singular: the finite mobility differs from the first-order
+    /// one, or the rank of J changes nearby.
     pub singular: bool,
+    /// Freedoms that move only one body (idle spins).
     pub idle_freedoms: usize,
     /// Distinct non-idle motions through the configuration.
     pub branches: usize,
+    /// Rank of J here.
     pub rank_here: usize,
     /// The largest rank of J seen along the confirmed branches (None when nothing moves).
     pub rank_nearby: Option<usize>,
+    /// What the second-order test saw.
     pub second_order: SecondOrder,
+    /// Every branch, as `mobility` lists them (numbered from 1).
     pub branch_list: Vec<Branch>,
     /// A basis of the idle motions.
     pub idle: Vec<Tangent>,
