@@ -11,14 +11,16 @@
 
 pub mod dynamics;
 pub mod error;
+pub mod export;
 pub mod load;
 pub mod mechanism;
 pub mod mobility;
 pub mod simulate;
 pub mod solve;
+pub mod study;
 pub mod sweep;
 pub mod tolerance;
 
 pub use error::Error;
-pub use mechanism::{Mechanism, Solution, SolveRequest};
+pub use mechanism::{Mechanism, Solution, SolveRequest, SolveText};
 pub use mobility::MobilityAnalysis;
