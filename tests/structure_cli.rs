@@ -198,3 +198,124 @@ fn nonsense_structure_tables_point_at_the_value() {
         run(&["structure", &file]).input_error(&[message, &format!("bad.toml:{line}:")]);
     }
 }
+
+/// The portal frame with a load case pressing both knees down by `p` (N; negative lifts them).
+fn portal_pressed(dir: &TempDir, p: f64) -> String {
+    let text = std::fs::read_to_string(graph("portal-frame.toml")).unwrap();
+    let case = |at: &str| {
+        format!(
+            "\n[[structure.load]]\ncase = \"press\"\nat = \"{at}\"\nforce = [0, 0, {}]\n",
+            -p
+        )
+    };
+    dir.write("portal.toml", &format!("{text}{}{}", case("B"), case("C")))
+}
+
+#[test]
+fn portal_frame_buckling_matches_closed_forms() {
+    // Pressed at both knees the beam carries no axial force and each column exactly P. The
+    // lowest mode is out of the plane: both columns sway in y as cantilevers, the beam
+    // translating and twisting rigidly (it resists neither), P_cr = π²EI/(4h²). In the plane the
+    // sway mode has the fixed-base column with a rotational spring 6EI/b at the knee (the
+    // beam in double curvature): kh cot(kh) = −6h/b (Timoshenko & Gere, *Theory of Elastic
+    // Stability*, §2.8). Errors: 8 elements a member (h⁴: 2e-6 for the cantilever, tolerance
+    // 1e-5); the columns' axial shortening the closed forms ignore (P_cr/EA ≈ 5e-4 in the
+    // plane, measured −2.2e-4; tolerance 1e-3).
+    let dir = TempDir::new("portal-buckling");
+    let p = 10_000.0;
+    let file = portal_pressed(&dir, p);
+    let v = run(&[
+        "structure",
+        &file,
+        "--modes",
+        "0",
+        "--buckling",
+        "press",
+        "--buckling-modes",
+        "3",
+        "--json",
+    ])
+    .success()
+    .json();
+    let b = &v["buckling"];
+    assert_eq!(b["case"], "press");
+    assert_eq!(uint(b, "compressed_elements"), 16);
+    let (_, i) = tube();
+    let cantilever = PI * PI * E * i / (4.0 * HEIGHT * HEIGHT) / p;
+    let lambda = |k: usize| num(&b["modes"][k], "load_factor");
+    assert!(
+        rel(lambda(0), cantilever) < 1e-5,
+        "{} vs {cantilever}",
+        lambda(0)
+    );
+    // The first mode moves B and C alike along y (largest node translation 1).
+    for knee in ["B", "C"] {
+        let uy = b["modes"][0]["anchors"][knee]["displacement"][1]
+            .as_f64()
+            .unwrap();
+        assert!((uy.abs() - 1.0).abs() < 1e-6, "{knee}: {uy}");
+    }
+    let ratio = 6.0 * HEIGHT / SPAN;
+    let (mut lo, mut hi) = (PI / 2.0 + 1e-12, PI - 1e-12);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid / mid.tan() > -ratio {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let kh = 0.5 * (lo + hi);
+    let sway = kh * kh * E * i / (HEIGHT * HEIGHT) / p;
+    // The in-plane mode is the one whose knees move along x.
+    let in_plane = (0..3)
+        .find(|&k| {
+            b["modes"][k]["anchors"]["B"]["displacement"][0]
+                .as_f64()
+                .unwrap()
+                .abs()
+                > 0.9
+        })
+        .expect("an in-plane sway mode among the three lowest");
+    assert!(
+        rel(lambda(in_plane), sway) < 1e-3,
+        "{} vs {sway}",
+        lambda(in_plane)
+    );
+    // Text: the same factors.
+    let text = run(&["structure", &file, "--modes", "0", "--buckling", "press"])
+        .success()
+        .stdout
+        .clone();
+    assert!(
+        text.contains("buckling of case `press`") && text.contains("mode 1: λ = 1.6355"),
+        "{text}"
+    );
+}
+
+#[test]
+fn buckling_in_tension_and_of_an_unknown_case() {
+    let dir = TempDir::new("portal-buckling-tension");
+    let file = portal_pressed(&dir, -10_000.0);
+    let v = run(&[
+        "structure",
+        &file,
+        "--modes",
+        "0",
+        "--buckling",
+        "press",
+        "--json",
+    ])
+    .success()
+    .json();
+    let b = &v["buckling"];
+    assert_eq!(b["load_factors"].as_array().unwrap().len(), 0);
+    assert_eq!(uint(b, "compressed_elements"), 0);
+    assert!(
+        b["note"]
+            .as_str()
+            .unwrap()
+            .contains("no member is in compression")
+    );
+    run(&["structure", &file, "--buckling", "wind"]).input_error(&["--buckling wind", "`press`"]);
+}

@@ -252,6 +252,7 @@ pub enum Command {
         [[structure.load]]\n  \
         case = \"1g\"\n  \
         acceleration = [0, 0, -9.80665]   # self-weight of every member\n\n\
+        --buckling CASE: linear buckling of that load case. The case's loads give every member an         axial force N (static solution); its geometric stiffness K_G(N) softens members in         compression and stiffens those in tension, and (K + λ K_G) φ = 0 gives the load factors         λ: the case's loads times λ are the critical (bifurcation) loads, φ the buckling mode.         λ > 1 is the safety factor against buckling of the loads as given; λ < 1 means they         already exceed it. Linear buckling takes the deformation before buckling as small and         ignores imperfections and plasticity: real structures buckle at or below λ. A case whose         members are all in tension has no positive λ (said so, exit 0). The --buckling-modes         lowest (default 1) are printed with the anchors' motion in each mode (largest node         translation 1).\n\n\
         Example: screwkit structure graphs/portal-frame.toml --modes 4 --json"
     )]
     Structure(StructureArgs),
@@ -677,6 +678,15 @@ pub struct StructureArgs {
     /// How many of the lowest natural frequencies (0: none).
     #[arg(long, default_value_t = 6)]
     pub modes: usize,
+    /// Linear buckling of this load case: the load factors λ at which the case's loads, all
+    /// multiplied by λ, make the structure buckle (λ = 2: twice the loads buckle it; λ < 1:
+    /// the loads as given already exceed the critical load). From the case's member axial
+    /// forces (their geometric stiffness); a case whose members are all in tension has none.
+    #[arg(long, value_name = "CASE")]
+    pub buckling: Option<String>,
+    /// How many of the lowest positive load factors --buckling reports, with their mode shapes.
+    #[arg(long, value_name = "K", default_value_t = 1, requires = "buckling")]
+    pub buckling_modes: usize,
     /// Print one JSON object (fields as in the contract) instead of text.
     #[arg(long)]
     pub json: bool,

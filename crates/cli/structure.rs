@@ -1,5 +1,6 @@
 //! `screwkit structure`: the latched mechanism as a 3D frame — statics of every load case, the
-//! lowest natural frequencies, and the equilibrium-matrix counts (contract: structure.md).
+//! lowest natural frequencies, the equilibrium-matrix counts (contract: structure.md) and,
+//! with --buckling, the critical load factors of one case (docs/structure.md).
 
 use crate::args::{GraphArgs, StructureArgs};
 use crate::commands::{kinematics_error, load};
@@ -7,12 +8,12 @@ use crate::diagnostics::CliError;
 use crate::solve::{assignment, choose_inputs, per_input};
 use screwkit_graph::{Mechanism, Source, Topology};
 use screwkit_kinematics::Kinematics;
-use screwkit_structure::StaticSolution;
 use screwkit_structure::equilibrium::EquilibriumAnalysis;
 use screwkit_structure::from_mechanism::{BuildError, MechanismStructure, build};
 use screwkit_structure::results::{
-    AnalysisError, CaseSummary, analyse, case_summary, max_stress, node_name,
+    AnalysisError, CaseSummary, analyse_with, case_summary, max_stress, node_name,
 };
+use screwkit_structure::{BucklingSolution, StaticSolution};
 use serde_json::{Map, Value, json};
 
 /// The structure of a graph file at the configuration `solve` reaches with `set` (shared with
@@ -48,7 +49,26 @@ pub fn analysed_structure(
 
 pub fn structure(a: StructureArgs) -> Result<(), CliError> {
     let (source, m, s) = analysed_structure(&a.graph, &a.set)?;
-    let result = analyse(&s, a.modes).map_err(|e| match e {
+    if let Some(case) = &a.buckling
+        && !s.model.cases.iter().any(|c| &c.name == case)
+    {
+        let names: Vec<String> = s
+            .model
+            .cases
+            .iter()
+            .map(|c| format!("`{}`", c.name))
+            .collect();
+        return Err(CliError::input(
+            format!("{}: --buckling {case}: no such load case", source.name),
+            if names.is_empty() {
+                "the file has no [[structure.load]]: add a load case to buckle".to_string()
+            } else {
+                format!("the file's load cases: {}", names.join(", "))
+            },
+        ));
+    }
+    let buckling = a.buckling.as_deref().map(|c| (c, a.buckling_modes));
+    let result = analyse_with(&s, a.modes, buckling).map_err(|e| match e {
         AnalysisError::Mechanism(message) => {
             CliError::compute(format!("{}: {message}", source.name))
         }
@@ -75,6 +95,9 @@ pub fn structure(a: StructureArgs) -> Result<(), CliError> {
         });
         let o = v.as_object_mut().expect("object");
         o.insert("links".into(), s.model.links.len().into());
+        if let Some(b) = &result.buckling {
+            o.insert("buckling".into(), buckling_json(&s, b));
+        }
         if let Some(eq) = eq {
             o.insert(
                 "equilibrium".into(),
@@ -101,8 +124,86 @@ pub fn structure(a: StructureArgs) -> Result<(), CliError> {
                 &result.frequencies
             )
         );
+        if let Some(b) = &result.buckling {
+            print!("{}", buckling_text(&s, b));
+        }
     }
     Ok(())
+}
+
+/// Why a buckling analysis has no load factor.
+fn no_buckling_note(b: &BucklingSolution) -> String {
+    if b.compressed == 0 {
+        format!(
+            "no positive load factor: no member is in compression under case `{}`, so it cannot buckle (the loads reversed might)",
+            b.case
+        )
+    } else {
+        format!(
+            "no positive load factor: the compression of {} elements under case `{}` is outweighed by the tension elsewhere in every mode found",
+            b.compressed, b.case
+        )
+    }
+}
+
+/// The load factors and, per mode, the anchors' motion (largest node translation 1).
+fn buckling_json(s: &MechanismStructure, b: &BucklingSolution) -> Value {
+    let modes: Vec<Value> = b
+        .modes
+        .iter()
+        .map(|m| {
+            let mut anchors = Map::new();
+            for (_, id, n) in &s.anchors {
+                let d = m.shape[n.0];
+                anchors.insert(
+                    id.clone(),
+                    json!({"displacement": &d[..3], "rotation": &d[3..]}),
+                );
+            }
+            json!({"load_factor": m.load_factor, "residual": m.residual, "anchors": anchors})
+        })
+        .collect();
+    let mut v = json!({
+        "case": b.case,
+        "compressed_elements": b.compressed,
+        "load_factors": b.modes.iter().map(|m| m.load_factor).collect::<Vec<_>>(),
+        "modes": modes,
+    });
+    if b.modes.is_empty() {
+        v.as_object_mut()
+            .expect("object")
+            .insert("note".into(), no_buckling_note(b).into());
+    }
+    v
+}
+
+fn buckling_text(s: &MechanismStructure, b: &BucklingSolution) -> String {
+    let mut out = format!(
+        "\nbuckling of case `{}` ({} elements in compression)\n",
+        b.case, b.compressed
+    );
+    if b.modes.is_empty() {
+        out.push_str(&format!("  {}\n", no_buckling_note(b)));
+        return out;
+    }
+    out.push_str("  the case's loads times λ buckle the structure (linear buckling)\n");
+    for (i, m) in b.modes.iter().enumerate() {
+        // The anchor that moves most in the mode, to say where it buckles.
+        let at = s
+            .anchors
+            .iter()
+            .map(|(_, id, n)| (id, m.shape[n.0][..3].iter().map(|x| x * x).sum::<f64>()))
+            .max_by(|a, c| a.1.total_cmp(&c.1))
+            .map(|(id, _)| id.as_str())
+            .unwrap_or("-");
+        out.push_str(&format!(
+            "  mode {}: λ = {:.6e}  (residual {:.1e}; anchor moving most: {at})\n",
+            i + 1,
+            m.load_factor,
+            m.residual
+        ));
+    }
+    out
 }
 
 /// Per anchor: translation and rotation; per supported node: the reaction.

@@ -324,11 +324,11 @@ fn assemble(
     model: &Model,
     map: &DofMap,
     frames: &[Frame],
-    matrix: impl Fn(&Frame) -> Matrix12,
+    matrix: impl Fn(usize, &Frame) -> Matrix12,
 ) -> Result<(Csc, Csc), StructureError> {
     let (mut ff, mut sf) = (Vec::with_capacity(144 * model.elements.len()), Vec::new());
-    for (e, f) in model.elements.iter().zip(frames) {
-        let k = matrix(f);
+    for (i, (e, f)) in model.elements.iter().zip(frames).enumerate() {
+        let k = matrix(i, f);
         // An element between two independent nodes: its twelve freedoms are reduced ones.
         if let Some(idx) = map.direct_rows(e.nodes) {
             scatter(&idx, |p, q| k[(p, q)], map.free, &mut ff, &mut sf);
@@ -347,7 +347,7 @@ fn assemble(
 
 pub fn stiffness(model: &Model, map: &DofMap) -> Result<Assembled, StructureError> {
     let frames = frames(model)?;
-    let (k_ff, k_sf) = assemble(model, map, &frames, |f| f.global_stiffness())?;
+    let (k_ff, k_sf) = assemble(model, map, &frames, |_, f| f.global_stiffness())?;
     Ok(Assembled { k_ff, k_sf, frames })
 }
 
@@ -357,7 +357,21 @@ pub fn mass(
     map: &DofMap,
     frames: &[Frame],
 ) -> Result<SparseColMat<usize, f64>, StructureError> {
-    Ok(assemble(model, map, frames, |f| f.global_mass())?.0)
+    Ok(assemble(model, map, frames, |_, f| f.global_mass())?.0)
+}
+
+/// Geometric stiffness on the free freedoms of the elements' axial forces `axial` (N, tension
+/// positive; one per element).
+pub fn geometric_stiffness(
+    model: &Model,
+    map: &DofMap,
+    frames: &[Frame],
+    axial: &[f64],
+) -> Result<SparseColMat<usize, f64>, StructureError> {
+    Ok(assemble(model, map, frames, |i, f| {
+        f.global_geometric_stiffness(axial[i])
+    })?
+    .0)
 }
 
 /// Reduced load vector of a case over all reduced freedoms (free then fixed), and the world

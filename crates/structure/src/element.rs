@@ -166,6 +166,49 @@ impl Frame {
         out
     }
 
+    /// The 12×12 geometric stiffness in local axes of an axial force `p` (N, tension
+    /// positive), constant along the element: the second variation of p/2 ∫ (u'² + v'² + w'² +
+    /// (I_p/A) θₓ'²) dx with the cubic Hermite bending and linear axial and torsion shape
+    /// functions — the consistent geometric stiffness of McGuire, Gallagher & Ziemian (2000,
+    /// *Matrix Structural Analysis*, 2nd ed., eq. 9.18) with its end-moment terms dropped. The torsional term is the Wagner effect of a doubly symmetric
+    /// section (I_p/A = r₀²). The bending terms are the Euler–Bernoulli ones also for a
+    /// Timoshenko element: shear lowers the critical load through its stiffness, K, only.
+    pub fn local_geometric_stiffness(&self, p: f64) -> Matrix12 {
+        let l = self.length;
+        let s = &self.section;
+        let mut k = Matrix12::zeros();
+        place2(&mut k, [0, 6], p / l);
+        place2(&mut k, [3, 9], p * s.polar_moment() / (s.area() * l));
+        let c = p / (30.0 * l);
+        let plane = c * Matrix4::new(
+            36.0,
+            3.0 * l,
+            -36.0,
+            3.0 * l, //
+            3.0 * l,
+            4.0 * l * l,
+            -3.0 * l,
+            -l * l, //
+            -36.0,
+            -3.0 * l,
+            36.0,
+            -3.0 * l, //
+            3.0 * l,
+            -l * l,
+            -3.0 * l,
+            4.0 * l * l,
+        );
+        place4(&mut k, [1, 5, 7, 11], &plane, false);
+        place4(&mut k, [2, 4, 8, 10], &plane, true);
+        k
+    }
+
+    /// [`Frame::local_geometric_stiffness`] in world axes.
+    pub fn global_geometric_stiffness(&self, p: f64) -> Matrix12 {
+        let t = self.transformation();
+        t.transpose() * self.local_geometric_stiffness(p) * t
+    }
+
     pub fn global_stiffness(&self) -> Matrix12 {
         let t = self.transformation();
         t.transpose() * self.local_stiffness() * t

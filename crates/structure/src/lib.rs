@@ -3,8 +3,8 @@
 //! **Owns**: cross-sections ([`section`]) and materials ([`material`]); the 3D frame element,
 //! Timoshenko or Euler–Bernoulli, with consistent mass and loads ([`element`]); the model of
 //! nodes, elements, links (joints as released relative motions, rigid offsets), supports and
-//! load cases ([`model`]); sparse assembly with faer ([`assembly`]); linear static and modal
-//! analysis with mechanism detection ([`analysis`]); and the equilibrium-matrix analysis of
+//! load cases ([`model`]); sparse assembly with faer ([`assembly`]); linear static, modal and
+//! linear buckling analysis with mechanism detection ([`analysis`]); and the equilibrium-matrix analysis of
 //! Pellegrino & Calladine — mechanisms and states of self-stress ([`equilibrium`]); and the mass
 //! properties of bodies built of uniform members, for the inverse dynamics ([`mass`]);
 //! and the compliant joint wrenches of a moving overconstrained mechanism ([`reactions`]).
@@ -30,13 +30,16 @@ pub mod reactions;
 pub mod results;
 pub mod section;
 
-pub use analysis::{ModalOptions, ModalSolution, Mode, StaticSolution, modal, solve_static};
+pub use analysis::{
+    BucklingMode, BucklingOptions, BucklingSolution, ModalOptions, ModalSolution, Mode,
+    StaticSolution, buckling, modal, solve_static,
+};
 pub use element::BeamTheory;
 pub use equilibrium::{EquilibriumAnalysis, EquilibriumOptions, equilibrium};
 pub use error::{Freedom, Motion, StructureError};
 pub use material::Material;
 pub use model::{Element, ElementId, LinkId, LoadCase, Model, NodeId};
-pub use results::{AnalysisError, CaseSummary, StructureAnalysis, analyse};
+pub use results::{AnalysisError, CaseSummary, StructureAnalysis, analyse, analyse_with};
 pub use section::Section;
 
 /// Names of a node's six freedoms, in order.

@@ -3,8 +3,12 @@
 //! that is a mechanism. `screwkit structure` prints it; a paper's `task = "structure"` study
 //! answers claims from it. The numbers and the messages are made here, once.
 
+use crate::analysis::buckling::unknown_case;
 use crate::analysis::factor::Factor;
-use crate::analysis::{ModalOptions, StaticSolution, modal_on, solve_static_on};
+use crate::analysis::{
+    BucklingOptions, BucklingSolution, ModalOptions, StaticSolution, buckling_on, modal_on,
+    solve_static_on,
+};
 use crate::assembly::{self, DofMap};
 use crate::equilibrium::{EquilibriumAnalysis, EquilibriumOptions, equilibrium};
 use crate::error::{Freedom, StructureError};
@@ -22,6 +26,8 @@ pub struct StructureAnalysis {
     pub frequencies: Vec<f64>,
     /// Total mass (kg).
     pub mass: f64,
+    /// The linear buckling analysis of the case asked for, if any.
+    pub buckling: Option<BucklingSolution>,
 }
 
 /// Why a structure could not be analysed.
@@ -37,6 +43,21 @@ pub enum AnalysisError {
 /// Statics of every case, the `modes` lowest frequencies (none for 0) and the equilibrium
 /// counts. A structure that is a mechanism is refused before anything is solved.
 pub fn analyse(s: &MechanismStructure, modes: usize) -> Result<StructureAnalysis, AnalysisError> {
+    analyse_with(s, modes, None)
+}
+
+/// [`analyse`], and with `buckling` = (case, k) the `k` lowest positive load factors of that
+/// load case, on the same factorisation.
+pub fn analyse_with(
+    s: &MechanismStructure,
+    modes: usize,
+    buckling: Option<(&str, usize)>,
+) -> Result<StructureAnalysis, AnalysisError> {
+    if let Some((case, _)) = buckling
+        && !s.model.cases.iter().any(|c| c.name == case)
+    {
+        return Err(unknown_case(&s.model, case).into());
+    }
     let eq = match equilibrium(&s.model, &EquilibriumOptions::default()) {
         Ok(eq) => Some(eq),
         Err(StructureError::TooLarge { .. }) => None,
@@ -47,9 +68,10 @@ pub fn analyse(s: &MechanismStructure, modes: usize) -> Result<StructureAnalysis
     {
         return Err(AnalysisError::Mechanism(mechanism_message(s, eq)));
     }
-    // One assembly and one factorisation of the stiffness for the statics and the modes.
-    let (statics, frequencies) = if s.model.cases.is_empty() && modes == 0 {
-        (Vec::new(), Vec::new())
+    // One assembly and one factorisation of the stiffness for the statics, the modes and the
+    // buckling.
+    let (statics, frequencies, buckled) = if s.model.cases.is_empty() && modes == 0 {
+        (Vec::new(), Vec::new(), None)
     } else {
         let map = DofMap::new(&s.model)?;
         let asm = assembly::stiffness(&s.model, &map)?;
@@ -70,7 +92,23 @@ pub fn analyse(s: &MechanismStructure, modes: usize) -> Result<StructureAnalysis
                 .map_err(|e| mechanism_or(e, s))?;
             m.modes.iter().map(|x| x.frequency).collect()
         };
-        (statics, frequencies)
+        let buckled = match buckling {
+            None => None,
+            Some((case, k)) => {
+                let solution = statics
+                    .iter()
+                    .find(|c| c.case == case)
+                    .expect("checked above");
+                let options = BucklingOptions {
+                    modes: k,
+                    ..BucklingOptions::default()
+                };
+                Some(buckling_on(
+                    &s.model, &map, &asm, &factor, solution, &options,
+                )?)
+            }
+        };
+        (statics, frequencies, buckled)
     };
     let mass = s.model.mass()?;
     Ok(StructureAnalysis {
@@ -78,6 +116,7 @@ pub fn analyse(s: &MechanismStructure, modes: usize) -> Result<StructureAnalysis
         statics,
         frequencies,
         mass,
+        buckling: buckled,
     })
 }
 

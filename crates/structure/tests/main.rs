@@ -3,6 +3,7 @@
 //! (`cargo test -p screwkit-structure --test integration FILE::` runs one file). The last test
 //! fails when a file is not listed below: such a file would compile into nothing and never run.
 
+mod buckling;
 mod elements;
 mod equilibrium;
 mod identity;

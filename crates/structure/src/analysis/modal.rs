@@ -117,11 +117,17 @@ pub fn modal_on(
             &own
         }
     };
-    let (mu, x, iterations, subspace) = block_krylov(factor, &m, k_wanted, options)?;
+    let pencil = Pencil {
+        factor,
+        inner: &m,
+        operand: None,
+    };
+    let (theta, x, iterations, subspace) =
+        block_krylov(&pencil, k_wanted, options.tolerance, options.max_iterations)?;
     let modes = (0..k_wanted)
         .map(|i| {
             let phi = x[i].clone();
-            let omega2 = (mu[i] + options.shift).max(0.0);
+            let omega2 = (1.0 / theta[i] + options.shift).max(0.0);
             let kphi = matvec(&asm.k_ff, &phi);
             let mphi = matvec(&m, &phi);
             let norm = |v: &mut dyn Iterator<Item = f64>| v.map(|a| a * a).sum::<f64>().sqrt();
@@ -238,6 +244,22 @@ impl Basis {
     }
 }
 
+/// The symmetric eigenproblem [`block_krylov`] solves: the largest eigenvalues θ of
+/// A = F⁻¹ B, F the factored matrix, self-adjoint in the inner product of `inner` = W
+/// (positive definite, with W A symmetric). Modes: F = K − σM, B = W = M, θ = 1/(ω² − σ), all
+/// positive. Buckling: F = W = K, B = −K_G, θ = 1/λ, of either sign.
+pub(crate) struct Pencil<'a> {
+    pub factor: &'a Factor,
+    pub inner: &'a SparseColMat<usize, f64>,
+    /// B when it is not W: the matrix and the factor it is scaled by.
+    pub operand: Option<(&'a SparseColMat<usize, f64>, f64)>,
+}
+
+/// With an `operand` (B ≠ W, indefinite) a Ritz value at most this times the largest |θ|
+/// counts as zero: roundoff in B, not an eigenvalue; its change is measured against that
+/// largest |θ| and its residual is not required.
+const INDEFINITE_FLOOR: f64 = 1e-10;
+
 /// The `k` largest eigenvalues θ of A = (K − σM)⁻¹M, θ = 1/(ω² − σ), by block Krylov
 /// iteration: block Lanczos with full reorthogonalisation in the M inner product (Grimes, Lewis
 /// & Simon 1994, *SIAM J. Matrix Anal. Appl.* 15, 228), a block of b = max(k, 2) vectors, so
@@ -245,20 +267,22 @@ impl Basis {
 /// basis (T = Qᵀ M Z, Z = A Q) after every block step. Converged when each wanted μ = 1/θ
 /// changed by at most `tolerance` relative to itself in the last step and each Ritz pair's
 /// residual ‖A y − θ y‖_M / θ is at most 10⁻³ √tolerance (floor 10⁻¹³). The basis restarts
-/// from the current Ritz vectors when it would pass max(12 b, 60) vectors. Returns μ ascending,
-/// the modes (A y, M-normalised: one more inverse iteration, free), the block steps and the
-/// largest basis.
+/// from the current Ritz vectors when it would pass max(12 b, 60) vectors. Written here with
+/// the modal names (M is W, (K − σM)⁻¹ is F⁻¹); see [`Pencil`] for the buckling problem.
+/// Returns θ descending, the modes (A y, W-normalised: one more inverse iteration, free), the
+/// block steps and the largest basis.
 #[allow(clippy::type_complexity)]
-fn block_krylov(
-    factor: &Factor,
-    m: &SparseColMat<usize, f64>,
+pub(crate) fn block_krylov(
+    pencil: &Pencil,
     k: usize,
-    options: &ModalOptions,
+    tolerance: f64,
+    max_iterations: usize,
 ) -> Result<(Vec<f64>, Vec<Vec<f64>>, usize, usize), StructureError> {
+    let (factor, m) = (pencil.factor, pencil.inner);
     let n = m.nrows();
     let b = k.max(2).min(n);
     let max_basis = (12 * b).max(60).min(n);
-    let residual_tolerance = (1e-3 * options.tolerance.sqrt()).max(1e-13);
+    let residual_tolerance = (1e-3 * tolerance.sqrt()).max(1e-13);
     let mut start = start_vectors(n, b, 11);
     let (mut steps, mut largest) = (0, 0);
     let mut previous: Option<Vec<f64>> = None;
@@ -279,7 +303,22 @@ fn block_krylov(
                 }
             } else {
                 steps += 1;
-                let mut rhs = basis.mq.columns(expanded, fresh).into_owned();
+                let mut rhs = match pencil.operand {
+                    None => basis.mq.columns(expanded, fresh).into_owned(),
+                    Some((b, c)) => {
+                        let mut r = DMatrix::zeros(n, fresh);
+                        for j in 0..fresh {
+                            let q: Vec<f64> =
+                                basis.q.column(expanded + j).iter().copied().collect();
+                            let bq = matvec(b, &q);
+                            r.column_mut(j)
+                                .iter_mut()
+                                .zip(bq)
+                                .for_each(|(x, y)| *x = c * y);
+                        }
+                        r
+                    }
+                };
                 factor.solve_in_place(&mut rhs);
                 z.columns_mut(expanded, fresh).copy_from(&rhs);
                 let e = expanded + fresh;
@@ -303,21 +342,37 @@ fn block_krylov(
             order.sort_by(|&a, &c| eig.eigenvalues[c].total_cmp(&eig.eigenvalues[a]));
             let keep = b.min(e);
             let theta: Vec<f64> = order[..keep].iter().map(|&i| eig.eigenvalues[i]).collect();
-            if theta[..k].iter().any(|&t| t.is_nan() || t <= 0.0) {
+            if theta[..k].iter().any(|t| t.is_nan())
+                || pencil.operand.is_none() && theta[..k].iter().any(|&t| t <= 0.0)
+            {
                 return Err(StructureError::Numerical(
                     "the shifted stiffness is not positive definite on the Krylov space of the modal analysis".into(),
                 ));
             }
-            let mu: Vec<f64> = theta[..k].iter().map(|t| 1.0 / t).collect();
+            // The Ritz values that count as nonzero (all of them for the modes).
+            let scale = eig.eigenvalues.iter().fold(0.0f64, |a, t| a.max(t.abs()));
+            let floor = match pencil.operand {
+                None => 0.0,
+                Some(_) => INDEFINITE_FLOOR * scale,
+            };
+            let wanted = |t: f64| t > floor;
             if let Some(prev) = &previous {
                 change = (0..k)
-                    .map(|i| (mu[i] - prev[i]).abs() / mu[i].abs().max(f64::MIN_POSITIVE))
+                    .map(|i| {
+                        let (t, p): (f64, f64) = (theta[i], prev[i]);
+                        if wanted(t) && wanted(p) {
+                            // The eigenvalue μ = 1/θ relative to itself.
+                            (1.0 / t - 1.0 / p).abs() / (1.0 / t).abs().max(f64::MIN_POSITIVE)
+                        } else {
+                            (t - p).abs() / scale.max(f64::MIN_POSITIVE)
+                        }
+                    })
                     .fold(0.0, f64::max);
             }
-            previous = Some(mu.clone());
+            previous = Some(theta[..k].to_vec());
             let full = basis.len + b > max_basis;
-            if !(exhausted || full || change <= options.tolerance) {
-                if steps >= options.max_iterations {
+            if !(exhausted || full || change <= tolerance) {
+                if steps >= max_iterations {
                     break None;
                 }
                 continue;
@@ -328,6 +383,9 @@ fn block_krylov(
             let ay = z.columns(0, e) * &s;
             let mut worst = 0.0f64;
             for (r, th) in theta.iter().enumerate().take(k) {
+                if !wanted(*th) {
+                    continue;
+                }
                 let res: Vec<f64> = ay
                     .column(r)
                     .iter()
@@ -340,7 +398,7 @@ fn block_krylov(
                     .sqrt();
                 worst = worst.max(norm / th);
             }
-            if exhausted || (change <= options.tolerance && worst <= residual_tolerance) {
+            if exhausted || (change <= tolerance && worst <= residual_tolerance) {
                 let modes = (0..k)
                     .map(|r| {
                         let v: Vec<f64> = ay.column(r).iter().copied().collect();
@@ -351,10 +409,10 @@ fn block_krylov(
                         v.into_iter().map(|x| x / norm).collect()
                     })
                     .collect();
-                return Ok((mu, modes, steps, largest));
+                return Ok((theta[..k].to_vec(), modes, steps, largest));
             }
             change = change.max(worst);
-            if steps >= options.max_iterations {
+            if steps >= max_iterations {
                 break None;
             }
             if full {
@@ -367,7 +425,7 @@ fn block_krylov(
                 return Err(StructureError::NotConverged {
                     iterations: steps,
                     change,
-                    tolerance: options.tolerance,
+                    tolerance,
                 });
             }
         }
