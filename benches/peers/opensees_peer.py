@@ -69,7 +69,7 @@ def ring_text(on_hubs):
     return text
 
 
-def models(work: Path):
+def models(work: Path, ring_modes=RING_MODES):
     """(name, graph file, description, modes) of every compared model (modes None: --modes)."""
     unit = work / "tsdam-unit-structure.toml"
     unit.write_text((ROOT / "graphs" / "tsdam-unit-latched.toml").read_text() + UNIT_STRUCTURE)
@@ -81,8 +81,8 @@ def models(work: Path):
     return [
         ("portal", ROOT / "graphs" / "portal-frame.toml", "graphs/portal-frame.toml", None),
         ("tsdam-unit", unit, "graphs/tsdam-unit-latched.toml + [structure] (opensees_peer.py)", None),
-        ("ring24", ring, f"graphs/tsdam-ring-latched.toml, {where}, held at hubB#1", RING_MODES),
-        ("ring24-hubs", hubs, f"graphs/tsdam-ring-latched.toml, {where}, on every bottom hub", RING_MODES),
+        ("ring24", ring, f"graphs/tsdam-ring-latched.toml, {where}, held at hubB#1", ring_modes),
+        ("ring24-hubs", hubs, f"graphs/tsdam-ring-latched.toml, {where}, on every bottom hub", ring_modes),
     ]
 
 
@@ -169,6 +169,10 @@ def main(argv=None):
     ap.add_argument("--screwkit", default=str(ROOT / "target" / "release" / "screwkit"))
     ap.add_argument("--work", default=str(ROOT / "target" / "peers"), help="where scripts and models go")
     ap.add_argument("--modes", type=int, default=6)
+    ap.add_argument("--ring-modes", type=int, default=RING_MODES,
+                    help="modes of the two 24-unit rings (0: statics only; OpenSeesPy's eigen "
+                    "has only the band -genBandArpack and the dense -fullGenLapack, and with 10 "
+                    "modes it did not finish the ring in 30 min, at 16 GB resident)")
     ap.add_argument("--repeat", type=int, default=5, help="timed runs of each command after a warm-up")
     ap.add_argument("--tolerance", type=float, default=1e-6)
     ap.add_argument("--timeout", type=float, default=300)
@@ -177,7 +181,7 @@ def main(argv=None):
     work = Path(a.work)
     work.mkdir(parents=True, exist_ok=True)
     results, errors = [], {}
-    for name, file, desc, modes in models(work):
+    for name, file, desc, modes in models(work, a.ring_modes):
         if a.models and name not in a.models:
             continue
         try:

@@ -8,7 +8,7 @@
 use crate::element::{Frame, Matrix12, Vector12};
 use crate::error::{Freedom, StructureError};
 use crate::model::{ElementId, LinkId, LoadCase, Model, NodeId};
-use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use nalgebra::DMatrix;
 
 /// The sparse matrix type of every assembled operator.
@@ -31,6 +31,12 @@ impl DofMap {
         let n = model.nodes.len();
         let mut slave_of: Vec<Option<usize>> = vec![None; n];
         for (k, l) in model.links.iter().enumerate() {
+            if let Some(first) = slave_of[l.slave.0] {
+                return Err(StructureError::Model(format!(
+                    "node {} already follows a master (link {first}); a node has at most one",
+                    l.slave.0
+                )));
+            }
             slave_of[l.slave.0] = Some(k);
         }
         let mut fixed = vec![[false; 6]; n];
@@ -238,22 +244,33 @@ pub fn frames(model: &Model) -> Result<Vec<Frame>, StructureError> {
         .collect()
 }
 
+/// One entry of an element matrix on its way into a CSC matrix: 16 bytes where faer's
+/// `Triplet<usize, usize, f64>` takes 24 — a 200,000-element frame makes 28 million of them.
+#[derive(Clone, Copy)]
+struct Entry {
+    row: u32,
+    col: u32,
+    val: f64,
+}
+
 /// A CSC matrix from triplets, duplicates summed: a counting sort by column, then each column
 /// sorted by row (a few dozen entries). Several times faster than faer's general
 /// `try_new_from_triplets` on the tens of millions of triplets of a large frame.
 fn build(
     n_rows: usize,
     n_cols: usize,
-    t: &[Triplet<usize, usize, f64>],
+    t: &[Entry],
 ) -> Result<SparseColMat<usize, f64>, StructureError> {
-    if t.iter().any(|x| x.row >= n_rows || x.col >= n_cols) {
+    if t.iter()
+        .any(|x| x.row as usize >= n_rows || x.col as usize >= n_cols)
+    {
         return Err(StructureError::Numerical(
             "sparse assembly: a triplet outside the matrix".into(),
         ));
     }
     let mut start = vec![0usize; n_cols + 1];
     for x in t {
-        start[x.col + 1] += 1;
+        start[x.col as usize + 1] += 1;
     }
     for j in 0..n_cols {
         start[j + 1] += start[j];
@@ -262,10 +279,11 @@ fn build(
     let mut vals = vec![0.0f64; t.len()];
     let mut next = start.clone();
     for x in t {
-        let p = next[x.col];
-        rows[p] = x.row;
+        let c = x.col as usize;
+        let p = next[c];
+        rows[p] = x.row as usize;
         vals[p] = x.val;
-        next[x.col] += 1;
+        next[c] += 1;
     }
     let mut col_ptr = vec![0usize; n_cols + 1];
     let mut pairs: Vec<(usize, f64)> = Vec::new();
@@ -298,8 +316,8 @@ fn scatter(
     idx: &[usize],
     value: impl Fn(usize, usize) -> f64,
     free: usize,
-    ff: &mut Vec<Triplet<usize, usize, f64>>,
-    sf: &mut Vec<Triplet<usize, usize, f64>>,
+    ff: &mut Vec<Entry>,
+    sf: &mut Vec<Entry>,
 ) {
     for (q, &j) in idx.iter().enumerate() {
         if j >= free {
@@ -311,9 +329,17 @@ fn scatter(
                 continue;
             }
             if i < free {
-                ff.push(Triplet::new(i, j, v));
+                ff.push(Entry {
+                    row: i as u32,
+                    col: j as u32,
+                    val: v,
+                });
             } else {
-                sf.push(Triplet::new(i - free, j, v));
+                sf.push(Entry {
+                    row: (i - free) as u32,
+                    col: j as u32,
+                    val: v,
+                });
             }
         }
     }
@@ -326,6 +352,12 @@ fn assemble(
     frames: &[Frame],
     matrix: impl Fn(usize, &Frame) -> Matrix12,
 ) -> Result<(Csc, Csc), StructureError> {
+    if map.free + map.fixed > u32::MAX as usize {
+        return Err(StructureError::Numerical(format!(
+            "sparse assembly: {} freedoms, above the 2³² an assembly entry indexes",
+            map.free + map.fixed
+        )));
+    }
     let (mut ff, mut sf) = (Vec::with_capacity(144 * model.elements.len()), Vec::new());
     for (i, (e, f)) in model.elements.iter().zip(frames).enumerate() {
         let k = matrix(i, f);

@@ -205,18 +205,41 @@ impl Frame {
 
     /// [`Frame::local_geometric_stiffness`] in world axes.
     pub fn global_geometric_stiffness(&self, p: f64) -> Matrix12 {
-        let t = self.transformation();
-        t.transpose() * self.local_geometric_stiffness(p) * t
+        self.to_world(&self.local_geometric_stiffness(p))
     }
 
     pub fn global_stiffness(&self) -> Matrix12 {
-        let t = self.transformation();
-        t.transpose() * self.local_stiffness() * t
+        self.to_world(&self.local_stiffness())
     }
 
     pub fn global_mass(&self) -> Matrix12 {
-        let t = self.transformation();
-        t.transpose() * self.local_mass() * t
+        self.to_world(&self.local_mass())
+    }
+
+    /// Λᵀ A Λ for a local matrix A, by its 3×3 blocks (Λ is block diagonal): a quarter of the
+    /// work of the 12×12 products, which the assembly of 200,000 elements feels.
+    fn to_world(&self, a: &Matrix12) -> Matrix12 {
+        let r = &self.rotation;
+        let rt = r.transpose();
+        let mut out = Matrix12::zeros();
+        for i in 0..4 {
+            for j in 0..4 {
+                let block: Matrix3<f64> = a.fixed_view::<3, 3>(3 * i, 3 * j).into_owned();
+                out.fixed_view_mut::<3, 3>(3 * i, 3 * j)
+                    .copy_from(&(rt * block * r));
+            }
+        }
+        out
+    }
+
+    /// Λ v: twelve end values from world to local axes.
+    pub fn to_local(&self, v: &Vector12) -> Vector12 {
+        blockwise(&self.rotation, v)
+    }
+
+    /// Λᵀ v: twelve end values from local to world axes.
+    pub fn from_local(&self, v: &Vector12) -> Vector12 {
+        blockwise(&self.rotation.transpose(), v)
     }
 
     /// Consistent nodal loads (local axes) of a uniform load `q` per unit length given in local
@@ -242,7 +265,7 @@ impl Frame {
     /// (m/s², world): the distributed load ρA·a.
     pub fn self_weight(&self, a: &Vector3<f64>) -> Vector12 {
         let q = self.rotation * (a * (self.material.rho * self.section.area()));
-        self.transformation().transpose() * self.local_uniform_load(&q)
+        self.from_local(&self.local_uniform_load(&q))
     }
 
     /// End forces on the element (local axes) of its six independent internal forces
@@ -268,6 +291,16 @@ impl Frame {
         }
         b
     }
+}
+
+/// The rotation `r` applied to each of the four 3-vectors of `v`.
+fn blockwise(r: &Matrix3<f64>, v: &Vector12) -> Vector12 {
+    let mut out = Vector12::zeros();
+    for b in 0..4 {
+        let part: Vector3<f64> = v.fixed_rows::<3>(3 * b).into_owned();
+        out.fixed_rows_mut::<3>(3 * b).copy_from(&(r * part));
+    }
+    out
 }
 
 /// Bending stiffness of one plane, freedoms (v1, θ1, v2, θ2) with θ = dv/dx.

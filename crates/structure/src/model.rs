@@ -123,6 +123,20 @@ pub struct Model {
     /// Fixed freedoms per node (ux uy uz rx ry rz); only independent nodes may be supported.
     pub supports: Vec<(NodeId, [bool; 6])>,
     pub cases: Vec<LoadCase>,
+    /// Which nodes already follow a master: [`Model::add_link`]'s check without a scan of every
+    /// link (quadratic on a ring of 50,000 joints).
+    followers: Followers,
+}
+
+/// Per node, whether a link made by [`Model::add_link`] has it as slave. A cache, so it takes no
+/// part in equality; `links` is public, so the freedom map checks the links themselves too.
+#[derive(Debug, Clone, Default)]
+struct Followers(Vec<bool>);
+
+impl PartialEq for Followers {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// Every freedom of a node.
@@ -208,7 +222,11 @@ impl Model {
                 slave.0
             )));
         }
-        if let Some(k) = self.links.iter().position(|l| l.slave == slave) {
+        let followed = self.followers.0.get(slave.0).copied().unwrap_or(false);
+        if let Some(k) = followed
+            .then(|| self.links.iter().position(|l| l.slave == slave))
+            .flatten()
+        {
             return Err(StructureError::Model(format!(
                 "node {} already follows a master (link {k}); a node has at most one",
                 slave.0
@@ -235,6 +253,10 @@ impl Model {
                 master.0, slave.0
             )));
         }
+        if self.followers.0.len() <= slave.0 {
+            self.followers.0.resize(slave.0 + 1, false);
+        }
+        self.followers.0[slave.0] = true;
         self.links.push(Link {
             master,
             slave,

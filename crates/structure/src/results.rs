@@ -168,12 +168,31 @@ pub fn case_summary(s: &MechanismStructure, c: &StaticSolution) -> CaseSummary {
         .position(|&t| t >= max * (1.0 - 1e-9))
         .map(|i| s.anchors[i].1.clone())
         .unwrap_or_default();
+    // Each node's first anchor, once: a lookup per reaction would scan every anchor (thousands
+    // of supports on a ring of 50,000 joints).
+    let mut ids = std::collections::HashMap::new();
+    for x in &s.anchors {
+        ids.entry(x.0).or_insert(x.1.as_str());
+    }
+    let mut first = std::collections::HashMap::new();
+    for x in &s.body_anchors {
+        first.entry(x.2.0).or_insert(x.1);
+    }
     let reactions = c
         .reactions
         .iter()
         .map(|(n, r)| {
             let (f, m) = split(r);
-            (node_name(s, *n), f, m)
+            let name = first
+                .get(&n.0)
+                .map(|a| {
+                    ids.get(a)
+                        .copied()
+                        .unwrap_or_else(|| s.anchor_id(*a))
+                        .to_string()
+                })
+                .unwrap_or_else(|| format!("node {}", n.0));
+            (name, f, m)
         })
         .collect();
     let (vm, member) = max_stress(s, c);

@@ -3,7 +3,10 @@
 //! K is scaled symmetrically by its diagonal (Kₛ = S K S, S = diag(1/√Kᵢᵢ)) so translations
 //! and rotations weigh alike and the eigenvalues of Kₛ are dimensionless with λ_max ≤ g, its
 //! Gershgorin bound. A freedom with no stiffness at all (zero diagonal) is a motion by itself.
-//! The rest is factorised by sparse Cholesky (faer, AMD ordering). A singular K may still
+//! The rest is factorised by sparse Cholesky (faer), in an AMD ordering of the freedoms' groups
+//! (a node's six, a link's releases) rather than of the freedoms themselves: the same kind of
+//! fill for a graph 36 times smaller, which on a frame of a million freedoms was the larger part
+//! of the factorisation's time. A singular K may still
 //! factorise in floating point (a pivot of roundoff size), so every factorisation is probed:
 //! inverse subspace iteration on Kₛ with Rayleigh–Ritz. Ritz values bound eigenvalues from
 //! above, so a Ritz value below τ = [`NULL_TOLERANCE`]·g proves an eigenvalue below it; a null
@@ -11,12 +14,17 @@
 //! ~1/ε. The block grows until the count of such values is complete.
 
 use crate::assembly::{DofMap, diagonal, matvec};
-use crate::error::{Motion, StructureError};
-use faer::linalg::solvers::SolveCore;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::sparse::{SparseColMat, Triplet};
-use faer::{Conj, Mat, Side};
+use crate::error::{Freedom, Motion, StructureError};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::perm::PermRef;
+use faer::sparse::linalg::amd;
+use faer::sparse::linalg::cholesky::{
+    LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
+use faer::{Conj, Mat, MatMut, Side};
 use nalgebra::DMatrix;
+use std::sync::Arc;
 
 /// Eigenvalues of the diagonally scaled stiffness below this times its Gershgorin bound count
 /// as zero: a mechanism. Roundoff leaves a true null vector near 1e-16; the smallest genuine
@@ -29,7 +37,7 @@ const PROBE_ITERATIONS: usize = 30;
 const CLEAR: f64 = 1e3;
 
 pub struct Factor {
-    llt: Llt<usize, f64>,
+    llt: Cholesky,
     scale: Vec<f64>,
     /// Smallest Ritz value of Kₛ found by the probe, relative to the Gershgorin bound: an
     /// estimate of 1/cond(Kₛ).
@@ -50,20 +58,18 @@ impl Factor {
         let scaled = scaled_matrix(a, &scale, &zero, 0.0)?;
         let gershgorin = row_sums(&scaled).into_iter().fold(0.0, f64::max);
         let tau = NULL_TOLERANCE * gershgorin;
-        let symbolic = SymbolicLlt::try_new(scaled.symbolic(), Side::Lower)
-            .map_err(|e| StructureError::Numerical(format!("symbolic Cholesky: {e:?}")))?;
-        let llt = Llt::try_new_with_symbolic(symbolic.clone(), scaled.as_ref(), Side::Lower);
+        let symbolic = Arc::new(grouped_symbolic(&scaled, map)?);
+        let llt = Cholesky::new(symbolic.clone(), &scaled);
         let (null, smallest) = match &llt {
             Ok(f) => probe(f, &scaled, tau, n),
             Err(_) => {
                 // Cholesky broke down: a null space of roundoff size with the wrong sign.
                 let shifted = scaled_matrix(a, &scale, &zero, BREAKDOWN_SHIFT)?;
-                let f = Llt::try_new_with_symbolic(symbolic, shifted.as_ref(), Side::Lower)
-                    .map_err(|e| {
-                        StructureError::Numerical(format!(
-                            "sparse Cholesky failed even with a shift of {BREAKDOWN_SHIFT:e}: {e:?}"
-                        ))
-                    })?;
+                let f = Cholesky::new(symbolic, &shifted).map_err(|e| {
+                    StructureError::Numerical(format!(
+                        "sparse Cholesky failed even with a shift of {BREAKDOWN_SHIFT:e}: {e:?}"
+                    ))
+                })?;
                 let (null, s) = probe(&f, &scaled, tau, n);
                 if null.is_empty() {
                     return Err(StructureError::Numerical(
@@ -97,13 +103,141 @@ impl Factor {
     pub fn solve_in_place(&self, b: &mut DMatrix<f64>) {
         let (n, k) = b.shape();
         let mut m = Mat::from_fn(n, k, |i, j| b[(i, j)] * self.scale[i]);
-        self.llt.solve_in_place_with_conj(Conj::No, m.as_mut());
+        self.llt.solve_in_place(m.as_mut());
         for j in 0..k {
             for i in 0..n {
                 b[(i, j)] = m[(i, j)] * self.scale[i];
             }
         }
     }
+}
+
+/// A numeric sparse Cholesky factor L Lᵀ on a shared symbolic factorisation.
+struct Cholesky {
+    symbolic: Arc<SymbolicCholesky<usize>>,
+    values: Vec<f64>,
+}
+
+impl Cholesky {
+    /// Factor `a` (its lower triangle) on `symbolic`; fails when `a` is not numerically
+    /// positive definite.
+    fn new(
+        symbolic: Arc<SymbolicCholesky<usize>>,
+        a: &SparseColMat<usize, f64>,
+    ) -> Result<Self, String> {
+        let par = faer::get_global_parallelism();
+        let mut values = vec![0.0; symbolic.len_val()];
+        let mut mem = MemBuffer::try_new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+        )
+        .map_err(|e| format!("{e:?}"))?;
+        symbolic
+            .factorize_numeric_llt(
+                &mut values,
+                a.as_ref(),
+                Side::Lower,
+                Default::default(),
+                par,
+                MemStack::new(&mut mem),
+                Default::default(),
+            )
+            .map_err(|e| format!("{e:?}"))?;
+        Ok(Cholesky { symbolic, values })
+    }
+
+    /// Solve L Lᵀ X = B for the columns of `b` in place.
+    fn solve_in_place(&self, b: MatMut<'_, f64>) {
+        let par = faer::get_global_parallelism();
+        let mut mem = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(b.ncols(), par));
+        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            b,
+            par,
+            MemStack::new(&mut mem),
+        );
+    }
+}
+
+/// The symbolic Cholesky factorisation of `a` in an AMD ordering of its freedoms' groups: the
+/// six freedoms of a node, or the released motions of a link, are eliminated together. AMD runs
+/// on the graph of the groups (each group a vertex, adjacent when any of their freedoms are) and
+/// the order is expanded group by group.
+fn grouped_symbolic(
+    a: &SparseColMat<usize, f64>,
+    map: &DofMap,
+) -> Result<SymbolicCholesky<usize>, StructureError> {
+    let n = a.ncols();
+    let numerical =
+        |what: &str, e: &dyn std::fmt::Debug| StructureError::Numerical(format!("{what}: {e:?}"));
+    // Group of each free freedom, numbered by first appearance.
+    let key = |f: &Freedom| match *f {
+        Freedom::Node { node, .. } => 2 * node.0,
+        Freedom::Link { link, .. } => 2 * link.0 + 1,
+    };
+    let keys = map.names[..n].iter().map(key).max().map_or(0, |k| k + 1);
+    let mut group_of_key = vec![usize::MAX; keys];
+    let mut group = Vec::with_capacity(n);
+    let mut members: Vec<Vec<usize>> = Vec::new();
+    for (i, f) in map.names[..n].iter().enumerate() {
+        let k = key(f);
+        if group_of_key[k] == usize::MAX {
+            group_of_key[k] = members.len();
+            members.push(Vec::new());
+        }
+        let g = group_of_key[k];
+        group.push(g);
+        members[g].push(i);
+    }
+    let groups = members.len();
+    // The groups' adjacency, both triangles, each column sorted.
+    let (cp, ri) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+    let mut col_ptr = Vec::with_capacity(groups + 1);
+    let mut rows = Vec::new();
+    let mut mark = vec![usize::MAX; groups];
+    col_ptr.push(0);
+    for (g, m) in members.iter().enumerate() {
+        let begin = rows.len();
+        for &j in m {
+            for &i in &ri[cp[j]..cp[j + 1]] {
+                let h = group[i];
+                if mark[h] != g {
+                    mark[h] = g;
+                    rows.push(h);
+                }
+            }
+        }
+        rows[begin..].sort_unstable();
+        col_ptr.push(rows.len());
+    }
+    let pattern = SymbolicSparseColMat::new_checked(groups, groups, col_ptr, None, rows);
+    let (mut fwd, mut inv) = (vec![0usize; groups], vec![0usize; groups]);
+    let nnz = pattern.compute_nnz();
+    let mut mem = MemBuffer::try_new(amd::order_scratch::<usize>(groups, nnz))
+        .map_err(|e| numerical("AMD ordering", &e))?;
+    amd::order(
+        &mut fwd,
+        &mut inv,
+        pattern.as_ref(),
+        amd::Control::default(),
+        MemStack::new(&mut mem),
+    )
+    .map_err(|e| numerical("AMD ordering", &e))?;
+    // fwd[k] is the group eliminated k-th: its freedoms take the next positions.
+    let mut order = Vec::with_capacity(n);
+    for &g in &fwd {
+        order.extend_from_slice(&members[g]);
+    }
+    let mut inverse = vec![0usize; n];
+    for (k, &i) in order.iter().enumerate() {
+        inverse[i] = k;
+    }
+    factorize_symbolic_cholesky(
+        a.symbolic(),
+        Side::Lower,
+        SymmetricOrdering::Custom(PermRef::new_checked(&order, &inverse, n)),
+        Default::default(),
+    )
+    .map_err(|e| numerical("symbolic Cholesky", &e))
 }
 
 /// S A S (+ shift·I), with unit diagonal at the zero-stiffness freedoms (decoupled: their rows
@@ -170,12 +304,7 @@ pub fn start_vectors(n: usize, b: usize, seed: u64) -> DMatrix<f64> {
 
 /// Inverse subspace iteration with the factor `f` of Kₛ (or of Kₛ + shift), Rayleigh–Ritz on
 /// `k`. Returns the Ritz vectors with Ritz value below `tau` and the smallest Ritz value.
-fn probe(
-    f: &Llt<usize, f64>,
-    k: &SparseColMat<usize, f64>,
-    tau: f64,
-    n: usize,
-) -> (Vec<Vec<f64>>, f64) {
+fn probe(f: &Cholesky, k: &SparseColMat<usize, f64>, tau: f64, n: usize) -> (Vec<Vec<f64>>, f64) {
     if n == 0 {
         return (Vec::new(), f64::INFINITY);
     }
@@ -184,7 +313,7 @@ fn probe(
     let mut previous = (usize::MAX, f64::INFINITY);
     for iteration in 0..PROBE_ITERATIONS {
         let mut m = Mat::from_fn(n, b, |i, j| x[(i, j)]);
-        f.solve_in_place_with_conj(Conj::No, m.as_mut());
+        f.solve_in_place(m.as_mut());
         let y = DMatrix::from_fn(n, b, |i, j| m[(i, j)]);
         let q = y.qr().q();
         let mut kq = DMatrix::zeros(n, q.ncols());

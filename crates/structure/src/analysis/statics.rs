@@ -98,7 +98,8 @@ pub fn solve_static_on(
             .zip(&element_loads)
             .map(|((e, frame), load)| {
                 let ue = Vector12::from_fn(|i, _| displacements[e.nodes[i / 6].0][i % 6]);
-                frame.transformation() * (frame.global_stiffness() * ue - load)
+                // Λ (Kg ue − f) = Kl (Λ ue) − Λ f, without forming the world stiffness.
+                frame.local_stiffness() * frame.to_local(&ue) - frame.to_local(load)
             })
             .collect();
         let stresses = asm
