@@ -128,6 +128,10 @@ pub fn structure(a: StructureArgs) -> Result<(), CliError> {
             print!("{}", buckling_text(&s, b));
         }
     }
+    // The command ends here: freeing the mechanism, the model and the solutions piece by piece
+    // (50,000 joints' expressions on the 2,000-unit ring) took 5 % of its time; the OS takes
+    // the memory back at exit in one go.
+    std::mem::forget((m, s, result));
     Ok(())
 }
 

@@ -13,7 +13,7 @@
 //! space of roundoff size is found in two or three iterations because Kₛ⁻¹ amplifies it by
 //! ~1/ε. The block grows until the count of such values is complete.
 
-use crate::assembly::{DofMap, diagonal, matvec};
+use crate::assembly::{DofMap, diagonal};
 use crate::error::{Freedom, Motion, StructureError};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::perm::PermRef;
@@ -316,11 +316,7 @@ fn probe(f: &Cholesky, k: &SparseColMat<usize, f64>, tau: f64, n: usize) -> (Vec
         f.solve_in_place(m.as_mut());
         let y = DMatrix::from_fn(n, b, |i, j| m[(i, j)]);
         let q = y.qr().q();
-        let mut kq = DMatrix::zeros(n, q.ncols());
-        for j in 0..q.ncols() {
-            let col: Vec<f64> = q.column(j).iter().copied().collect();
-            kq.set_column(j, &nalgebra::DVector::from_vec(matvec(k, &col)));
-        }
+        let kq = block_matvec(k, &q);
         let h = q.transpose() * &kq;
         let h = (&h + h.transpose()) * 0.5;
         let eig = h.symmetric_eigen();
@@ -359,6 +355,26 @@ fn probe(f: &Cholesky, k: &SparseColMat<usize, f64>, tau: f64, n: usize) -> (Vec
         .map(|j| x.column(j).iter().copied().collect())
         .collect();
     (null, previous.1)
+}
+
+/// A X for the columns of X at once: one pass over A (a million-freedom stiffness is read once,
+/// not once a column); each column's sums in the order of [`crate::assembly::matvec`].
+fn block_matvec(a: &SparseColMat<usize, f64>, x: &DMatrix<f64>) -> DMatrix<f64> {
+    let (n, b) = x.shape();
+    let mut y = DMatrix::zeros(a.nrows(), b);
+    let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+    let rows = a.nrows();
+    let ys = y.as_mut_slice();
+    let xs = x.as_slice();
+    for j in 0..a.ncols().min(n) {
+        for p in cp[j]..cp[j + 1] {
+            let (r, w) = (ri[p], v[p]);
+            for c in 0..b {
+                ys[c * rows + r] += w * xs[c * n + j];
+            }
+        }
+    }
+    y
 }
 
 /// The freedoms that move in a null vector (scaled coordinates): the link freedoms (joints)
