@@ -61,6 +61,9 @@ fn factors(m: &Model, modes: usize) -> Vec<f64> {
         "push",
         &BucklingOptions {
             modes,
+            // Tighter than the default 1e-6: these tests measure the element's error, down to
+            // 1e-7, not the iteration's.
+            tolerance: 1e-10,
             ..BucklingOptions::default()
         },
     )

@@ -32,7 +32,11 @@ impl Default for BucklingOptions {
     fn default() -> Self {
         BucklingOptions {
             modes: 1,
-            tolerance: 1e-10,
+            // Looser than the modes' 1e-10: a frame of many identical members in like
+            // compression has its lowest λ in a tight cluster (one per member or wave number),
+            // through which the block iteration moves slowly; λ to 1e-6 is far inside what
+            // linear buckling itself can promise.
+            tolerance: 1e-6,
             max_iterations: 200,
         }
     }
@@ -149,13 +153,27 @@ pub fn buckling_on(
         factor,
         inner: &asm.k_ff,
         operand: Some((&g, -1.0)),
+        // A ring of identical units buckles in clusters of nearly equal λ (one per wave
+        // number); a block wider than the cluster keeps the iteration from crawling.
+        block: (2 * options.modes).max(8),
+    };
+    let not_converged = |e| match e {
+        StructureError::NotConverged {
+            iterations,
+            change,
+            tolerance,
+        } => StructureError::Numerical(format!(
+            "the buckling iteration did not converge in {iterations} block steps: largest relative change of a load factor {change:.2e} above the tolerance {tolerance:.1e}"
+        )),
+        e => e,
     };
     let (theta, x, iterations, _) = block_krylov(
         &pencil,
         options.modes,
         options.tolerance,
         options.max_iterations,
-    )?;
+    )
+    .map_err(not_converged)?;
     solution.iterations = iterations;
     let scale = theta.iter().fold(0.0f64, |a, t| a.max(t.abs()));
     for (t, phi) in theta.iter().zip(x) {

@@ -121,6 +121,7 @@ pub fn modal_on(
         factor,
         inner: &m,
         operand: None,
+        block: k_wanted.max(2),
     };
     let (theta, x, iterations, subspace) =
         block_krylov(&pencil, k_wanted, options.tolerance, options.max_iterations)?;
@@ -253,6 +254,8 @@ pub(crate) struct Pencil<'a> {
     pub inner: &'a SparseColMat<usize, f64>,
     /// B when it is not W: the matrix and the factor it is scaled by.
     pub operand: Option<(&'a SparseColMat<usize, f64>, f64)>,
+    /// Vectors per block step, at least the modes wanted (and 2).
+    pub block: usize,
 }
 
 /// With an `operand` (B ≠ W, indefinite) a Ritz value at most this times the largest |θ|
@@ -280,7 +283,7 @@ pub(crate) fn block_krylov(
 ) -> Result<(Vec<f64>, Vec<Vec<f64>>, usize, usize), StructureError> {
     let (factor, m) = (pencil.factor, pencil.inner);
     let n = m.nrows();
-    let b = k.max(2).min(n);
+    let b = pencil.block.max(k).max(2).min(n);
     let max_basis = (12 * b).max(60).min(n);
     let residual_tolerance = (1e-3 * tolerance.sqrt()).max(1e-13);
     let mut start = start_vectors(n, b, 11);
