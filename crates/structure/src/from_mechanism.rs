@@ -291,6 +291,13 @@ pub fn build(
             role: LinkRole::Rigid(body),
         })
         .collect();
+    // Per joint, once: `latched` lists every joint of a ring latched "all" (50,000 of them).
+    let mut latched = vec![false; m.joints.len()];
+    for &j in &spec.latched {
+        if let Some(l) = latched.get_mut(j) {
+            *l = true;
+        }
+    }
     for (j, joint) in m.joints.iter().enumerate() {
         let [ba, bb] = joint.bodies;
         let site = |b: usize| {
@@ -299,7 +306,7 @@ pub fn build(
                 .expect("a joint is an anchor of its bodies")
         };
         let (na, nb) = (node[ba][site(ba)], node[bb][site(bb)]);
-        let released = if spec.latched.contains(&j) {
+        let released = if latched[j] {
             Vec::new()
         } else {
             let p = model.nodes[na.0];
@@ -341,7 +348,11 @@ pub fn build(
             body_anchors.push((b, *a, node[b][body.site_of[i]]));
         }
     }
-    let anchor_node = |a: Anchor| anchors.iter().find(|x| x.0 == a).expect("anchor").2;
+    let mut node_of_anchor = std::collections::HashMap::new();
+    for x in &anchors {
+        node_of_anchor.entry(x.0).or_insert(x.2);
+    }
+    let anchor_node = |a: Anchor| *node_of_anchor.get(&a).expect("anchor");
     for s in &spec.supports {
         let n = anchor_node(s.at);
         if !fixed.iter().any(|(x, _)| *x == n) {
