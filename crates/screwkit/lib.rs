@@ -50,6 +50,7 @@ pub use screwkit_api::{Error, Mechanism, Solution, SolveRequest};
 pub mod prelude {
     pub use screwkit_api::tolerance::Request as ToleranceRequest;
     pub use screwkit_api::{Error, Mechanism, Solution, SolveRequest};
+    pub use screwkit_graph::{BodyId, FreedomId, JointId};
     pub use screwkit_kinematics::{
         DEFAULT_RANK_TOLERANCE, Kinematics, Mobility, MotionState, Profile, Sample, TrajectorySpec,
     };
