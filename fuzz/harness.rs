@@ -314,17 +314,30 @@ fn check_span(text: &str, span: &std::ops::Range<usize>, message: &str) {
 
 fn check_mechanism(m: &Mechanism) {
     let bodies = m.bodies.len();
-    assert!(m.ground < bodies, "ground {} of {bodies} bodies", m.ground);
+    assert!(
+        m.ground.index() < bodies,
+        "ground {} of {bodies} bodies",
+        m.ground
+    );
     assert!(!m.joints.is_empty(), "a mechanism without joints loaded");
     for j in &m.joints {
-        let [a, b] = j.bodies;
+        let [a, b] = j.bodies.map(|b| b.index());
         assert!(a < bodies && b < bodies && a != b, "joint `{}`", j.id);
     }
     for &i in &m.inputs {
-        assert!(i < m.joints.len(), "input {i} of {} joints", m.joints.len());
+        assert!(
+            i.index() < m.joints.len(),
+            "input {i} of {} joints",
+            m.joints.len()
+        );
     }
     for p in &m.points {
-        assert!(p.body < bodies, "point `{}` on body {}", p.id, p.body);
+        assert!(
+            p.body.index() < bodies,
+            "point `{}` on body {}",
+            p.id,
+            p.body
+        );
     }
 }
 
@@ -332,7 +345,11 @@ fn check_topology(m: &Mechanism, t: &Topology) {
     // A connected graph (the loader refuses others) has joints − bodies + 1 independent loops.
     assert_eq!(t.loops.len() + m.bodies.len(), m.joints.len() + 1);
     for l in &t.loops {
-        assert!(l.terms.iter().all(|term| term.joint < m.joints.len()));
+        assert!(
+            l.terms
+                .iter()
+                .all(|term| term.joint.index() < m.joints.len())
+        );
     }
 }
 

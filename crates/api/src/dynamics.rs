@@ -50,7 +50,7 @@ pub fn mass_model(m: &Mechanism, source: &Source) -> Result<Option<MassModel<f64
             BuildError::Input(g) => Error::graph(g, Some(source)),
             other => Error::input(format!("{}: {other}", source.name), NO_MASS_HELP),
         })?;
-        let tabled: Vec<usize> = m.dynamics.bodies.iter().map(|b| b.body).collect();
+        let tabled: Vec<usize> = m.dynamics.bodies.iter().map(|b| b.body.index()).collect();
         for (b, p) in derived.into_iter().enumerate() {
             if !tabled.contains(&b) {
                 mass.bodies[b] = p;

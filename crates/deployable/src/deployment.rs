@@ -452,7 +452,7 @@ pub fn deploy_mechanism(
         let s = suffix(ring, u);
         for node in Node::ALL {
             let point = pt(format!("{}{s}", node.name()))?;
-            let bar = model.point_body[point];
+            let bar = model.point_body[point].index();
             nodes.push(NodeId {
                 unit: u,
                 node: node.name().to_string(),

@@ -262,7 +262,7 @@ pub fn ring_with_structure(spec: &DynamicsSpec) -> Result<Mechanism, DynamicsStu
         .map_err(|e| DynamicsStudyError::Graph(format!("{e:?}")))?;
     let mut m = load(&Source::new("tsdam-ring.toml + [structure]", &text), &[ov])
         .map_err(|e| DynamicsStudyError::Graph(format!("{e:?}")))?;
-    m.ground = (m.bodies.iter().position(|b| *b == spec.mount)).ok_or_else(|| {
+    m.ground = m.body_index(&spec.mount).ok_or_else(|| {
         DynamicsStudyError::Spec(format!("no body `{}` to mount the ring by", spec.mount))
     })?;
     Ok(m)

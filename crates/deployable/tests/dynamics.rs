@@ -205,7 +205,7 @@ fn ring_with(extra: &str) -> Mechanism {
     let ov = screwkit_graph::ParamOverride::parse(&format!("units={}", sp.units)).unwrap();
     let mut m = screwkit_graph::load(&Source::new("ring+structure.toml", &text), &[ov])
         .unwrap_or_else(|e| panic!("{e:?}"));
-    m.ground = m.bodies.iter().position(|b| *b == sp.mount).unwrap();
+    m.ground = m.body_index(&sp.mount).unwrap();
     m
 }
 
@@ -273,7 +273,7 @@ fn load_scale(k: &Kinematics, d: &DriveState) -> f64 {
 fn balance_miss(m: &Mechanism, k: &Kinematics, d: &DriveState, c: &CompliantReactions) -> f64 {
     let l = k.model.length_scale;
     let mut worst = 0.0f64;
-    for b in (0..m.bodies.len()).filter(|&b| b != m.ground) {
+    for b in m.body_ids().filter(|&b| b != m.ground) {
         let (mut f, mut mo) = (Vector3::zeros(), Vector3::zeros());
         for (j, joint) in m.joints.iter().enumerate() {
             let sign = match joint.bodies {
@@ -345,7 +345,7 @@ fn compliant_hinge_forces_balance_every_bar_and_the_mount_along_the_deployment()
             // The mount's resultant is determinate: Σ of every moving bar's wrench (Newton–
             // Euler), whatever splits it among the hub's four hinges.
             let need: Vector3<f64> = (d.wrenches.iter().enumerate())
-                .filter(|(b, _)| *b != mo.m.ground)
+                .filter(|(b, _)| *b != mo.m.ground.index())
                 .map(|(_, w)| w.f)
                 .sum();
             let mut held = Vector3::zeros();

@@ -4,6 +4,7 @@
 
 use crate::error::{ErrorKind, GraphError, Result, Span};
 use crate::expr::{self, Expr, Func};
+use crate::ids::{BodyId, JointId};
 use crate::model::{Joint, JointKind, Mechanism, Param, Point, Vec3Expr};
 use crate::raw::{self, RawFile, RawJoint, RawModule, RawNumber, RawPoint, SNum, SStr, SVec};
 use crate::source::Source;
@@ -261,7 +262,7 @@ struct Builder<'a> {
     params: Vec<Param>,
     param_index: HashMap<String, usize>,
     bodies: Vec<String>,
-    body_index: HashMap<String, usize>,
+    body_index: HashMap<String, BodyId>,
     /// For each body, the span of the first joint naming it (for connectivity messages).
     body_span: Vec<Span>,
     joints: Vec<Joint>,
@@ -353,7 +354,7 @@ impl<'a> Builder<'a> {
             dynamics,
         };
         if let Some(body) = topology::unreachable_body(&mechanism) {
-            let span = self.body_span[body].clone();
+            let span = self.body_span[body.index()].clone();
             let unreachable = topology::unreachable_bodies(&mechanism);
             return Err(GraphError::new(
                 ErrorKind::Disconnected,
@@ -742,11 +743,11 @@ impl<'a> Builder<'a> {
 
     // ---------------------------------------------------------------- joints and points
 
-    fn body(&mut self, name: String, span: Span) -> usize {
+    fn body(&mut self, name: String, span: Span) -> BodyId {
         if let Some(&i) = self.body_index.get(&name) {
             return i;
         }
-        let i = self.bodies.len();
+        let i = BodyId::new(self.bodies.len());
         self.body_index.insert(name.clone(), i);
         self.bodies.push(name);
         self.body_span.push(span);
@@ -1103,7 +1104,7 @@ impl<'a> Builder<'a> {
         Ok(())
     }
 
-    fn resolve_inputs(&self, raw: &RawFile) -> Result<Vec<usize>> {
+    fn resolve_inputs(&self, raw: &RawFile) -> Result<Vec<JointId>> {
         let Some(input) = &raw.input else {
             return Ok(Vec::new());
         };
@@ -1140,7 +1141,7 @@ impl<'a> Builder<'a> {
                 .at(name.span(), "listed again")
                 .help("list each input joint once"));
             }
-            out.push(i);
+            out.push(JointId::new(i));
         }
         Ok(out)
     }

@@ -14,6 +14,7 @@
 
 use crate::error::{Result, Span};
 use crate::expr::Expr;
+use crate::ids::BodyId;
 use crate::model::{Mechanism, Vec3Expr, eval, eval3};
 use nalgebra::{Matrix3, Vector3};
 use screwkit_screw::Scalar;
@@ -22,7 +23,7 @@ use screwkit_screw::Scalar;
 #[derive(Debug, Clone)]
 pub struct BodyMass {
     /// The body (index into [`Mechanism::bodies`]).
-    pub body: usize,
+    pub body: BodyId,
     /// kg.
     pub mass: Expr,
     /// The centre of mass at the reference configuration, world frame (m).
@@ -52,7 +53,7 @@ impl DynamicsSpec {
 /// One body's mass properties evaluated in `T`, at the reference configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassValues<T: Scalar> {
-    pub body: usize,
+    pub body: BodyId,
     pub mass: T,
     pub com: Vector3<T>,
     /// The inertia tensor about the centre of mass (world axes, reference configuration).

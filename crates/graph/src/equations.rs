@@ -6,6 +6,7 @@
 //! kinematics crate.
 
 use crate::expr::{Expr, Func};
+use crate::ids::JointId;
 use crate::model::{JointKind, Mechanism, Vec3Expr};
 use crate::topology::{LoopTerm, Topology};
 use serde::Serialize;
@@ -96,7 +97,7 @@ pub struct JointScrews {
 
 /// The unit screws of a joint's freedoms, symbolically, in the order of
 /// [`Mechanism::joint_twists`]; expression axes appear as named unit axes.
-pub fn joint_screws_named(m: &Mechanism, joint: usize) -> JointScrews {
+pub fn joint_screws_named(m: &Mechanism, joint: JointId) -> JointScrews {
     let j = &m.joints[joint];
     let default_axis = [Expr::number(0.0), Expr::number(0.0), Expr::number(1.0)];
     let mut unit_axes = Vec::new();
@@ -146,7 +147,7 @@ pub fn joint_screws_named(m: &Mechanism, joint: usize) -> JointScrews {
 }
 
 /// The unit screws of a joint's freedoms, fully expanded in the params (unit axes written out).
-pub fn joint_screws(m: &Mechanism, joint: usize) -> Vec<ScrewExpr> {
+pub fn joint_screws(m: &Mechanism, joint: JointId) -> Vec<ScrewExpr> {
     let named = joint_screws_named(m, joint);
     let defs: Vec<(String, Vec3Expr)> = named
         .unit_axes
@@ -180,7 +181,7 @@ fn axis_text(name: &str, a: &Vec3Expr) -> String {
 }
 
 /// Freedom labels: the joint id, or `id.1`, `id.2`, … for multi-freedom joints.
-pub fn freedom_labels(m: &Mechanism, joint: usize) -> Vec<String> {
+pub fn freedom_labels(m: &Mechanism, joint: JointId) -> Vec<String> {
     let j = &m.joints[joint];
     let n = j.kind.freedoms();
     if n == 1 {
@@ -274,12 +275,13 @@ impl<'m> LoopClosure<'m> {
             ));
         }
         out.push_str("\nScrews:\n");
-        let width = (0..m.joints.len())
+        let width = m
+            .joint_ids()
             .flat_map(|j| freedom_labels(m, j))
             .map(|l| l.chars().count())
             .max()
             .unwrap_or(0);
-        for j in 0..m.joints.len() {
+        for j in m.joint_ids() {
             let named = joint_screws_named(m, j);
             for (label, s) in freedom_labels(m, j).iter().zip(&named.screws) {
                 let c: Vec<String> = s.iter().map(|e| e.to_text()).collect();
@@ -354,7 +356,8 @@ impl<'m> LoopClosure<'m> {
             ));
         }
         out.push_str("\\end{align*}\n\\begin{align*}\n");
-        let rows: Vec<String> = (0..m.joints.len())
+        let rows: Vec<String> = m
+            .joint_ids()
             .flat_map(|j| {
                 let named = joint_screws_named(m, j);
                 let mut rows: Vec<String> = freedom_labels(m, j)
@@ -424,7 +427,8 @@ impl<'m> LoopClosure<'m> {
             .collect();
         let values = m.param_values_f64();
         let numeric = m.joint_twists::<f64>(&values).ok();
-        let screws = (0..m.joints.len())
+        let screws = m
+            .joint_ids()
             .map(|j| {
                 let freedoms = freedom_labels(m, j)
                     .into_iter()
@@ -434,7 +438,7 @@ impl<'m> LoopClosure<'m> {
                         label,
                         symbolic: s.iter().map(|e| e.to_text()).collect(),
                         value: numeric.as_ref().map(|n| {
-                            let t = &n[j][f];
+                            let t = &n[j.index()][f];
                             [t.w.x, t.w.y, t.w.z, t.v.x, t.v.y, t.v.z]
                         }),
                     })
@@ -576,7 +580,7 @@ pub struct ScrewMathml {
     /// The freedom label (`O2`, `S.2`).
     pub label: String,
     /// The joint's index in [`Mechanism::joints`].
-    pub joint: usize,
+    pub joint: JointId,
     /// A `<math>` element: `$_label = (ω_x, ω_y, ω_z; v_x, v_y, v_z)`.
     pub screw: String,
     /// `<math>` elements defining the unit axes the screw is written with (symbolic axes only;
@@ -640,7 +644,7 @@ impl LoopClosure<'_> {
     pub fn screws_mathml(&self) -> Vec<ScrewMathml> {
         let m = self.mechanism;
         let mut out = Vec::with_capacity(m.freedoms());
-        for j in 0..m.joints.len() {
+        for j in m.joint_ids() {
             let named = joint_screws_named(m, j);
             // Unit-axis symbols print as `<mi>u_ID.x</mi>`; write them as u with a subscript.
             let pretty = |s: String| -> String {

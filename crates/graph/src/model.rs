@@ -7,6 +7,7 @@
 
 use crate::error::{ErrorKind, GraphError, Result, Span};
 use crate::expr::Expr;
+use crate::ids::{BodyId, JointId};
 use nalgebra::Vector3;
 use screwkit_screw::{Scalar, Twist};
 use std::collections::HashMap;
@@ -81,7 +82,7 @@ pub struct Joint {
     pub id: String,
     pub kind: JointKind,
     /// `[body_a, body_b]`: the joint's rates are the motion of `body_b` relative to `body_a`.
-    pub bodies: [usize; 2],
+    pub bodies: [BodyId; 2],
     /// A point on the axis (the centre of a spherical joint).
     pub at: Vec3Expr,
     /// The axis direction, as written (not normalised): revolute, prismatic, helical,
@@ -99,7 +100,7 @@ pub struct Joint {
 #[derive(Debug, Clone)]
 pub struct Point {
     pub id: String,
-    pub body: usize,
+    pub body: BodyId,
     pub at: Vec3Expr,
     pub span: Span,
 }
@@ -121,12 +122,12 @@ pub struct Mechanism {
     pub name: String,
     /// The file it came from, for messages.
     pub file: String,
-    pub ground: usize,
+    pub ground: BodyId,
     pub bodies: Vec<String>,
     pub joints: Vec<Joint>,
     pub points: Vec<Point>,
     /// Actuated joints, in the order of `[input]`.
-    pub inputs: Vec<usize>,
+    pub inputs: Vec<JointId>,
     /// Params in evaluation order (every param after those it uses).
     pub params: Vec<Param>,
     /// The `[structure]` table, when the file has one.
@@ -151,12 +152,23 @@ impl Mechanism {
         offsets
     }
 
-    pub fn body_index(&self, name: &str) -> Option<usize> {
-        self.bodies.iter().position(|b| b == name)
+    pub fn body_index(&self, name: &str) -> Option<BodyId> {
+        self.bodies.iter().position(|b| b == name).map(BodyId::new)
     }
 
-    pub fn joint_index(&self, id: &str) -> Option<usize> {
-        self.joints.iter().position(|j| j.id == id)
+    pub fn joint_index(&self, id: &str) -> Option<JointId> {
+        self.joints
+            .iter()
+            .position(|j| j.id == id)
+            .map(JointId::new)
+    }
+
+    pub fn body_ids(&self) -> impl ExactSizeIterator<Item = BodyId> + use<> {
+        (0..self.bodies.len()).map(BodyId::new)
+    }
+
+    pub fn joint_ids(&self) -> impl ExactSizeIterator<Item = JointId> + use<> {
+        (0..self.joints.len()).map(JointId::new)
     }
 
     pub fn param(&self, name: &str) -> Option<&Param> {

@@ -8,6 +8,7 @@
 //! oriented: it runs from its body nearest the ground to the chord's first body, across the
 //! chord, and back. Petgraph has no cycle basis for multigraphs, so it is built here.
 
+use crate::ids::{BodyId, JointId};
 use crate::model::Mechanism;
 use petgraph::graph::{NodeIndex, UnGraph};
 use petgraph::visit::EdgeRef;
@@ -17,7 +18,7 @@ use std::collections::VecDeque;
 /// `bodies[0]` to `bodies[1]` (its positive sense), −1 against it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LoopTerm {
-    pub joint: usize,
+    pub joint: JointId,
     pub sign: i8,
 }
 
@@ -25,10 +26,10 @@ pub struct LoopTerm {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Loop {
     /// The joint outside the spanning tree that closes this loop.
-    pub chord: usize,
+    pub chord: JointId,
     /// The body where the loop's two branches meet: the loop's body nearest the ground (for a
     /// loop through the tree alone, the lowest common ancestor of the chord's bodies).
-    pub base: usize,
+    pub base: BodyId,
     /// The joints in loop order; the product of their exponentials in this order is the
     /// identity in every assembled configuration.
     pub terms: Vec<LoopTerm>,
@@ -57,13 +58,13 @@ impl Loop {
 /// The multigraph, its spanning tree and the loops.
 #[derive(Debug, Clone)]
 pub struct Topology {
-    /// Node weight: body index; edge weight: joint index.
-    pub graph: UnGraph<usize, usize>,
+    /// Node weight: body; edge weight: joint. Node and edge indices equal the ids' indices.
+    pub graph: UnGraph<BodyId, JointId>,
     /// For each body, the tree joint to its parent and the parent (`None` for the ground).
-    pub parent: Vec<Option<(usize, usize)>>,
+    pub parent: Vec<Option<(JointId, BodyId)>>,
     pub depth: Vec<usize>,
     /// Joints in the spanning tree, in the order they were reached.
-    pub tree: Vec<usize>,
+    pub tree: Vec<JointId>,
     pub loops: Vec<Loop>,
 }
 
@@ -73,7 +74,8 @@ fn multigraph(m: &Mechanism) -> UnGraph<usize, usize> {
         g.add_node(b);
     }
     for (i, j) in m.joints.iter().enumerate() {
-        g.add_edge(NodeIndex::new(j.bodies[0]), NodeIndex::new(j.bodies[1]), i);
+        let [a, b] = j.bodies.map(BodyId::index);
+        g.add_edge(NodeIndex::new(a), NodeIndex::new(b), i);
     }
     g
 }
@@ -99,8 +101,8 @@ fn bfs(m: &Mechanism, g: &UnGraph<usize, usize>) -> SpanningTree {
     let mut tree = Vec::new();
     let mut queue = VecDeque::new();
     if n > 0 {
-        seen[m.ground] = true;
-        queue.push_back(m.ground);
+        seen[m.ground.index()] = true;
+        queue.push_back(m.ground.index());
     }
     let mut edges: Vec<(usize, usize)> = Vec::new();
     let mut order = Vec::with_capacity(n);
@@ -136,15 +138,15 @@ fn bfs(m: &Mechanism, g: &UnGraph<usize, usize>) -> SpanningTree {
 }
 
 /// The first body (in body order) that the ground cannot reach, if any.
-pub fn unreachable_body(m: &Mechanism) -> Option<usize> {
+pub fn unreachable_body(m: &Mechanism) -> Option<BodyId> {
     unreachable_bodies(m).first().copied()
 }
 
 /// Every body that the ground cannot reach.
-pub fn unreachable_bodies(m: &Mechanism) -> Vec<usize> {
+pub fn unreachable_bodies(m: &Mechanism) -> Vec<BodyId> {
     let g = multigraph(m);
     let seen = bfs(m, &g).seen;
-    (0..m.bodies.len()).filter(|&b| !seen[b]).collect()
+    m.body_ids().filter(|b| !seen[b.index()]).collect()
 }
 
 /// The most joint occurrences that the loops of a file may hold in all (the sum of the loop
@@ -179,7 +181,7 @@ fn short_loops(m: &Mechanism, tree: &SpanningTree, cap: usize) -> Result<Vec<Loo
     let n = m.bodies.len();
     let mut adjacency: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
     for (j, joint) in m.joints.iter().enumerate() {
-        let [a, b] = joint.bodies;
+        let [a, b] = joint.bodies.map(BodyId::index);
         adjacency[a].push((j, b));
         if a != b {
             adjacency[b].push((j, a));
@@ -195,12 +197,12 @@ fn short_loops(m: &Mechanism, tree: &SpanningTree, cap: usize) -> Result<Vec<Loo
     }
     let mut chords: Vec<usize> = (0..m.joints.len())
         .filter(|&j| {
-            let [a, b] = m.joints[j].bodies;
+            let [a, b] = m.joints[j].bodies.map(BodyId::index);
             !available[j] && tree.seen[a] && tree.seen[b]
         })
         .collect();
     chords.sort_by_key(|&j| {
-        let [a, b] = m.joints[j].bodies;
+        let [a, b] = m.joints[j].bodies.map(BodyId::index);
         (order_of[a].max(order_of[b]), j)
     });
     let mut stamp = vec![0u32; n];
@@ -210,7 +212,7 @@ fn short_loops(m: &Mechanism, tree: &SpanningTree, cap: usize) -> Result<Vec<Loo
     let mut loops = Vec::with_capacity(chords.len());
     let mut total = 0usize;
     for c in chords {
-        let [a, b] = m.joints[c].bodies;
+        let [a, b] = m.joints[c].bodies.map(BodyId::index);
         // The cycle as (joint, body it is left from), starting with the chord a → b.
         let mut cycle = vec![(c, a)];
         if a != b {
@@ -268,7 +270,7 @@ fn short_loops(m: &Mechanism, tree: &SpanningTree, cap: usize) -> Result<Vec<Loo
         let terms: Vec<LoopTerm> = cycle
             .iter()
             .map(|&(j, from)| LoopTerm {
-                joint: j,
+                joint: JointId::new(j),
                 sign: sign_along(m, j, from),
             })
             .collect();
@@ -278,8 +280,8 @@ fn short_loops(m: &Mechanism, tree: &SpanningTree, cap: usize) -> Result<Vec<Loo
         }
         available[c] = true;
         loops.push(Loop {
-            chord: c,
-            base,
+            chord: JointId::new(c),
+            base: BodyId::new(base),
             terms,
             split,
         });
@@ -335,10 +337,13 @@ impl Topology {
             ..
         } = tree;
         Self {
-            graph,
-            parent,
+            graph: graph.map(|_, &b| BodyId::new(b), |_, &j| JointId::new(j)),
+            parent: parent
+                .into_iter()
+                .map(|p| p.map(|(j, b)| (JointId::new(j), BodyId::new(b))))
+                .collect(),
             depth,
-            tree,
+            tree: tree.into_iter().map(JointId::new).collect(),
             loops,
         }
     }
@@ -346,5 +351,9 @@ impl Topology {
 
 /// +1 when traversing joint `j` starting from body `from` follows its bodies[0] → bodies[1].
 fn sign_along(m: &Mechanism, j: usize, from: usize) -> i8 {
-    if m.joints[j].bodies[0] == from { 1 } else { -1 }
+    if m.joints[j].bodies[0].index() == from {
+        1
+    } else {
+        -1
+    }
 }

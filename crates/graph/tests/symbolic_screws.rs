@@ -2,6 +2,7 @@
 //! coordinates (expression trees, cross products built symbolically) evaluated at the file's
 //! params equal the numeric unit screws (`Twist::revolute` etc.) of every example graph.
 
+use screwkit_graph::JointId;
 use screwkit_graph::equations::joint_screws;
 use screwkit_test_support::{graph_files, load_graph};
 
@@ -14,7 +15,7 @@ fn symbolic_screws_evaluate_to_the_numeric_ones() {
         let numeric = m.joint_twists::<f64>(&values).unwrap();
         let lookup = |v: &str| m.params.iter().position(|p| p.name == v).map(|i| values[i]);
         for (j, twists) in numeric.iter().enumerate() {
-            for (f, s) in joint_screws(&m, j).iter().enumerate() {
+            for (f, s) in joint_screws(&m, JointId::new(j)).iter().enumerate() {
                 let t = twists[f].to_vector();
                 for (i, e) in s.iter().enumerate() {
                     let x = e.eval::<f64>(&lookup).unwrap();

@@ -3,7 +3,7 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::{FileFailurePersistence, RngAlgorithm, RngSeed};
-use screwkit_graph::{Mechanism, Source, Topology, load};
+use screwkit_graph::{JointId, Mechanism, Source, Topology, load};
 
 /// The RNG seed of every property here: CI runs are deterministic. `PROPTEST_RNG_SEED=<u64>`
 /// explores other cases; a failing case is persisted next to this file
@@ -39,7 +39,7 @@ fn mechanism(edges: &[(usize, usize)]) -> Mechanism {
 fn assert_closed_walk(m: &Mechanism, t: &Topology) {
     assert_eq!(t.loops.len(), m.joints.len() + 1 - m.bodies.len());
     let mut chords = std::collections::HashSet::new();
-    let all_chords: std::collections::HashSet<usize> = t.loops.iter().map(|l| l.chord).collect();
+    let all_chords: std::collections::HashSet<JointId> = t.loops.iter().map(|l| l.chord).collect();
     for l in &t.loops {
         // Independence: a loop holds its own chord and otherwise only chords of earlier loops,
         // so the loop-by-chord incidence is triangular with a unit diagonal.
@@ -99,7 +99,9 @@ fn parallel_joints_make_a_two_joint_loop() {
     assert_eq!(t.loops.len(), 1);
     assert_eq!(t.loops[0].terms.len(), 2);
     // J0 in the tree (frame → b1, +1), chord J1 closes b0 → b1 (+1), so J0 is walked back (−1).
-    let terms: Vec<(usize, i8)> = t.loops[0].terms.iter().map(|x| (x.joint, x.sign)).collect();
+    let terms: Vec<(usize, i8)> = (t.loops[0].terms.iter())
+        .map(|x| (x.joint.index(), x.sign))
+        .collect();
     assert_eq!(terms, vec![(1, 1), (0, -1)]);
     assert_closed_walk(&m, &t);
 }
@@ -111,7 +113,9 @@ fn four_bar_loop_by_hand() {
     let t = Topology::new(&m);
     // BFS from b0: O2 and O4 are tree joints, then A; B closes the loop.
     assert_eq!(t.loops.len(), 1);
-    let terms: Vec<(usize, i8)> = t.loops[0].terms.iter().map(|x| (x.joint, x.sign)).collect();
+    let terms: Vec<(usize, i8)> = (t.loops[0].terms.iter())
+        .map(|x| (x.joint.index(), x.sign))
+        .collect();
     assert_eq!(terms, vec![(0, 1), (1, 1), (2, 1), (3, -1)]);
     assert_closed_walk(&m, &t);
 }

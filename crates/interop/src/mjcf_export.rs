@@ -3,7 +3,7 @@
 //! else small uniform masses that only make the model steppable.
 
 use nalgebra::{Matrix3, Vector3};
-use screwkit_graph::JointKind;
+use screwkit_graph::{JointId, JointKind};
 use screwkit_kinematics::{Kinematics, MassModel};
 use std::collections::HashSet;
 use std::fmt::Write as _;
@@ -148,7 +148,7 @@ impl<'a> MjcfWriter<'a> {
         for &b in &model.tree_order[1..] {
             let (joint, parent) = model.parent[b].expect("non-ground bodies have a tree parent");
             in_tree[joint] = true;
-            children[parent].push(b);
+            children[parent.index()].push(b.index());
         }
         let mut chords_of: Vec<Vec<usize>> = vec![Vec::new(); nb];
         for j in (0..nj).filter(|&j| !in_tree[j]) {
@@ -186,7 +186,9 @@ impl<'a> MjcfWriter<'a> {
             lengths.iter().sum::<f64>() / lengths.len() as f64
         };
         let radius = 0.02 * arm;
-        let input: HashSet<usize> = k.inputs.iter().map(|&f| model.freedoms[f].joint).collect();
+        let input: HashSet<usize> = (k.inputs.iter())
+            .map(|&f| model.freedoms[f].joint.index())
+            .collect();
         let closure: Vec<Option<Closure>> = (0..nj)
             .map(|j| {
                 (!in_tree[j]).then(|| match kinds[j] {
@@ -315,7 +317,7 @@ impl<'a> MjcfWriter<'a> {
         );
         let _ = writeln!(self.out, "  <worldbody>");
         // Depth-first, without recursion (trees of thousands of levels): (body, opening?).
-        let mut stack: Vec<(usize, bool)> = vec![(model.ground, true)];
+        let mut stack: Vec<(usize, bool)> = vec![(model.ground.index(), true)];
         let mut depth = 0usize;
         while let Some((b, open)) = stack.pop() {
             if open {
@@ -436,7 +438,7 @@ impl<'a> MjcfWriter<'a> {
             Closure::Weld => return self.welded_chord(j, b, depth),
             Closure::Connect => vec![at],
             Closure::ConnectPair => {
-                let f = model.joint_freedoms(j).start;
+                let f = model.joint_freedoms(JointId::new(j)).start;
                 let h = REVOLUTE_ARM * self.arm * self.k.geometry.screws[f].w;
                 vec![at - h, at + h]
             }
@@ -469,7 +471,7 @@ impl<'a> MjcfWriter<'a> {
             vec3(&(at - self.origin[b]))
         );
         self.inertial(&deeper, None, 0.0);
-        for f in model.joint_freedoms(j) {
+        for f in model.joint_freedoms(JointId::new(j)) {
             self.freedom(&deeper, &at, f, 1.0);
         }
         let _ = writeln!(self.out, "{inner}</body>");

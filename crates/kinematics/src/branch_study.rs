@@ -127,7 +127,7 @@ impl BranchStudy {
 
 fn row(m: &Mechanism, k: &Kinematics, fm: &FiniteMobility, count: usize, millis: f64) -> CountRow {
     // The freedoms of the joints on the ground body, by label.
-    let ground: Vec<String> = (m.joints.iter().enumerate())
+    let ground: Vec<String> = (m.joint_ids().zip(&m.joints))
         .filter(|(_, j)| j.bodies.contains(&m.ground))
         .flat_map(|(i, _)| k.model.joint_freedoms(i))
         .map(|f| k.model.freedoms[f].label.clone())

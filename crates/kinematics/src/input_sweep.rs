@@ -10,7 +10,7 @@
 use crate::solve::Kinematics;
 use crate::trajectory::{Profile, Trajectory, TrajectorySpec};
 use nalgebra::Vector3;
-use screwkit_graph::Mechanism;
+use screwkit_graph::{FreedomId, Mechanism};
 
 /// Each side of a revolute sweep.
 pub const ANGULAR_SPAN: f64 = std::f64::consts::FRAC_PI_3;
@@ -60,7 +60,7 @@ pub struct SweepStop {
 #[derive(Debug, Clone)]
 pub struct Sweep {
     /// The driven freedom (index into the model's freedoms) and its label.
-    pub freedom: usize,
+    pub freedom: FreedomId,
     pub label: String,
     /// Whether the input is a translation (m) rather than a rotation (rad).
     pub linear: bool,
@@ -89,7 +89,7 @@ pub enum NoSweep {
 /// A sweep of `k`'s first input over ±[`ANGULAR_SPAN`] (rotation) or ±[`LINEAR_FRACTION`] of
 /// the length scale (translation), `steps` steps per side.
 pub fn sweep(m: &Mechanism, k: &Kinematics, steps: usize) -> Result<Sweep, NoSweep> {
-    let Some(&freedom) = k.inputs.first() else {
+    let Some(freedom) = k.inputs.first().copied().map(FreedomId::new) else {
         return Err(NoSweep::NoInputs);
     };
     let f = &k.model.freedoms[freedom];
@@ -193,7 +193,7 @@ pub fn nice(x: f64) -> f64 {
 
 /// Whether freedom `f` of `k` is a translation (a prismatic joint, or a cylindrical joint's
 /// second freedom) rather than a rotation.
-pub fn is_translation(m: &Mechanism, k: &Kinematics, f: usize) -> bool {
+pub fn is_translation(m: &Mechanism, k: &Kinematics, f: FreedomId) -> bool {
     let f = &k.model.freedoms[f];
     m.joints[f.joint].kind.is_translation(f.index)
 }

@@ -11,13 +11,13 @@
 use crate::error::KinematicsError;
 use nalgebra::Vector3;
 use screwkit_graph::equations::freedom_labels;
-use screwkit_graph::{Mechanism, Topology};
+use screwkit_graph::{BodyId, FreedomId, JointId, Mechanism, Topology};
 use screwkit_screw::{Scalar, Transform, Twist};
 
 /// One joint variable.
 #[derive(Debug, Clone)]
 pub struct Freedom {
-    pub joint: usize,
+    pub joint: JointId,
     /// Which of the joint's freedoms (0 for one-freedom joints).
     pub index: usize,
     /// `id`, or `id.1`, `id.2`, … for multi-freedom joints.
@@ -39,17 +39,17 @@ pub struct KinematicModel {
     /// First freedom of each joint.
     pub offsets: Vec<usize>,
     pub joint_ids: Vec<String>,
-    pub joint_bodies: Vec<[usize; 2]>,
+    pub joint_bodies: Vec<[BodyId; 2]>,
     pub body_names: Vec<String>,
-    pub ground: usize,
+    pub ground: BodyId,
     /// Each loop's factors in product order.
     pub loops: Vec<Vec<Factor>>,
     /// Bodies in breadth-first order from the ground (ground first).
-    pub tree_order: Vec<usize>,
+    pub tree_order: Vec<BodyId>,
     /// For each body its tree joint and parent body (`None` for the ground).
-    pub parent: Vec<Option<(usize, usize)>>,
+    pub parent: Vec<Option<(JointId, BodyId)>>,
     pub point_ids: Vec<String>,
-    pub point_body: Vec<usize>,
+    pub point_body: Vec<BodyId>,
     /// Centre and length scale for conditioning (see [`crate::constraint`]).
     pub center: Vector3<f64>,
     pub length_scale: f64,
@@ -68,7 +68,7 @@ impl KinematicModel {
     pub fn new(m: &Mechanism, topology: &Topology) -> Result<Self, KinematicsError> {
         let mut freedoms = Vec::with_capacity(m.freedoms());
         let offsets = m.freedom_offsets();
-        for j in 0..m.joints.len() {
+        for j in m.joint_ids() {
             for (index, label) in freedom_labels(m, j).into_iter().enumerate() {
                 freedoms.push(Freedom {
                     joint: j,
@@ -88,16 +88,16 @@ impl KinematicModel {
             })
             .collect();
         let mut tree_order = vec![m.ground];
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); m.bodies.len()];
-        for (b, p) in topology.parent.iter().enumerate() {
+        let mut children: Vec<Vec<BodyId>> = vec![Vec::new(); m.bodies.len()];
+        for (b, p) in m.body_ids().zip(&topology.parent) {
             if let Some((_, parent)) = p {
-                children[*parent].push(b);
+                children[parent.index()].push(b);
             }
         }
         let mut i = 0;
         while i < tree_order.len() {
             let b = tree_order[i];
-            tree_order.extend(children[b].iter().copied());
+            tree_order.extend(children[b.index()].iter().copied());
             i += 1;
         }
         let params = m.param_values_f64();
@@ -126,19 +126,19 @@ impl KinematicModel {
     }
 
     /// The freedoms of a joint.
-    pub fn joint_freedoms(&self, joint: usize) -> std::ops::Range<usize> {
-        let start = self.offsets[joint];
+    pub fn joint_freedoms(&self, joint: JointId) -> std::ops::Range<usize> {
+        let start = self.offsets[joint.index()];
         let end = self
             .offsets
-            .get(joint + 1)
+            .get(joint.index() + 1)
             .copied()
             .unwrap_or(self.freedoms.len());
         start..end
     }
 
     /// The factors that carry body `from` across `joint` to its other body.
-    pub fn crossing(&self, joint: usize, from: usize) -> Vec<Factor> {
-        let sign = if self.joint_bodies[joint][0] == from {
+    pub fn crossing(&self, joint: JointId, from: BodyId) -> Vec<Factor> {
+        let sign = if self.joint_bodies[joint.index()][0] == from {
             1.0
         } else {
             -1.0
@@ -152,16 +152,24 @@ impl KinematicModel {
     }
 
     /// Index of a freedom by its label (`O2`, `S.2`).
-    pub fn freedom_index(&self, label: &str) -> Option<usize> {
-        self.freedoms.iter().position(|f| f.label == label)
+    pub fn freedom_index(&self, label: &str) -> Option<FreedomId> {
+        self.freedoms
+            .iter()
+            .position(|f| f.label == label)
+            .map(FreedomId::new)
+    }
+
+    /// The joint ids in order.
+    pub fn joint_ids(&self) -> impl ExactSizeIterator<Item = JointId> + use<> {
+        (0..self.joint_ids.len()).map(JointId::new)
     }
 }
 
-fn joint_factors(m: &Mechanism, offsets: &[usize], joint: usize, sign: f64) -> Vec<Factor> {
+fn joint_factors(m: &Mechanism, offsets: &[usize], joint: JointId, sign: f64) -> Vec<Factor> {
     let n = m.joints[joint].kind.freedoms();
     let mut f: Vec<Factor> = (0..n)
         .map(|i| Factor {
-            freedom: offsets[joint] + i,
+            freedom: offsets[joint.index()] + i,
             sign,
         })
         .collect();
@@ -195,12 +203,13 @@ pub fn body_poses<T: Scalar>(
 ) -> Vec<Transform<T>> {
     let mut poses = vec![Transform::identity(); model.body_names.len()];
     for &b in &model.tree_order[1..] {
-        let (joint, parent) = model.parent[b].expect("non-ground bodies have a tree parent");
-        let mut g = poses[parent];
+        let (joint, parent) =
+            model.parent[b.index()].expect("non-ground bodies have a tree parent");
+        let mut g = poses[parent.index()];
         for f in model.crossing(joint, parent) {
             g = g.compose(&factor_transform(geo, q, f));
         }
-        poses[b] = g;
+        poses[b.index()] = g;
     }
     poses
 }
@@ -214,8 +223,8 @@ pub fn world_screws<T: Scalar>(
     q: &[T],
 ) -> Vec<Twist<T>> {
     let mut out = Vec::with_capacity(model.freedoms.len());
-    for (j, bodies) in model.joint_bodies.iter().enumerate() {
-        let mut g = poses[bodies[0]];
+    for (j, bodies) in model.joint_ids().zip(&model.joint_bodies) {
+        let mut g = poses[bodies[0].index()];
         for f in model.joint_freedoms(j) {
             out.push(g.act_twist(&geo.screws[f]));
             g = g.compose(&geo.screws[f].scale(q[f]).exp());

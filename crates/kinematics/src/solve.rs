@@ -9,7 +9,7 @@ use crate::position::{
     passive_conditioning,
 };
 use crate::sparse::{SparseFailure, SparseStructure};
-use screwkit_graph::{Mechanism, Topology};
+use screwkit_graph::{FreedomId, Mechanism, Topology};
 use std::sync::{Arc, Mutex};
 
 /// Which linear algebra the facade solves with.
@@ -73,7 +73,7 @@ impl Kinematics {
     pub fn set_inputs(&mut self, labels: &[String]) -> Result<(), KinematicsError> {
         let mut inputs = Vec::with_capacity(labels.len());
         for l in labels {
-            let f = self.freedom(l)?;
+            let f = self.freedom(l)?.index();
             if inputs.contains(&f) {
                 return Err(KinematicsError::BadInput(format!(
                     "input `{l}` is given twice"
@@ -86,7 +86,7 @@ impl Kinematics {
     }
 
     /// A freedom by label, with a helpful error.
-    pub fn freedom(&self, label: &str) -> Result<usize, KinematicsError> {
+    pub fn freedom(&self, label: &str) -> Result<FreedomId, KinematicsError> {
         self.model.freedom_index(label).ok_or_else(|| {
             let known: Vec<&str> = self.model.freedoms.iter().take(12).map(|f| f.label.as_str()).collect();
             KinematicsError::BadInput(format!(

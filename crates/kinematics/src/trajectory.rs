@@ -23,6 +23,7 @@ use crate::motion::MotionState;
 use crate::position::Configuration;
 use crate::solve::Kinematics;
 use crate::step::StepFrom;
+use screwkit_graph::FreedomId;
 use std::borrow::Cow;
 use std::f64::consts::PI;
 
@@ -425,7 +426,7 @@ impl<'k> Trajectory<'k> {
                 return Err(InvalidTrajectory::Value { which, value });
             }
         }
-        let freedom = k.freedom(&spec.input).map_err(InvalidTrajectory::Input)?;
+        let freedom = (k.freedom(&spec.input).map_err(InvalidTrajectory::Input)?).index();
         let mut inputs = vec![freedom];
         if hold {
             inputs.extend(k.inputs.iter().copied().filter(|&f| f != freedom));
@@ -466,8 +467,8 @@ impl<'k> Trajectory<'k> {
     }
 
     /// The driven freedom's index.
-    pub fn freedom(&self) -> usize {
-        self.freedom
+    pub fn freedom(&self) -> FreedomId {
+        FreedomId::new(self.freedom)
     }
 
     /// Number of samples, N + 1.

@@ -12,7 +12,7 @@
 
 use crate::bodies::Bodies;
 use nalgebra::Vector3;
-use screwkit_graph::{Anchor, Mechanism};
+use screwkit_graph::{Anchor, BodyId, Mechanism};
 use screwkit_screw::Transform;
 
 /// Most frames a view keeps (a sweep of 2 × 60 steps every other one).
@@ -55,7 +55,7 @@ pub struct ViewFrame {
 pub struct ViewFrames {
     pub bodies: Vec<ViewBody>,
     /// The ground body (index into `bodies`), when it is drawn in the world frame.
-    pub ground: Option<usize>,
+    pub ground: Option<BodyId>,
     /// Each vertex's name: the joints and points at it.
     pub vertex_names: Vec<String>,
     pub quantities: Vec<ViewQuantity>,
@@ -110,7 +110,7 @@ impl ViewFrames {
     pub fn new(
         m: &Mechanism,
         bodies: &Bodies,
-        ground: Option<usize>,
+        ground: Option<BodyId>,
         quantities: Vec<ViewQuantity>,
         frames: &[(Vec<f64>, Vec<Transform<f64>>)],
     ) -> Option<Self> {
@@ -148,7 +148,7 @@ impl ViewFrames {
         // A joint's two sites are one vertex when they stay together in every frame.
         let mut parent: Vec<usize> = (0..sites).collect();
         for (j, joint) in m.joints.iter().enumerate() {
-            let [a, b] = joint.bodies;
+            let [a, b] = joint.bodies.map(BodyId::index);
             if a == b || a >= nb || b >= nb {
                 continue;
             }
@@ -212,7 +212,7 @@ impl ViewFrames {
             .collect();
         Some(Self {
             bodies: view_bodies,
-            ground: ground.filter(|&g| g < nb),
+            ground: ground.filter(|g| g.index() < nb),
             vertex_names: names.into_iter().map(|n| n.join(", ")).collect(),
             quantities,
             frames: keep

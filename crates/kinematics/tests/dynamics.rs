@@ -267,7 +267,7 @@ fn with_masses(name: &str) -> Mechanism {
         .joint_positions::<f64>(&plain.param_values_f64())
         .unwrap();
     let mut text = read_graph(name);
-    for (b, body) in plain.bodies.iter().enumerate() {
+    for (b, body) in plain.body_ids().zip(&plain.bodies) {
         if b == plain.ground {
             continue;
         }
@@ -275,7 +275,7 @@ fn with_masses(name: &str) -> Mechanism {
             .filter(|(j, _)| j.bodies.contains(&b))
             .map(|(_, p)| p)
             .collect();
-        let k = b as f64;
+        let k = b.index() as f64;
         let com = on.iter().copied().sum::<Vector3<f64>>() / on.len() as f64
             + Vector3::new(0.01 * k, -0.02, 0.005 * k);
         let s = 0.05 + 0.01 * k;
@@ -608,7 +608,7 @@ fn bennett_reactions_balance_every_body_and_are_flagged_indeterminate() {
         .iter()
         .map(|w| w.f.norm() + w.m.norm())
         .sum::<f64>();
-    for b in 0..m.bodies.len() {
+    for b in m.body_ids() {
         if b == m.ground {
             continue;
         }

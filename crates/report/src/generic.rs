@@ -730,7 +730,8 @@ fn motion_section(
             .iter()
             .enumerate()
             .filter(|(f, fr)| {
-                *f != s.freedom && m.joints[fr.joint].kind.is_translation(fr.index) == linear
+                *f != s.freedom.index()
+                    && m.joints[fr.joint].kind.is_translation(fr.index) == linear
             })
             .map(|(f, _)| f)
             .collect();

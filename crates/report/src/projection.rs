@@ -263,7 +263,11 @@ pub fn mechanism_svg(scene: &Scene) -> (String, String) {
             &end.joints,
             &end.points.iter().map(|p| p.0).collect::<Vec<_>>(),
         );
-        for (_, verts) in moved.iter().enumerate().filter(|(b, _)| *b != m.ground) {
+        for (_, verts) in moved
+            .iter()
+            .enumerate()
+            .filter(|(b, _)| *b != m.ground.index())
+        {
             draw_body(
                 &mut svg,
                 &verts.iter().map(&screen).collect::<Vec<_>>(),
@@ -302,16 +306,16 @@ pub fn mechanism_svg(scene: &Scene) -> (String, String) {
         .collect();
     bodies.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
     let body_colour = |b: usize| {
-        if b == m.ground {
+        if b == m.ground.index() {
             GROUND
         } else {
-            colour(b.saturating_sub(usize::from(b > m.ground)))
+            colour(b.saturating_sub(usize::from(b > m.ground.index())))
         }
     };
     let mut body_anchor: Vec<Option<LabelAnchor>> = vec![None; m.bodies.len()];
     for &(b, _) in &bodies {
         let pts: Vec<(f64, f64)> = verts[b].iter().map(&screen).collect();
-        let ground = b == m.ground;
+        let ground = b == m.ground.index();
         body_anchor[b] = draw_body(
             &mut svg,
             &pts,
@@ -411,7 +415,7 @@ pub fn mechanism_svg(scene: &Scene) -> (String, String) {
         let Some((at, normal)) = body_anchor[b] else {
             continue;
         };
-        let text = if b == m.ground {
+        let text = if b == m.ground.index() {
             format!("{name} (ground)")
         } else {
             name.clone()
@@ -423,7 +427,7 @@ pub fn mechanism_svg(scene: &Scene) -> (String, String) {
             &text,
             12.0,
             anchor,
-            if b == m.ground {
+            if b == m.ground.index() {
                 GROUND
             } else {
                 body_colour(b)

@@ -9,7 +9,7 @@
 //! outside the spanning tree) is dashed.
 
 use crate::svg::{Anchor, Svg, colour, n, text_width};
-use screwkit_graph::{JointKind, Mechanism, Topology};
+use screwkit_graph::{BodyId, JointKind, Mechanism, Topology};
 
 const NODE_H: f64 = 28.0;
 const ROW: f64 = 104.0;
@@ -85,7 +85,7 @@ fn layout(m: &Mechanism, t: &Topology) -> (Vec<(f64, f64)>, Vec<f64>, f64, f64) 
 }
 
 fn node_label(m: &Mechanism, b: usize, name: &str) -> (String, f64) {
-    let text = if b == m.ground {
+    let text = if b == m.ground.index() {
         format!("{name} (ground)")
     } else {
         name.to_string()
@@ -165,7 +165,7 @@ pub fn topology_svg(m: &Mechanism, t: &Topology) -> String {
             0.25 * pa.0 + 0.5 * control.0 + 0.25 * pb.0,
             0.25 * pa.1 + 0.5 * control.1 + 0.25 * pb.1,
         );
-        let chord = t.loops.iter().any(|l| l.chord == j);
+        let chord = t.loops.iter().any(|l| l.chord.index() == j);
         let dash = if chord { Some("7 4") } else { None };
         let loops = &through[j];
         if loops.is_empty() {
@@ -196,7 +196,7 @@ pub fn topology_svg(m: &Mechanism, t: &Topology) -> String {
     for (b, name) in m.bodies.iter().enumerate() {
         let (x, y) = pos[b];
         let w = widths[b];
-        let ground = b == m.ground;
+        let ground = b == m.ground.index();
         let (fill, text) = if ground {
             ("#333333", "#ffffff")
         } else {
@@ -318,7 +318,8 @@ fn loop_legend(m: &Mechanism, l: usize, lp: &screwkit_graph::Loop) -> String {
     )
 }
 
-fn sorted([a, b]: [usize; 2]) -> [usize; 2] {
+fn sorted([a, b]: [BodyId; 2]) -> [usize; 2] {
+    let [a, b] = [a.index(), b.index()];
     if a <= b { [a, b] } else { [b, a] }
 }
 

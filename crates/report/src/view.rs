@@ -113,7 +113,7 @@ fn data_js(title: &str, v: &ViewFrames, start: usize) -> String {
         .iter()
         .enumerate()
         .map(|(b, body)| {
-            let ground = v.ground == Some(b);
+            let ground = v.ground.map(|g| g.index()) == Some(b);
             json!({
                 "name": body.name,
                 "colour": if ground { GROUND } else { colour(b) },
@@ -230,7 +230,7 @@ mod tests {
                     segments: vec![[0, 2]],
                 },
             ],
-            ground: Some(0),
+            ground: Some(screwkit_graph::BodyId::new(0)),
             vertex_names: vec!["O".into(), "Q".into(), "A".into()],
             quantities: vec![ViewQuantity {
                 name: "O".into(),

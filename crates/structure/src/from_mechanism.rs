@@ -207,7 +207,7 @@ pub fn build(
         .map(|s| s.iter().map(|p| model.add_node(*p)).collect())
         .collect();
     // The held body: the table's `mount`, else the mechanism's ground.
-    let ground = spec.mount.unwrap_or(m.ground);
+    let ground = spec.mount.unwrap_or(m.ground.index());
     let mut fixed: Vec<(NodeId, [bool; 6])> = node[ground].iter().map(|&n| (n, ALL)).collect();
 
     // Members.
@@ -292,7 +292,7 @@ pub fn build(
         })
         .collect();
     for (j, joint) in m.joints.iter().enumerate() {
-        let [ba, bb] = joint.bodies;
+        let [ba, bb] = joint.bodies.map(|b| b.index());
         let site = |b: usize| {
             bodies.bodies[b]
                 .site(Anchor::Joint(j))
@@ -304,7 +304,7 @@ pub fn build(
         } else {
             let p = model.nodes[na.0];
             k.model
-                .joint_freedoms(j)
+                .joint_freedoms(screwkit_graph::JointId::new(j))
                 .map(|f| {
                     let s = &screws[f];
                     let v = s.v + s.w.cross(&p);

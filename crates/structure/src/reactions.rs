@@ -121,7 +121,7 @@ pub fn compliant_reactions_of_cases(
     let mut held: Vec<(usize, usize)> = (k.inputs.iter())
         .map(|&f| {
             let j = k.model.freedoms[f].joint;
-            (j, f - k.model.joint_freedoms(j).start)
+            (j.index(), f - k.model.joint_freedoms(j).start)
         })
         .collect();
     held.sort_unstable_by(|a, b| b.cmp(a));
@@ -148,7 +148,7 @@ pub fn compliant_reactions_of_cases(
     for (i, drive) in drives.iter().enumerate() {
         let mut case = LoadCase::new(format!("d'Alembert {}", i + 1));
         for (b, w) in drive.wrenches.iter().enumerate() {
-            if b == m.ground || (w.f.norm() == 0.0 && w.m.norm() == 0.0) {
+            if b == m.ground.index() || (w.f.norm() == 0.0 && w.m.norm() == 0.0) {
                 continue;
             }
             let Some(node) = carrier[b] else {
@@ -243,7 +243,7 @@ pub fn compliant_reactions_of_cases(
             let second = s
                 .body_anchors
                 .iter()
-                .find(|(b, a, _)| *b == joint.bodies[1] && *a == Anchor::Joint(j))
+                .find(|(b, a, _)| *b == joint.bodies[1].index() && *a == Anchor::Joint(j))
                 .map(|x| x.2);
             let sign = if second == Some(l.slave) { 1.0 } else { -1.0 };
             let x = model.nodes[l.slave.0];

@@ -192,7 +192,7 @@ fn check_balance(m: &Mechanism, s: &Solved, tol: f64) {
         .iter()
         .map(|w| w.f.norm() * s.k.model.length_scale + w.m.norm())
         .sum::<f64>();
-    for b in 0..m.bodies.len() {
+    for b in m.body_ids() {
         if b == m.ground {
             continue;
         }

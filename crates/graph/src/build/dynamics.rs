@@ -36,7 +36,7 @@ impl Builder<'_> {
         table: Option<&Spanned<RawDynamics>>,
     ) -> Result<DynamicsSpec> {
         let mut spec = DynamicsSpec::default();
-        let mut seen: HashMap<usize, Span> = HashMap::new();
+        let mut seen: HashMap<crate::ids::BodyId, Span> = HashMap::new();
         let top = (bodies.iter())
             .map(|t| self.body_mass(t, None))
             .collect::<Result<Vec<_>>>()?;

@@ -3,6 +3,7 @@
 
 use super::{Builder, list, missing, required_in};
 use crate::error::{ErrorKind, GraphError, Result, Span};
+use crate::ids::BodyId;
 use crate::raw::{SNum, SStr, SVec};
 use crate::raw_structure::{
     RawLoad, RawMember, RawSection, RawStructure, RawSupport, SectionField, StrOr,
@@ -261,14 +262,17 @@ impl Builder<'_> {
     }
 
     fn structure_body(&self, b: &SStr) -> Result<usize> {
-        self.body_index.get(b.get_ref()).copied().ok_or_else(|| {
-            GraphError::new(
-                ErrorKind::UnknownBody,
-                format!("`{}` is not a body of this mechanism", b.get_ref()),
-            )
-            .at(b.span(), "unknown body")
-            .help(format!("the bodies are: {}", list(&self.bodies)))
-        })
+        self.body_index
+            .get(b.get_ref())
+            .map(|b| b.index())
+            .ok_or_else(|| {
+                GraphError::new(
+                    ErrorKind::UnknownBody,
+                    format!("`{}` is not a body of this mechanism", b.get_ref()),
+                )
+                .at(b.span(), "unknown body")
+                .help(format!("the bodies are: {}", list(&self.bodies)))
+            })
     }
 
     fn structure_joint(&self, j: &SStr) -> Result<usize> {
@@ -322,8 +326,8 @@ impl Builder<'_> {
 
     fn on_body(&self, a: Anchor, body: usize) -> bool {
         match a {
-            Anchor::Joint(j) => self.joints[j].bodies.contains(&body),
-            Anchor::Point(p) => self.points[p].body == body,
+            Anchor::Joint(j) => self.joints[j].bodies.contains(&BodyId::new(body)),
+            Anchor::Point(p) => self.points[p].body.index() == body,
         }
     }
 

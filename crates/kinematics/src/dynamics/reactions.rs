@@ -33,6 +33,7 @@ use crate::solve::Kinematics;
 use faer::Mat;
 use faer::linalg::solvers::SolveLstsq;
 use nalgebra::Vector3;
+use screwkit_graph::JointId;
 use screwkit_screw::{Transform, Twist, Wrench};
 
 /// A consistent system leaves a relative residual at roundoff.
@@ -110,9 +111,9 @@ pub fn reactions_of_cases(
         let f = Vector3::new(y[6 * lp + 3], y[6 * lp + 4], y[6 * lp + 5]) / l;
         Wrench::new(f, mc + c.cross(&f))
     };
-    let loop_joints: Vec<Vec<(usize, f64)>> = (model.loops.iter())
+    let loop_joints: Vec<Vec<(JointId, f64)>> = (model.loops.iter())
         .map(|factors| {
-            let mut js: Vec<(usize, f64)> = Vec::new();
+            let mut js: Vec<(JointId, f64)> = Vec::new();
             for fac in factors {
                 let j = model.freedoms[fac.freedom].joint;
                 if !js.iter().any(|(x, _)| *x == j) {
