@@ -15,7 +15,7 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use screwkit_graph::{Mechanism, ParamOverride, Source, Topology, load};
-use screwkit_kinematics::{DEFAULT_RANK_TOLERANCE, Mobility};
+use screwkit_kinematics::{DEFAULT_RANK_TOLERANCE, Mobility, Par};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -125,7 +125,8 @@ fn load_case(c: &Case) -> (Mechanism, Topology) {
 /// Check the answer once, and print the sizes that go into the README table.
 fn describe(c: &Case) {
     let (m, t) = load_case(c);
-    let mob = Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).expect("mobility");
+    let mob =
+        Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE, Par::rayon(0)).expect("mobility");
     assert_eq!(mob.loops, c.n, "{}: one loop per cell", c.label);
     assert_eq!(mob.mobility, 1, "{} n={}: mobility 1", c.label, c.n);
     eprintln!(
@@ -182,8 +183,13 @@ fn bench_mobility(c: &mut Criterion) {
             &(m, t),
             |b, (m, t)| {
                 b.iter(|| {
-                    Mobility::at_reference(black_box(m), black_box(t), DEFAULT_RANK_TOLERANCE)
-                        .unwrap()
+                    Mobility::at_reference(
+                        black_box(m),
+                        black_box(t),
+                        DEFAULT_RANK_TOLERANCE,
+                        Par::rayon(0),
+                    )
+                    .unwrap()
                 })
             },
         );
@@ -209,7 +215,8 @@ fn bench_finite_mobility(c: &mut Criterion) {
             .collect::<Vec<_>>();
         let m = load(&Source::new("n-four-bar.toml", text.clone()), &overrides).unwrap();
         let t = Topology::new(&m);
-        let k = screwkit_kinematics::Kinematics::new(&m, &t).unwrap();
+        let mut k = screwkit_kinematics::Kinematics::new(&m, &t).unwrap();
+        k.options.par = Par::rayon(0);
         let q = k.reference();
         group.bench_with_input(BenchmarkId::new("n", n), &(k, q), |b, (k, q)| {
             b.iter(|| black_box(k.finite_mobility(black_box(q)).unwrap()))

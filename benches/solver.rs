@@ -35,7 +35,7 @@ use screwkit_graph::{ParamOverride, Source, Topology, load};
 use screwkit_kinematics::engine;
 use screwkit_kinematics::sparse::SparseStructure;
 use screwkit_kinematics::{
-    DEFAULT_RANK_TOLERANCE, InverseDynamics, Kinematics, MassModel, MassProperties, Mobility,
+    DEFAULT_RANK_TOLERANCE, InverseDynamics, Kinematics, MassModel, MassProperties, Mobility, Par,
     Profile, Trajectory, TrajectorySpec,
 };
 use std::hint::black_box;
@@ -97,7 +97,9 @@ fn mechanism(f: &Family, size: usize) -> (screwkit_graph::Mechanism, Kinematics)
     let text = std::fs::read_to_string(&path).expect("graph file");
     let over = ParamOverride::parse(&format!("{}={size}", f.param)).expect("param");
     let m = load(&Source::new(f.file, text), &[over]).expect("loads");
-    let k = Kinematics::new(&m, &Topology::new(&m)).expect("model");
+    let mut k = Kinematics::new(&m, &Topology::new(&m)).expect("model");
+    // faer's default: every thread of the rayon pool (the CLI passes one).
+    k.options.par = screwkit_kinematics::Par::rayon(0);
     (m, k)
 }
 
@@ -121,7 +123,10 @@ fn bench_mobility(c: &mut Criterion) {
             let t = Topology::new(&m);
             g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
                 b.iter(|| {
-                    black_box(Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).unwrap())
+                    black_box(
+                        Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE, Par::rayon(0))
+                            .unwrap(),
+                    )
                 })
             });
         }

@@ -35,7 +35,9 @@ fn ring(units: usize) -> (Mechanism, Kinematics, Vec<f64>) {
     let text = std::fs::read_to_string(&path).expect("graph file");
     let over = ParamOverride::parse(&format!("units={units}")).expect("param");
     let m = load(&Source::new("tsdam-ring-latched.toml", text), &[over]).expect("loads");
-    let k = Kinematics::new(&m, &Topology::new(&m)).expect("model");
+    let mut k = Kinematics::new(&m, &Topology::new(&m)).expect("model");
+    // faer's default, as the structure's own factorisations use (the CLI passes one thread).
+    k.options.par = screwkit_kinematics::Par::rayon(0);
     let q = k.reference();
     (m, k, q)
 }

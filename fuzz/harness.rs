@@ -170,7 +170,8 @@ pub fn mobility(data: &[u8]) {
     }
     let topology = Topology::new(&m);
     let tolerance = DEFAULT_RANK_TOLERANCE;
-    let mob = match Mobility::at_reference(&m, &topology, tolerance) {
+    let mob = match Mobility::at_reference(&m, &topology, tolerance, screwkit_kinematics::Par::Seq)
+    {
         Ok(mob) => mob,
         // The CLI prints the error and exits 1 (or 2): a message is all it needs.
         Err(e) => return assert!(!e.to_string().is_empty(), "empty kinematics error"),

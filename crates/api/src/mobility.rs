@@ -28,7 +28,7 @@ impl MobilityAnalysis {
     /// largest singular value.
     pub fn at_reference(m: &Mechanism, tolerance: f64, source: &Source) -> Result<Self, Error> {
         let topology = Topology::new(m);
-        let mob = Mobility::at_reference(m, &topology, tolerance)
+        let mob = Mobility::at_reference(m, &topology, tolerance, screwkit_kinematics::Par::Seq)
             .map_err(|e| kinematics_error(e, source))?;
         let dense = mob.method == RankMethod::DenseSvd;
         // The finite-mobility analysis steps the dense solver; above the size where the rank
@@ -47,7 +47,7 @@ impl MobilityAnalysis {
             let c = ConstraintMatrix::reference(m, &topology)
                 .map_err(|e| kinematics_error(e, source))?;
             Some(
-                SelfStress::from_matrix(m, &topology, &c, mob.rank)
+                SelfStress::from_matrix(m, &topology, &c, mob.rank, screwkit_kinematics::Par::Seq)
                     .map_err(|e| kinematics_error(e, source))?,
             )
         } else {

@@ -741,13 +741,16 @@ pub fn mobility_row(
         overrides.push(format!("units={n}"));
     }
     let m = load_graph(&graphs_dir.join(file), &overrides)?;
-    let mob =
-        Mobility::at_reference(&m, &Topology::new(&m), DEFAULT_RANK_TOLERANCE).map_err(|e| {
-            GeometryError::Solve {
-                file: file.to_string(),
-                message: e.to_string(),
-            }
-        })?;
+    let mob = Mobility::at_reference(
+        &m,
+        &Topology::new(&m),
+        DEFAULT_RANK_TOLERANCE,
+        screwkit_kinematics::Par::Seq,
+    )
+    .map_err(|e| GeometryError::Solve {
+        file: file.to_string(),
+        message: e.to_string(),
+    })?;
     let latched = file.contains("latched");
     let what = match units {
         Some(n) => format!("ring N = {n}"),

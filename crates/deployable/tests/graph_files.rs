@@ -17,7 +17,13 @@ use std::collections::{BTreeMap, BTreeSet};
 const REF_PHI_DEG: f64 = 25.0;
 
 fn mobility(m: &Mechanism) -> Mobility {
-    Mobility::at_reference(m, &Topology::new(m), DEFAULT_RANK_TOLERANCE).unwrap()
+    Mobility::at_reference(
+        m,
+        &Topology::new(m),
+        DEFAULT_RANK_TOLERANCE,
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap()
 }
 
 /// The paper's lengths, straight from eqs. 1–4: L1 = 5.09/sin 50°, L3 = 2.545·tan 40°.

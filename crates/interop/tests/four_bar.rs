@@ -24,9 +24,14 @@ fn imported(model: &str, closures: Option<&str>) -> Mechanism {
 }
 
 fn mobility(m: &Mechanism) -> usize {
-    Mobility::at_reference(m, &Topology::new(m), DEFAULT_RANK_TOLERANCE)
-        .unwrap()
-        .mobility
+    Mobility::at_reference(
+        m,
+        &Topology::new(m),
+        DEFAULT_RANK_TOLERANCE,
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap()
+    .mobility
 }
 
 /// Every point's and joint's position after driving `input` to `value` from the reference.

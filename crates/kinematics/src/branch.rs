@@ -149,7 +149,13 @@ impl Kinematics {
         }
         if self.branch.is_none() {
             // The common case costs one SVD: inputs that fix the motion here need no branch.
-            let p = VelocityProblem::new(&self.model, &self.geometry, q, &self.inputs)?;
+            let p = VelocityProblem::new(
+                &self.model,
+                &self.geometry,
+                q,
+                &self.inputs,
+                self.options.par,
+            )?;
             let info = p.info(&self.model);
             if info.free_passive <= info.idle {
                 return Ok(None);
@@ -264,7 +270,7 @@ impl Kinematics {
         if !moves {
             return Err("stays still".to_string());
         }
-        let c = LeastSquares::new(&a, 1e-9)
+        let c = LeastSquares::new(&a, 1e-9, self.options.par)
             .map_err(|e| e.to_string())?
             .solve(delta);
         let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -400,8 +406,14 @@ impl Kinematics {
         along: &[f64],
         others: &[Vec<f64>],
     ) -> Result<(), String> {
-        let p = VelocityProblem::new(&self.model, &self.geometry, q1, &self.inputs)
-            .map_err(|e| e.to_string())?;
+        let p = VelocityProblem::new(
+            &self.model,
+            &self.geometry,
+            q1,
+            &self.inputs,
+            self.options.par,
+        )
+        .map_err(|e| e.to_string())?;
         let v = p.velocity(delta).map_err(|e| e.to_string())?;
         let here = cosine(&v, along);
         if here < 0.9 {

@@ -22,6 +22,7 @@ pub mod branch;
 pub mod branch_study;
 pub mod closure;
 pub mod constraint;
+mod dense;
 pub mod drive_sweep;
 pub mod dynamics;
 pub mod engine;
@@ -53,6 +54,9 @@ pub use dynamics::{
     SpatialInertia,
 };
 pub use error::{Failure, KinematicsError};
+/// faer's parallelism, for [`SolverOptions::par`] and the other options that drive a
+/// factorisation.
+pub use faer::Par;
 pub use mobility::{DEFAULT_RANK_TOLERANCE, Mobility, RankMethod};
 pub use motion::{BodyMotion, MotionState, PointMotion};
 pub use position::{CONDITIONING_CUTOFF, Conditioning, Configuration, SolverOptions};
@@ -66,10 +70,13 @@ pub use trajectory::{
     InvalidTrajectory, Profile, ProfileValue, Sample, SimulationError, Trajectory, TrajectorySpec,
 };
 
-/// Run every factorisation of this process on one thread. The solves here are small enough that
-/// threads within one do not pay, parallelism belongs across configurations (`screwkit sweep`),
-/// and faer's parallel SVD changes the last digits with the number of cores: one thread makes a
-/// run's numbers the same on every machine.
+/// Set faer's process-wide parallelism to one thread. Nothing in this crate reads it (every
+/// factorisation here takes [`SolverOptions::par`]); faer's convenience methods elsewhere do
+/// (the structure crate's, as of issue 13), and one thread keeps their numbers the same on
+/// every machine too.
+#[deprecated(
+    note = "kinematics takes `SolverOptions::par`; call this only for faer calls elsewhere that still read the global (crates/structure)"
+)]
 pub fn single_threaded() {
     faer::set_global_parallelism(faer::Par::Seq);
 }

@@ -6,7 +6,7 @@
 //! serves many right-hand sides (the velocity and acceleration solves of a step).
 
 use crate::error::KinematicsError;
-use faer::Mat;
+use faer::{Mat, Par};
 
 /// A truncated SVD of a matrix, ready to solve with.
 #[derive(Debug, Clone)]
@@ -18,11 +18,14 @@ pub struct LeastSquares {
     pub rows: usize,
     pub cols: usize,
     pub tolerance: f64,
+    /// The threads of the products made with the factors.
+    par: Par,
 }
 
 impl LeastSquares {
-    /// Factor `a`; singular values at or below `tolerance · σ_max` count as zero.
-    pub fn new(a: &Mat<f64>, tolerance: f64) -> Result<Self, KinematicsError> {
+    /// Factor `a` on `par`'s threads; singular values at or below `tolerance · σ_max` count as
+    /// zero.
+    pub fn new(a: &Mat<f64>, tolerance: f64, par: Par) -> Result<Self, KinematicsError> {
         let (rows, cols) = (a.nrows(), a.ncols());
         if rows == 0 || cols == 0 {
             return Ok(Self {
@@ -33,12 +36,13 @@ impl LeastSquares {
                 rows,
                 cols,
                 tolerance,
+                par,
             });
         }
         // A wide matrix needs the full V to expose its whole null space.
-        let svd = if rows >= cols { a.thin_svd() } else { a.svd() }
+        let svd = crate::dense::svd(a.as_ref(), rows >= cols, par)
             .map_err(|_| KinematicsError::Svd { rows, cols })?;
-        let s: Vec<f64> = svd.S().column_vector().iter().copied().collect();
+        let s = svd.s;
         let largest = s.first().copied().unwrap_or(0.0);
         let rank = if largest > 0.0 {
             s.iter().take_while(|&&x| x > tolerance * largest).count()
@@ -46,13 +50,14 @@ impl LeastSquares {
             0
         };
         Ok(Self {
-            u: svd.U().to_owned(),
+            u: svd.u,
             s,
-            v: svd.V().to_owned(),
+            v: svd.v,
             rank,
             rows,
             cols,
             tolerance,
+            par,
         })
     }
 
@@ -104,8 +109,12 @@ impl LeastSquares {
     pub fn orientation_of(&self, a: &Mat<f64>) -> f64 {
         let r = self.rank;
         // U_rᵀ (A V_r): two products, O(rows·cols·r), not a sum per entry of the r × r result.
-        let av = a * self.v.as_ref().subcols(0, r);
-        let product = self.u.as_ref().subcols(0, r).transpose() * &av;
+        let av = crate::dense::mul(a.as_ref(), self.v.as_ref().subcols(0, r), self.par);
+        let product = crate::dense::mul(
+            self.u.as_ref().subcols(0, r).transpose(),
+            av.as_ref(),
+            self.par,
+        );
         let mut m: Vec<Vec<f64>> = (0..r)
             .map(|i| (0..r).map(|j| product[(i, j)]).collect())
             .collect();
@@ -167,7 +176,7 @@ mod tests {
     fn minimum_norm_solution_of_a_rank_deficient_system() {
         // Rows (1, 1, 0) twice: rank 1; b = (2, 2) → x = (1, 1, 0), the minimum-norm solution.
         let a = Mat::from_fn(2, 3, |_, j| if j < 2 { 1.0 } else { 0.0 });
-        let ls = LeastSquares::new(&a, 1e-12).unwrap();
+        let ls = LeastSquares::new(&a, 1e-12, Par::Seq).unwrap();
         assert_eq!(ls.rank, 1);
         let x = ls.solve(&[2.0, 2.0]);
         assert!((x[0] - 1.0).abs() < 1e-14 && (x[1] - 1.0).abs() < 1e-14 && x[2].abs() < 1e-14);

@@ -10,6 +10,7 @@ use crate::constraint::ConstraintMatrix;
 use crate::error::KinematicsError;
 use crate::model::{Geometry, KinematicModel};
 use crate::sparse_rank::sparse_rank;
+use faer::Par;
 use screwkit_graph::{Mechanism, Topology};
 
 /// Relative threshold on singular values (σ / σ_max) below which they count as zero.
@@ -121,18 +122,20 @@ impl Mobility {
         ))
     }
 
-    /// Mobility of a mechanism at its reference configuration.
+    /// Mobility of a mechanism at its reference configuration, factorising on `par`'s threads
+    /// ([`crate::SolverOptions::par`] says why one thread is the default).
     pub fn at_reference(
         m: &Mechanism,
         topology: &Topology,
         tolerance: f64,
+        par: Par,
     ) -> Result<Self, KinematicsError> {
         let entries = (6 * topology.loops.len()).saturating_mul(m.freedoms());
         if entries > DENSE_RANK_ENTRIES {
-            return Self::sparse_at_reference(m, topology, tolerance);
+            return Self::sparse_at_reference(m, topology, tolerance, par);
         }
         let c = ConstraintMatrix::reference(m, topology)?;
-        Self::from_matrix(m, topology, &c, tolerance)
+        Self::from_matrix(m, topology, &c, tolerance, par)
     }
 
     /// Mobility at the reference by the sparse shift-invert iteration, whatever the size.
@@ -140,6 +143,7 @@ impl Mobility {
         m: &Mechanism,
         topology: &Topology,
         tolerance: f64,
+        par: Par,
     ) -> Result<Self, KinematicsError> {
         let model = KinematicModel::new(m, topology)?;
         let geo = Geometry::new(m, &m.param_values_f64())?;
@@ -151,7 +155,7 @@ impl Mobility {
             }
         }
         let q = vec![0.0; model.freedom_count()];
-        let r = sparse_rank(&model, &geo, &q, tolerance).map_err(|e| {
+        let r = sparse_rank(&model, &geo, &q, tolerance, par).map_err(|e| {
             KinematicsError::BadInput(format!("the sparse rank decision failed: {e}"))
         })?;
         let freedoms = m.freedoms();
@@ -185,13 +189,13 @@ impl Mobility {
         topology: &Topology,
         c: &ConstraintMatrix,
         tolerance: f64,
+        par: Par,
     ) -> Result<Self, KinematicsError> {
         let (rows, cols) = (c.matrix.nrows(), c.matrix.ncols());
         let sigma = if rows == 0 || cols == 0 {
             Vec::new()
         } else {
-            c.matrix
-                .singular_values()
+            crate::dense::singular_values(c.matrix.as_ref(), par)
                 .map_err(|_| KinematicsError::Svd { rows, cols })?
         };
         let largest = sigma.first().copied().unwrap_or(0.0);

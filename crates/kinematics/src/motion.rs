@@ -17,7 +17,7 @@ use crate::closure::{condition, loop_residuals};
 use crate::error::KinematicsError;
 use crate::lsq::{LeastSquares, relative_residual};
 use crate::model::{Geometry, KinematicModel, body_poses, world_screws};
-use faer::Mat;
+use faer::{Mat, Par};
 use nalgebra::Vector3;
 use num_dual::{Dual2_64, Dual64};
 use screwkit_screw::{Transform, Twist};
@@ -52,6 +52,8 @@ pub struct VelocityProblem {
     /// may cancel to roundoff (the Bennett linkage at its folded pose), and measured against
     /// itself that roundoff would look like an inconsistent right-hand side.
     bias_scale: AtomicU64,
+    /// The threads of the factorisations made for it.
+    par: Par,
 }
 
 /// What the velocity solve found out about the inputs.
@@ -69,6 +71,7 @@ impl VelocityProblem {
         geo: &Geometry<f64>,
         q: &[f64],
         inputs: &[usize],
+        par: Par,
     ) -> Result<Self, KinematicsError> {
         crate::constraint::check_dense_model(model)?;
         let poses = body_poses(model, geo, q);
@@ -77,7 +80,7 @@ impl VelocityProblem {
             .filter(|f| !inputs.contains(f))
             .collect();
         let (j_passive, j_inputs) = split_world_jacobian(model, &screws, &passive, inputs);
-        let factor = LeastSquares::new(&j_passive, JACOBIAN_TOLERANCE)?;
+        let factor = LeastSquares::new(&j_passive, JACOBIAN_TOLERANCE, par)?;
         Ok(Self {
             screws,
             poses,
@@ -87,6 +90,7 @@ impl VelocityProblem {
             j_inputs,
             factor,
             bias_scale: AtomicU64::new(0f64.to_bits()),
+            par,
         })
     }
 
@@ -207,7 +211,7 @@ impl VelocityProblem {
             .collect();
         VelocityInfo {
             free_passive: null.len(),
-            idle: idle_count(model, &self.screws, &full),
+            idle: idle_count(model, &self.screws, &full, self.par),
         }
     }
 }
@@ -268,7 +272,7 @@ pub fn body_twists(model: &KinematicModel, screws: &[Twist<f64>], qd: &[f64]) ->
 
 /// Idle freedoms: Σ over bodies of the dimension of the free passive motions that move that
 /// body and no other (the spin of an RSSR coupler about its own line).
-fn idle_count(model: &KinematicModel, screws: &[Twist<f64>], null: &[Vec<f64>]) -> usize {
+fn idle_count(model: &KinematicModel, screws: &[Twist<f64>], null: &[Vec<f64>], par: Par) -> usize {
     let per_vector: Vec<Vec<Twist<f64>>> =
         null.iter().map(|n| body_twists(model, screws, n)).collect();
     let k = null.len();
@@ -287,7 +291,7 @@ fn idle_count(model: &KinematicModel, screws: &[Twist<f64>], null: &[Vec<f64>]) 
                 }
             }
         }
-        let rank = LeastSquares::new(&m, JACOBIAN_TOLERANCE)
+        let rank = LeastSquares::new(&m, JACOBIAN_TOLERANCE, par)
             .map(|l| l.rank)
             .unwrap_or(k);
         idle += k - rank;
@@ -523,6 +527,7 @@ pub fn dual_motion(
     inputs: &[usize],
     input_rates: &[f64],
     input_accels: &[f64],
+    par: Par,
 ) -> Result<DualMotion, KinematicsError> {
     crate::constraint::check_dense_model(model)?;
     let passive: Vec<usize> = (0..model.freedom_count())
@@ -530,7 +535,7 @@ pub fn dual_motion(
         .collect();
     let jp = dual_jacobian(model, geo, q, &passive);
     let ji = dual_jacobian(model, geo, q, inputs);
-    let factor = LeastSquares::new(&jp, JACOBIAN_TOLERANCE)?;
+    let factor = LeastSquares::new(&jp, JACOBIAN_TOLERANCE, par)?;
     // b = extra − J_I x_I; the passive part solves J_P x_P = b (minimum norm, as method (a)).
     let solve = |x_inputs: &[f64], extra: &[f64], floor: f64| {
         let mut b = extra.to_vec();

@@ -23,6 +23,7 @@ use crate::error::{Failure, KinematicsError};
 use crate::lsq::LeastSquares;
 use crate::model::{Geometry, KinematicModel};
 use crate::motion::{JACOBIAN_TOLERANCE, VelocityProblem};
+use faer::Par;
 
 /// Settings of the position solver.
 #[derive(Debug, Clone, Copy)]
@@ -35,6 +36,11 @@ pub struct SolverOptions {
     pub max_step: f64,
     /// Give up when the step must shrink below this.
     pub min_step: f64,
+    /// The threads of every factorisation (faer's [`Par`]). [`Par::Seq`] by default: the solves
+    /// here are small enough that threads within one do not pay, parallelism belongs across
+    /// configurations (`screwkit sweep`), and faer's parallel SVD changes the last digits with
+    /// the number of cores: one thread makes a run's numbers the same on every machine.
+    pub par: Par,
 }
 
 impl Default for SolverOptions {
@@ -44,6 +50,7 @@ impl Default for SolverOptions {
             max_iterations: 25,
             max_step: 0.05,
             min_step: 1e-7,
+            par: Par::Seq,
         }
     }
 }
@@ -76,12 +83,13 @@ pub fn passive_conditioning(
     geo: &Geometry<f64>,
     q: &[f64],
     inputs: &[usize],
+    par: Par,
 ) -> Result<Conditioning, KinematicsError> {
     let passive: Vec<usize> = (0..model.freedom_count())
         .filter(|f| !inputs.contains(f))
         .collect();
     let (_, jac) = residual_and_jacobian(model, geo, q, &passive);
-    let ls = LeastSquares::new(&jac, JACOBIAN_TOLERANCE)?;
+    let ls = LeastSquares::new(&jac, JACOBIAN_TOLERANCE, par)?;
     let s = ls.singular_values();
     let sigma_max = s.first().copied().unwrap_or(0.0);
     let sigma_min = ls.rank.checked_sub(1).map_or(0.0, |i| s[i]);
@@ -154,7 +162,7 @@ pub fn newton(
             return Err((q, Failure::NoAssembly { residual: norm }));
         }
         last = norm;
-        let ls = match LeastSquares::new(&jac, JACOBIAN_TOLERANCE) {
+        let ls = match LeastSquares::new(&jac, JACOBIAN_TOLERANCE, opts.par) {
             Ok(ls) => ls,
             Err(_) => return Err((q, Failure::NoAssembly { residual: norm })),
         };
@@ -409,12 +417,13 @@ impl Corrector for Dense<'_> {
         newton(self.model, self.geo, q, &self.passive, self.opts)
     }
     fn tangent(&mut self, q: &[f64]) -> Result<Vec<f64>, KinematicsError> {
-        VelocityProblem::new(self.model, self.geo, q, self.inputs)?.velocity(&self.delta)
+        VelocityProblem::new(self.model, self.geo, q, self.inputs, self.opts.par)?
+            .velocity(&self.delta)
     }
     fn keeps_orientation(&mut self, from: &[f64], to: &[f64]) -> bool {
         if self.from.as_ref().is_none_or(|(q, _)| q != from) {
             let (_, jac) = residual_and_jacobian(self.model, self.geo, from, &self.passive);
-            match LeastSquares::new(&jac, JACOBIAN_TOLERANCE) {
+            match LeastSquares::new(&jac, JACOBIAN_TOLERANCE, self.opts.par) {
                 Ok(ls) => self.from = Some((from.to_vec(), ls)),
                 Err(_) => return true,
             }
@@ -455,7 +464,7 @@ pub fn continue_to(
     };
     match follow(&mut dense, start, inputs, targets, opts) {
         Ok((q, iterations, steps)) => {
-            let conditioning = passive_conditioning(model, geo, &q, inputs)?;
+            let conditioning = passive_conditioning(model, geo, &q, inputs, opts.par)?;
             if conditioning.ratio < CONDITIONING_CUTOFF {
                 return Err(describe(
                     model,
@@ -467,6 +476,7 @@ pub fn continue_to(
                         generic_rank: conditioning.rank,
                         sigma: conditioning.ratio,
                     },
+                    opts.par,
                 ));
             }
             let residual = residual_norm(model, geo, &q);
@@ -479,7 +489,7 @@ pub fn continue_to(
                 conditioning: Some(conditioning),
             })
         }
-        Err(Stopped::Start(q, failure)) => Err(describe(model, geo, &q, inputs, failure)),
+        Err(Stopped::Start(q, failure)) => Err(describe(model, geo, &q, inputs, failure, opts.par)),
         Err(Stopped::Tangent(e)) => Err(e),
         Err(Stopped::Step(q, failure)) => Err(describe(
             model,
@@ -487,6 +497,7 @@ pub fn continue_to(
             &q,
             inputs,
             failure.unwrap_or(Failure::BranchJump),
+            opts.par,
         )),
     }
 }
@@ -499,6 +510,7 @@ pub(crate) fn describe(
     q: &[f64],
     inputs: &[usize],
     failure: Failure,
+    par: Par,
 ) -> KinematicsError {
     let passive: Vec<usize> = (0..model.freedom_count())
         .filter(|f| !inputs.contains(f))
@@ -512,14 +524,14 @@ pub(crate) fn describe(
     // Where the inputs no longer determine the passive motion (beyond idle spins), the
     // configuration is singular even if the reference was singular too (a linkage that is
     // locked at its reference compares equal to it).
-    let info = VelocityProblem::new(model, geo, q, inputs)
+    let info = VelocityProblem::new(model, geo, q, inputs, par)
         .ok()
         .map(|p| p.info(model));
     let evidence = Evidence {
-        rank_here: rank_of(model, geo, q, &passive),
-        rank_reference: rank_of(model, geo, &reference, &passive),
-        sigma: smallest_sigma(model, geo, q, &passive),
-        sigma_reference: smallest_sigma(model, geo, &reference, &passive),
+        rank_here: rank_of(model, geo, q, &passive, par),
+        rank_reference: rank_of(model, geo, &reference, &passive, par),
+        sigma: smallest_sigma(model, geo, q, &passive, par),
+        sigma_reference: smallest_sigma(model, geo, &reference, &passive, par),
         passive: passive.len(),
         idle: info.as_ref().map_or(0, |i| i.idle),
         undetermined: info.as_ref().is_some_and(|i| i.free_passive > i.idle),
@@ -584,9 +596,10 @@ fn rank_of(
     geo: &Geometry<f64>,
     q: &[f64],
     passive: &[usize],
+    par: Par,
 ) -> Option<usize> {
     let (_, jac) = residual_and_jacobian(model, geo, q, passive);
-    LeastSquares::new(&jac, 1e-7).ok().map(|l| l.rank)
+    LeastSquares::new(&jac, 1e-7, par).ok().map(|l| l.rank)
 }
 
 fn smallest_sigma(
@@ -594,9 +607,10 @@ fn smallest_sigma(
     geo: &Geometry<f64>,
     q: &[f64],
     passive: &[usize],
+    par: Par,
 ) -> f64 {
     let (_, jac) = residual_and_jacobian(model, geo, q, passive);
-    LeastSquares::new(&jac, JACOBIAN_TOLERANCE)
+    LeastSquares::new(&jac, JACOBIAN_TOLERANCE, par)
         .ok()
         .and_then(|l| l.smallest_kept())
         .unwrap_or(0.0)

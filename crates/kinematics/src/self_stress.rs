@@ -14,7 +14,7 @@
 
 use crate::constraint::ConstraintMatrix;
 use crate::error::KinematicsError;
-use faer::Mat;
+use faer::{Mat, Par};
 use screwkit_graph::{Mechanism, Topology};
 
 /// A joint's transmitted wrench counts as zero below this fraction of the largest one of the
@@ -58,10 +58,11 @@ impl SelfStress {
         topology: &Topology,
         c: &ConstraintMatrix,
         rank: usize,
+        par: Par,
     ) -> Result<Self, KinematicsError> {
         let (rows, cols) = (c.matrix.nrows(), c.matrix.ncols());
-        let null =
-            left_null_space(&c.matrix, rank).map_err(|_| KinematicsError::Svd { rows, cols })?;
+        let null = left_null_space(&c.matrix, rank, par)
+            .map_err(|_| KinematicsError::Svd { rows, cols })?;
         // W_j(y) for every joint and basis vector: a 6-vector per (joint, state).
         let joints = m.joints.len();
         let mut transmitted = vec![vec![[0.0f64; 6]; null.len()]; joints];
@@ -91,7 +92,7 @@ impl SelfStress {
         let carried = (0..joints)
             .map(|j| JointStates {
                 joint: m.joints[j].id.clone(),
-                states: carried_rank(&transmitted[j], CARRIED_THRESHOLD * largest),
+                states: carried_rank(&transmitted[j], CARRIED_THRESHOLD * largest, par),
             })
             .collect();
         Ok(Self {
@@ -108,6 +109,7 @@ impl SelfStress {
 fn left_null_space(
     c: &Mat<f64>,
     rank: usize,
+    par: Par,
 ) -> Result<Vec<Vec<f64>>, faer::linalg::svd::SvdError> {
     let (rows, cols) = (c.nrows(), c.ncols());
     if rows == 0 {
@@ -118,20 +120,20 @@ fn left_null_space(
             .map(|k| (0..rows).map(|i| if i == k { 1.0 } else { 0.0 }).collect())
             .collect());
     }
-    let svd = c.svd()?;
-    let u = svd.U();
+    let svd = crate::dense::svd(c.as_ref(), false, par)?;
+    let u = &svd.u;
     Ok((rank..rows)
         .map(|k| (0..rows).map(|i| u[(i, k)]).collect())
         .collect())
 }
 
 /// Rank of the 6 × states map of one joint, counting singular values above `floor`.
-fn carried_rank(w: &[[f64; 6]], floor: f64) -> usize {
+fn carried_rank(w: &[[f64; 6]], floor: f64, par: Par) -> usize {
     if w.is_empty() {
         return 0;
     }
     let m = Mat::from_fn(6, w.len(), |i, k| w[k][i]);
-    m.singular_values()
+    crate::dense::singular_values(m.as_ref(), par)
         .map(|s| s.iter().filter(|&&x| x > floor).count())
         .unwrap_or(0)
 }

@@ -29,7 +29,7 @@ use crate::lsq::{LeastSquares, relative_residual};
 use crate::model::{Geometry, KinematicModel, body_poses, world_screws};
 use crate::motion::{JACOBIAN_TOLERANCE, MotionState, VelocityProblem};
 use crate::solve::Kinematics;
-use faer::Mat;
+use faer::{Mat, Par};
 use nalgebra::Vector3;
 use num_dual::Dual64;
 use screwkit_graph::Mechanism;
@@ -149,6 +149,7 @@ pub fn sensitivity(
         &state.q,
         &state.qd,
         &state.qdd,
+        k.options.par,
     )
     .map_err(|e| match e {
         KinematicsError::BadInput(why) => KinematicsError::BadInput(format!(
@@ -202,7 +203,9 @@ fn check_same_geometry(
 }
 
 /// The sensitivities for a geometry already seeded with one ε direction (`geo_d`, whose real
-/// part is `geo`), at the solved state `q`, `qd`, `qdd` with `inputs` held.
+/// part is `geo`), at the solved state `q`, `qd`, `qdd` with `inputs` held, factorising on
+/// `par`'s threads.
+#[allow(clippy::too_many_arguments)]
 pub fn sensitivity_with_geometry(
     model: &KinematicModel,
     geo: &Geometry<f64>,
@@ -211,6 +214,7 @@ pub fn sensitivity_with_geometry(
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
+    par: Par,
 ) -> Result<Sensitivity, KinematicsError> {
     crate::constraint::check_dense_model(model)?;
     let n = model.freedom_count();
@@ -230,13 +234,13 @@ pub fn sensitivity_with_geometry(
         .map(|x| x.eps)
         .collect();
     let (_, jp_local) = residual_and_jacobian(model, geo, q, &passive);
-    let local = LeastSquares::new(&jp_local, JACOBIAN_TOLERANCE)?;
+    let local = LeastSquares::new(&jp_local, JACOBIAN_TOLERANCE, par)?;
     let dq = passive_solve(
         &local, &jp_local, &passive, n, &dr_dp, "position", &mut worst,
     )?;
 
     // Velocity: world constraint J(q, p) q̇ = 0.
-    let problem = VelocityProblem::new(model, geo, q, inputs)?;
+    let problem = VelocityProblem::new(model, geo, q, inputs, par)?;
     let q_d = duals(q, &dq);
     let poses_d = body_poses(model, geo_d, &q_d);
     let screws_d = world_screws(model, geo_d, &poses_d, &q_d);
@@ -439,7 +443,8 @@ mod tests {
         let (_, k) = four_bar();
         let c = k.position(&k.reference(), &[1.0]).unwrap();
         let s = k.motion(&c.q, &[1.3], &[-0.7]).unwrap();
-        let problem = VelocityProblem::new(&k.model, &k.geometry, &c.q, &k.inputs).unwrap();
+        let problem =
+            VelocityProblem::new(&k.model, &k.geometry, &c.q, &k.inputs, k.options.par).unwrap();
         // The velocity closure holds; the generic bias is the solver's.
         let jqd = constraint_rows(&k.model, &problem.screws, &s.qd);
         assert!(jqd.iter().all(|x| x.abs() < 1e-13), "{jqd:?}");

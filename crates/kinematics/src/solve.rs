@@ -9,6 +9,7 @@ use crate::position::{
     passive_conditioning,
 };
 use crate::sparse::{SparseFailure, SparseStructure};
+use faer::Par;
 use screwkit_graph::{FreedomId, Mechanism, Topology};
 use std::sync::{Arc, Mutex};
 
@@ -28,7 +29,9 @@ pub enum Engine {
 /// microseconds and gives the complete singular-value picture.
 pub const SPARSE_FROM_FREEDOMS: usize = 64;
 
-type StructureCache = Arc<Mutex<Option<(Vec<usize>, Arc<Result<SparseStructure, SparseFailure>>)>>>;
+/// The sparse structure and the inputs and parallelism it was built for.
+type StructureCache =
+    Arc<Mutex<Option<(Vec<usize>, Par, Arc<Result<SparseStructure, SparseFailure>>)>>>;
 
 /// A mechanism ready to be solved: model, geometry at the file's params, and the input freedoms.
 #[derive(Debug, Clone)]
@@ -116,19 +119,22 @@ impl Kinematics {
         }
     }
 
-    /// The sparse structure for the current inputs (built once, then shared).
+    /// The sparse structure for the current inputs and [`SolverOptions::par`] (built once,
+    /// then shared).
     pub fn sparse_structure(&self) -> Arc<Result<SparseStructure, SparseFailure>> {
         let mut cache = self.structure.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((inputs, s)) = cache.as_ref()
+        if let Some((inputs, par, s)) = cache.as_ref()
             && *inputs == self.inputs
+            && *par == self.options.par
         {
             return s.clone();
         }
         let passive: Vec<usize> = (0..self.model.freedom_count())
             .filter(|f| !self.inputs.contains(f))
             .collect();
-        let s = Arc::new(SparseStructure::new(&self.model, &passive));
-        *cache = Some((self.inputs.clone(), s.clone()));
+        let par = self.options.par;
+        let s = Arc::new(SparseStructure::new(&self.model, &passive).map(|st| st.with_par(par)));
+        *cache = Some((self.inputs.clone(), par, s.clone()));
         s
     }
 
@@ -384,7 +390,13 @@ impl Kinematics {
     /// limit.
     pub fn passive_conditioning(&self, q: &[f64]) -> Result<Conditioning, KinematicsError> {
         crate::constraint::check_dense_model(&self.model)?;
-        passive_conditioning(&self.model, &self.geometry, q, &self.inputs)
+        passive_conditioning(
+            &self.model,
+            &self.geometry,
+            q,
+            &self.inputs,
+            self.options.par,
+        )
     }
 
     /// Velocities and accelerations at an assembled configuration `q` (Lie-bracket method).
@@ -470,7 +482,13 @@ impl Kinematics {
     /// (idle ones excepted).
     fn dense_problem(&self, q: &[f64]) -> Result<(VelocityProblem, VelocityInfo), KinematicsError> {
         crate::constraint::check_dense_model(&self.model)?;
-        let problem = VelocityProblem::new(&self.model, &self.geometry, q, &self.inputs)?;
+        let problem = VelocityProblem::new(
+            &self.model,
+            &self.geometry,
+            q,
+            &self.inputs,
+            self.options.par,
+        )?;
         let info = problem.info(&self.model);
         if info.free_passive > info.idle {
             return Err(KinematicsError::Underactuated {

@@ -29,12 +29,13 @@
 
 use crate::model::KinematicModel;
 use faer::Side;
-use faer::linalg::solvers::SolveCore;
-use faer::linalg::solvers::SolveLstsqCore;
-use faer::sparse::linalg::solvers::{Llt, Qr, SymbolicLlt, SymbolicQr};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
+use faer::sparse::linalg::qr::{QrRef, SymbolicQr, factorize_symbolic_qr};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut};
+use faer::{Conj, MatMut, Par};
 use std::ops::Range;
+use std::sync::Arc;
 use std::sync::OnceLock;
 
 /// Loops with at most this many terms are one block of six rows.
@@ -156,14 +157,16 @@ pub struct SparseStructure {
     pairs: Vec<(u32, u32, u32)>,
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
-    symbolic: SymbolicLlt<u32>,
+    symbolic: Arc<SymbolicCholesky<u32>>,
+    /// The threads of the numeric factorisations and solves (see [`SparseStructure::with_par`]).
+    par: Par,
     /// The system matrix A itself (6 rows per block), column-major, for the QR fallback: where
     /// each entry's value comes from.
     a_col_ptr: Vec<u32>,
     a_row_idx: Vec<u32>,
     a_source: Vec<Entry>,
     /// Its symbolic QR analysis, made the first time a solve needs it.
-    symbolic_qr: OnceLock<Result<SymbolicQr<u32>, String>>,
+    symbolic_qr: OnceLock<Result<Arc<SymbolicQr<u32>>, String>>,
     /// The most memory that QR may take, bytes.
     qr_memory: usize,
 }
@@ -311,8 +314,13 @@ impl SparseStructure {
         }
         let pattern =
             SymbolicSparseColMatRef::new_checked(unknowns, unknowns, &col_ptr, None, &row_idx);
-        let symbolic = SymbolicLlt::try_new(pattern, Side::Lower)
-            .map_err(|e| SparseFailure::Factorization(format!("{e:?}")))?;
+        let symbolic = factorize_symbolic_cholesky(
+            pattern,
+            Side::Lower,
+            Default::default(),
+            Default::default(),
+        )
+        .map_err(|e| SparseFailure::Factorization(format!("{e:?}")))?;
         // A's pattern: six rows per block; a term fills its six, a running sum one.
         let mut a_entries: Vec<(u32, u32, Entry)> = Vec::new();
         for (b, block) in blocks.iter().enumerate() {
@@ -364,8 +372,21 @@ impl SparseStructure {
             pairs,
             col_ptr,
             row_idx,
-            symbolic,
+            symbolic: Arc::new(symbolic),
+            par: Par::Seq,
         })
+    }
+
+    /// The same structure with its numeric factorisations and solves on `par`'s threads
+    /// (default [`Par::Seq`]; [`crate::SolverOptions::par`] says why).
+    pub fn with_par(mut self, par: Par) -> Self {
+        self.par = par;
+        self
+    }
+
+    /// The threads of its factorisations and solves.
+    pub fn par(&self) -> Par {
+        self.par
     }
 
     /// J v for the loop matrix itself (no auxiliary unknowns): Σ_i c_i v_(f_i) per loop, for a
@@ -487,15 +508,31 @@ impl SparseStructure {
             &self.row_idx,
         );
         let matrix = SparseColMatRef::new(pattern, &values);
-        let llt = Llt::try_new_with_symbolic(self.symbolic.clone(), matrix, Side::Lower).map_err(
-            |e| match e {
-                faer::sparse::linalg::LltError::Numeric(_) => SparseFailure::NotPositiveDefinite,
-                other => SparseFailure::Factorization(format!("{other:?}")),
-            },
-        )?;
+        let mut l_values = Vec::new();
+        l_values
+            .try_reserve_exact(self.symbolic.len_val())
+            .map_err(|e| SparseFailure::Factorization(format!("{e:?}")))?;
+        l_values.resize(self.symbolic.len_val(), 0.0);
+        let scratch = self
+            .symbolic
+            .factorize_numeric_llt_scratch::<f64>(self.par, Default::default());
+        let mut buffer = MemBuffer::try_new(scratch)
+            .map_err(|e| SparseFailure::Factorization(format!("{e:?}")))?;
+        self.symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut l_values,
+                matrix,
+                Side::Lower,
+                Default::default(),
+                self.par,
+                MemStack::new(&mut buffer),
+                Default::default(),
+            )
+            // Its one error is a non-positive pivot.
+            .map_err(|_| SparseFailure::NotPositiveDefinite)?;
         Ok(SparseFactor {
             structure: self,
-            llt,
+            l_values,
             c: c.to_vec(),
             qr: OnceLock::new(),
         })
@@ -505,10 +542,12 @@ impl SparseStructure {
 /// A factorised normal matrix at one configuration, with the term columns it was built from.
 pub struct SparseFactor<'s> {
     structure: &'s SparseStructure,
-    llt: Llt<u32, f64>,
+    /// The numeric Cholesky factor of the normal matrix, on the structure's symbolic analysis.
+    l_values: Vec<f64>,
     c: Vec<[f64; 6]>,
-    /// A sparse QR of A, made the first time the normal equations are not accurate enough.
-    qr: OnceLock<Option<Qr<u32, f64>>>,
+    /// A sparse QR of A (its indices and values on the structure's symbolic QR), made the
+    /// first time the normal equations are not accurate enough.
+    qr: OnceLock<Option<(Vec<u32>, Vec<f64>)>>,
 }
 
 impl SparseFactor<'_> {
@@ -572,13 +611,19 @@ impl SparseFactor<'_> {
 
     /// Solve the (shifted) normal equations for several right-hand sides at once, in place.
     pub fn normal_solve_in_place(&self, rhs: MatMut<'_, f64>) {
-        self.llt.solve_in_place_with_conj(Conj::No, rhs);
+        let s = self.structure;
+        let scratch = s.symbolic.solve_in_place_scratch::<f64>(rhs.ncols(), s.par);
+        LltRef::new(&s.symbolic, &self.l_values).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            s.par,
+            MemStack::new(&mut MemBuffer::new(scratch)),
+        );
     }
 
     fn normal_solve(&self, rhs: Vec<f64>) -> Vec<f64> {
         let mut x = faer::Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
-        let view: MatMut<'_, f64> = x.as_mut();
-        self.llt.solve_in_place_with_conj(Conj::No, view);
+        self.normal_solve_in_place(x.as_mut());
         (0..rhs.len()).map(|i| x[(i, 0)]).collect()
     }
 
@@ -632,7 +677,7 @@ impl SparseFactor<'_> {
         {
             let rows = 6 * self.structure.blocks.len();
             let mut rhs = faer::Mat::from_fn(rows, 1, |i, _| b[i / 6][i % 6]);
-            qr.solve_lstsq_in_place_with_conj(Conj::No, rhs.as_mut());
+            qr_lstsq_in_place(qr, rhs.as_mut(), self.structure.par);
             let xq: Vec<f64> = (0..self.structure.unknowns).map(|i| rhs[(i, 0)]).collect();
             let rel_q = norm(&residual(&xq)) / scale;
             if rel_q < rel {
@@ -643,26 +688,24 @@ impl SparseFactor<'_> {
     }
 
     /// The sparse QR of A at this configuration, if faer can make it.
-    fn qr(&self) -> Option<&Qr<u32, f64>> {
-        self.qr
+    pub(crate) fn qr(&self) -> Option<QrRef<'_, u32, f64>> {
+        let s = self.structure;
+        let (indices, values) = self
+            .qr
             .get_or_init(|| {
-                let s = self.structure;
                 let symbolic = s
                     .symbolic_qr
                     .get_or_init(|| {
                         let pattern = s.a_pattern();
                         // The QR's factors can fill far beyond the normal equations' (a long
                         // planar chain); refuse it above the limit rather than swap.
-                        let sizes = faer::sparse::linalg::qr::factorize_symbolic_qr(
-                            pattern,
-                            Default::default(),
-                        )
-                        .map_err(|e| format!("{e:?}"))?;
-                        let bytes = 8 * sizes.len_val() + 4 * sizes.len_idx();
+                        let symbolic = factorize_symbolic_qr(pattern, Default::default())
+                            .map_err(|e| format!("{e:?}"))?;
+                        let bytes = 8 * symbolic.len_val() + 4 * symbolic.len_idx();
                         if bytes > s.qr_memory {
                             return Err(format!("the sparse QR would take {bytes} bytes"));
                         }
-                        SymbolicQr::try_new(pattern).map_err(|e| format!("{e:?}"))
+                        Ok(Arc::new(symbolic))
                     })
                     .as_ref()
                     .ok()?;
@@ -677,10 +720,28 @@ impl SparseFactor<'_> {
                     })
                     .collect();
                 let pattern = s.a_pattern();
-                Qr::try_new_with_symbolic(symbolic.clone(), SparseColMatRef::new(pattern, &values))
-                    .ok()
+                let (mut q_indices, mut q_values) = (Vec::new(), Vec::new());
+                q_indices.try_reserve_exact(symbolic.len_idx()).ok()?;
+                q_values.try_reserve_exact(symbolic.len_val()).ok()?;
+                q_indices.resize(symbolic.len_idx(), 0u32);
+                q_values.resize(symbolic.len_val(), 0.0);
+                let scratch =
+                    symbolic.factorize_numeric_qr_scratch::<f64>(s.par, Default::default());
+                symbolic.factorize_numeric_qr::<f64>(
+                    &mut q_indices,
+                    &mut q_values,
+                    SparseColMatRef::new(pattern, &values),
+                    s.par,
+                    MemStack::new(&mut MemBuffer::try_new(scratch).ok()?),
+                    Default::default(),
+                );
+                Some((q_indices, q_values))
             })
-            .as_ref()
+            .as_ref()?;
+        let symbolic = s.symbolic_qr.get()?.as_ref().ok()?;
+        // Safety: `indices` and `values` were written by `factorize_numeric_qr` on this very
+        // symbolic analysis (as faer's own `Qr` holds them).
+        Some(unsafe { QrRef::new_unchecked(symbolic, indices, values) })
     }
 
     /// Block right-hand sides from loop-level vectors (residual or bias, one per loop, placed
@@ -706,6 +767,19 @@ impl SparseFactor<'_> {
             })
             .collect()
     }
+}
+
+/// Overwrite the first columns-many rows of `rhs` with the least-squares solution by `qr`.
+fn qr_lstsq_in_place(qr: QrRef<'_, u32, f64>, rhs: MatMut<'_, f64>, par: Par) {
+    let scratch = qr
+        .symbolic()
+        .solve_in_place_scratch::<f64>(rhs.ncols(), par);
+    qr.solve_in_place_with_conj(
+        Conj::No,
+        rhs,
+        par,
+        MemStack::new(&mut MemBuffer::new(scratch)),
+    );
 }
 
 fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {

@@ -17,7 +17,7 @@
 use crate::engine;
 use crate::model::{Geometry, KinematicModel};
 use crate::sparse::{SparseFailure, SparseStructure};
-use faer::Mat;
+use faer::{Mat, Par};
 
 /// What the sparse rank decision found.
 #[derive(Debug, Clone)]
@@ -46,6 +46,7 @@ pub fn sparse_rank(
     geo: &Geometry<f64>,
     q: &[f64],
     tolerance: f64,
+    par: Par,
 ) -> Result<SparseRank, SparseFailure> {
     let n = model.freedom_count();
     let mut in_loop = vec![false; n];
@@ -65,7 +66,7 @@ pub fn sparse_rank(
             settled: true,
         });
     }
-    let st = SparseStructure::new(model, &unknowns)?;
+    let st = SparseStructure::new(model, &unknowns)?.with_par(par);
     let state = engine::evaluate(model, geo, q);
     let c = &state.columns;
     let sigma_max = largest_singular_value(&st, c, n, &unknowns);
@@ -103,11 +104,11 @@ pub fn sparse_rank(
         for it in 1..=MAX_ITERATIONS {
             iterations += 1;
             factor.normal_solve_in_place(x.as_mut());
-            x = orthonormal(&x);
+            x = orthonormal(&x, par);
             if it % CHECK_EVERY != 0 {
                 continue;
             }
-            ritz = ritz_values(&st, c, n, &unknowns, &x, sigma_max);
+            ritz = ritz_values(&st, c, n, &unknowns, &x, sigma_max, par);
             // Settled when the count of dropped values holds and the smallest kept one (the
             // margin reported) has converged to three digits; the rest of the block is not
             // needed.
@@ -172,8 +173,8 @@ fn largest_singular_value(
 }
 
 /// An orthonormal basis of the columns of `x` (thin QR).
-fn orthonormal(x: &Mat<f64>) -> Mat<f64> {
-    x.qr().compute_thin_Q()
+fn orthonormal(x: &Mat<f64>, par: Par) -> Mat<f64> {
+    crate::dense::HouseholderQr::new(x.as_ref(), par).thin_q(par)
 }
 
 /// Singular values of J on the span of the freedom parts of `x`, relative to `sigma_max`,
@@ -185,9 +186,10 @@ fn ritz_values(
     unknowns: &[usize],
     x: &Mat<f64>,
     sigma_max: f64,
+    par: Par,
 ) -> Vec<f64> {
     let b = x.ncols();
-    let vq = orthonormal(&Mat::from_fn(unknowns.len(), b, |i, j| x[(i, j)]));
+    let vq = orthonormal(&Mat::from_fn(unknowns.len(), b, |i, j| x[(i, j)]), par);
     let loops = st.term_offset.len() - 1;
     let mut w = Mat::<f64>::zeros(6 * loops, b);
     for j in 0..b {
@@ -201,8 +203,7 @@ fn ritz_values(
             }
         }
     }
-    let mut s: Vec<f64> = w
-        .singular_values()
+    let mut s: Vec<f64> = crate::dense::singular_values(w.as_ref(), par)
         .map(|s| s.into_iter().map(|x| x / sigma_max).collect())
         .unwrap_or_default();
     // A block wider than J is tall has b − rows more directions that J maps to zero.

@@ -11,6 +11,7 @@ use crate::model::KinematicModel;
 use crate::model::body_poses;
 use crate::solve::Kinematics;
 use crate::view_frames::{MAX_FRAMES, ViewFrames, ViewQuantity, pick};
+use faer::Par;
 use screwkit_graph::{Mechanism, Topology};
 
 /// Settings of the reference study.
@@ -20,6 +21,9 @@ pub struct StudyOptions {
     pub tolerance: f64,
     /// Sweep steps on each side of the reference; `None`: [`default_steps`].
     pub steps: Option<usize>,
+    /// The threads of every factorisation ([`crate::SolverOptions::par`] says why one is the
+    /// default).
+    pub par: Par,
 }
 
 impl Default for StudyOptions {
@@ -27,6 +31,7 @@ impl Default for StudyOptions {
         Self {
             tolerance: DEFAULT_RANK_TOLERANCE,
             steps: None,
+            par: Par::Seq,
         }
     }
 }
@@ -58,8 +63,11 @@ impl ReferenceStudy {
     /// the solver cannot move is a study without a sweep.
     pub fn compute(m: &Mechanism, opts: &StudyOptions) -> Result<Self, KinematicsError> {
         let topology = Topology::new(m);
-        let mobility = Mobility::at_reference(m, &topology, opts.tolerance)?;
-        let kinematics = Kinematics::new(m, &topology);
+        let mobility = Mobility::at_reference(m, &topology, opts.tolerance, opts.par)?;
+        let kinematics = Kinematics::new(m, &topology).map(|mut k| {
+            k.options.par = opts.par;
+            k
+        });
         let (model, sweep) = match &kinematics {
             Ok(k) => {
                 let steps = opts.steps.unwrap_or_else(|| default_steps(m.freedoms()));

@@ -39,8 +39,16 @@ fn lie_bracket_and_num_dual_accelerations_agree() {
         let accels: Vec<f64> = (0..targets.len()).map(|i| -0.4 + 0.9 * i as f64).collect();
         let s = k.motion(&c.q, &rates, &accels).unwrap();
         // (b) solves its own rates: only the configuration and the inputs are shared.
-        let dual = dual_motion(&k.model, &k.geometry, &c.q, &k.inputs, &rates, &accels)
-            .unwrap_or_else(|e| panic!("{file}: {e}"));
+        let dual = dual_motion(
+            &k.model,
+            &k.geometry,
+            &c.q,
+            &k.inputs,
+            &rates,
+            &accels,
+            k.options.par,
+        )
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
         let scale_v = max_abs(&s.qd).max(1.0);
         let scale_a = max_abs(&s.qdd).max(1.0);
         for (f, freedom) in k.model.freedoms.iter().enumerate() {

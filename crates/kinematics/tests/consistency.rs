@@ -19,7 +19,16 @@ const METHODS: [(&str, Method); 2] = [
         k.motion(q, rates, accels).map(|s| (s.qd, s.qdd))
     }),
     ("num-dual", |k, q, rates, accels| {
-        dual_motion(&k.model, &k.geometry, q, &k.inputs, rates, accels).map(|d| (d.qd, d.qdd))
+        dual_motion(
+            &k.model,
+            &k.geometry,
+            q,
+            &k.inputs,
+            rates,
+            accels,
+            k.options.par,
+        )
+        .map(|d| (d.qd, d.qdd))
     }),
 ];
 
@@ -135,7 +144,14 @@ fn body_twists_are_the_motion_s_twists() {
         let k = kinematics(file, &[]);
         let q = k.reference();
         let s = k.motion(&q, &[rate], &[0.0]).unwrap();
-        let vp = VelocityProblem::new(&k.model, &k.geometry, &q, &k.inputs).unwrap();
+        let vp = VelocityProblem::new(
+            &k.model,
+            &k.geometry,
+            &q,
+            &k.inputs,
+            screwkit_kinematics::Par::Seq,
+        )
+        .unwrap();
         let twists = body_twists(&k.model, &vp.screws, &s.qd);
         let scale = s
             .bodies
@@ -185,8 +201,28 @@ fn dense_motion_refuses_what_does_not_fit() {
         Err(KinematicsError::TooLarge { rows, cols }) => assert_eq!((rows, cols), (3600, 1801)),
         other => panic!("expected the dense limit, got {other:?}"),
     };
-    refused(dual_motion(&k.model, &k.geometry, &q, &k.inputs, &[1.0], &[0.0]).map(|_| ()));
-    refused(VelocityProblem::new(&k.model, &k.geometry, &q, &k.inputs).map(|_| ()));
+    refused(
+        dual_motion(
+            &k.model,
+            &k.geometry,
+            &q,
+            &k.inputs,
+            &[1.0],
+            &[0.0],
+            k.options.par,
+        )
+        .map(|_| ()),
+    );
+    refused(
+        VelocityProblem::new(
+            &k.model,
+            &k.geometry,
+            &q,
+            &k.inputs,
+            screwkit_kinematics::Par::Seq,
+        )
+        .map(|_| ()),
+    );
     let opts = SolverOptions::default();
     refused(continue_to(&k.model, &k.geometry, &q, &k.inputs, &[0.1], &opts).map(|_| ()));
 }

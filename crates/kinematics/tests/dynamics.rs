@@ -22,7 +22,7 @@ fn param(m: &Mechanism, name: &str) -> f64 {
 }
 
 /// The state at input value `q`, rate `qd`, acceleration `qdd`, continued from the reference.
-fn state_at(k: &Kinematics, q: f64, qd: f64, qdd: f64) -> MotionState {
+pub(crate) fn state_at(k: &Kinematics, q: f64, qd: f64, qdd: f64) -> MotionState {
     let c = k.position(&k.reference(), &[q]).expect("assembles");
     k.motion(&c.q, &[qd], &[qdd]).expect("moves")
 }
@@ -261,7 +261,7 @@ fn four_bar_torque_follows_lagrange() {
 /// A file's text with `[[body]]` tables for every moving body: a mass, a centre of mass off the
 /// body's joints, and a full inertia tensor with products (I = tr(Σ) 1 − Σ, Σ = A Aᵀ), and
 /// gravity along an oblique axis.
-fn with_masses(name: &str) -> Mechanism {
+pub(crate) fn with_masses(name: &str) -> Mechanism {
     let plain = load_graph(name, &[]);
     let at = plain
         .joint_positions::<f64>(&plain.param_values_f64())

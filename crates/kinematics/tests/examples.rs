@@ -9,7 +9,13 @@ use screwkit_test_support::load_graph;
 fn mobility_of(file: &str, overrides: &[&str]) -> Mobility {
     let m = load_graph(file, overrides);
     let t = Topology::new(&m);
-    Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).unwrap()
+    Mobility::at_reference(
+        &m,
+        &t,
+        DEFAULT_RANK_TOLERANCE,
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap()
 }
 
 /// (file, freedoms, loops, mobility, Grübler–Kutzbach 6(b−1−j)+f)
@@ -75,7 +81,9 @@ fn mobility_is_invariant_under_the_tolerance_choice() {
             let m = load_graph(file, &[]);
             let t = Topology::new(&m);
             assert_eq!(
-                Mobility::at_reference(&m, &t, tol).unwrap().mobility,
+                Mobility::at_reference(&m, &t, tol, screwkit_kinematics::Par::Seq)
+                    .unwrap()
+                    .mobility,
                 mobility,
                 "{file} at {tol}"
             );

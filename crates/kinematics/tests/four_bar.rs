@@ -30,8 +30,20 @@ fn a_weld_adds_no_freedom_and_keeps_the_counts() {
         let t = Topology::new(&m);
         // Both rank paths: the dense SVD and the sparse shift-invert iteration.
         for mob in [
-            Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).unwrap(),
-            Mobility::sparse_at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).unwrap(),
+            Mobility::at_reference(
+                &m,
+                &t,
+                DEFAULT_RANK_TOLERANCE,
+                screwkit_kinematics::Par::Seq,
+            )
+            .unwrap(),
+            Mobility::sparse_at_reference(
+                &m,
+                &t,
+                DEFAULT_RANK_TOLERANCE,
+                screwkit_kinematics::Par::Seq,
+            )
+            .unwrap(),
         ] {
             assert_eq!(
                 (mob.mobility, mob.rank, mob.redundant_constraints),

@@ -13,6 +13,7 @@ mod examples;
 mod four_bar;
 mod frames;
 mod near_singular;
+mod parallelism;
 mod properties;
 mod self_stress;
 mod sensitivity;

@@ -291,8 +291,13 @@ fn mobility_of(spec: &Spec) -> Mobility {
     let m = load(&Source::new("random.toml", text.clone()), &[])
         .unwrap_or_else(|e| panic!("a generated file is valid: {e}\n{text}"));
     let t = Topology::new(&m);
-    Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE)
-        .unwrap_or_else(|e| panic!("mobility of a generated file: {e}\n{text}"))
+    Mobility::at_reference(
+        &m,
+        &t,
+        DEFAULT_RANK_TOLERANCE,
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap_or_else(|e| panic!("mobility of a generated file: {e}\n{text}"))
 }
 
 /// Whether a rank decision is clear enough that roundoff cannot move it.
@@ -391,7 +396,12 @@ fn random_mechanisms_never_panic() {
             let m =
                 load(&Source::new("random.toml", text), &[]).expect("generated files are valid");
             let t = Topology::new(&m);
-            let mob = Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE);
+            let mob = Mobility::at_reference(
+                &m,
+                &t,
+                DEFAULT_RANK_TOLERANCE,
+                screwkit_kinematics::Par::Seq,
+            );
             prop_assert!(mob.is_ok());
             let mob = mob.unwrap();
             prop_assert_eq!(mob.freedoms, spec.freedoms());

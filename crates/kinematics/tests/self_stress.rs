@@ -11,8 +11,22 @@ use screwkit_test_support::{load_graph, read_graph};
 fn analyse(m: &Mechanism) -> (Mobility, SelfStress) {
     let topology = Topology::new(m);
     let c = ConstraintMatrix::reference(m, &topology).unwrap();
-    let mobility = Mobility::from_matrix(m, &topology, &c, DEFAULT_RANK_TOLERANCE).unwrap();
-    let stress = SelfStress::from_matrix(m, &topology, &c, mobility.rank).unwrap();
+    let mobility = Mobility::from_matrix(
+        m,
+        &topology,
+        &c,
+        DEFAULT_RANK_TOLERANCE,
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap();
+    let stress = SelfStress::from_matrix(
+        m,
+        &topology,
+        &c,
+        mobility.rank,
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap();
     (mobility, stress)
 }
 

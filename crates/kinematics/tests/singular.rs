@@ -175,7 +175,14 @@ fn rssr_idle_spin_is_a_real_but_idle_motion() {
         .sum();
     assert!(dot.abs() < 1e-12);
     // The same count as the velocity solver's, with every freedom passive.
-    let vp = VelocityProblem::new(&k.model, &k.geometry, &q, &[]).unwrap();
+    let vp = VelocityProblem::new(
+        &k.model,
+        &k.geometry,
+        &q,
+        &[],
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap();
     assert_eq!(vp.info(&k.model).idle, r.idle_freedoms);
 }
 
@@ -237,9 +244,17 @@ fn second_order_test_is_exact_at_a_regular_point() {
         } else {
             k.position(&k.reference(), &[deg * PI / 180.0]).unwrap().q
         };
-        let vp = VelocityProblem::new(&k.model, &k.geometry, &q, &[]).unwrap();
+        let vp = VelocityProblem::new(
+            &k.model,
+            &k.geometry,
+            &q,
+            &[],
+            screwkit_kinematics::Par::Seq,
+        )
+        .unwrap();
         for n in vp.factor.null_space() {
-            let d = second_order_defect(&k.model, &k.geometry, &q, &n, 1e-9).unwrap();
+            let d =
+                second_order_defect(&k.model, &k.geometry, &q, &n, 1e-9, k.options.par).unwrap();
             assert!(d < 1e-12, "{file} at {deg}°: {d:e}");
         }
     }
@@ -250,7 +265,8 @@ fn second_order_test_separates_branches_from_the_rest() {
     let k = kinematics("four-bar-change-point.toml", &[]);
     let q = k.reference();
     let r = k.finite_mobility(&q).unwrap();
-    let defect = |v: &[f64]| second_order_defect(&k.model, &k.geometry, &q, v, 1e-9).unwrap();
+    let defect =
+        |v: &[f64]| second_order_defect(&k.model, &k.geometry, &q, v, 1e-9, k.options.par).unwrap();
     let t1 = r.branch_list[0].tangents[0].values();
     let t2 = r.branch_list[1].tangents[0].values();
     assert!(defect(&t1) < 1e-12 && defect(&t2) < 1e-12);
@@ -262,7 +278,14 @@ fn second_order_test_separates_branches_from_the_rest() {
     // The locked linkage: the form is definite, so every first-order motion fails.
     let k = kinematics("four-bar-dead-centre.toml", &[]);
     let q = k.reference();
-    let vp = VelocityProblem::new(&k.model, &k.geometry, &q, &[]).unwrap();
+    let vp = VelocityProblem::new(
+        &k.model,
+        &k.geometry,
+        &q,
+        &[],
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap();
     let null = vp.factor.null_space();
     assert_eq!(null.len(), 2);
     for i in 0..36 {
@@ -270,7 +293,7 @@ fn second_order_test_separates_branches_from_the_rest() {
         let v: Vec<f64> = (0..4)
             .map(|f| phi.cos() * null[0][f] + phi.sin() * null[1][f])
             .collect();
-        let d = second_order_defect(&k.model, &k.geometry, &q, &v, 1e-9).unwrap();
+        let d = second_order_defect(&k.model, &k.geometry, &q, &v, 1e-9, k.options.par).unwrap();
         assert!(d > 1e-3, "direction {i}: {d:e}");
     }
 }
@@ -499,7 +522,14 @@ fn bennett_fold_solves_velocity_and_acceleration_to_the_closed_form() {
     ] {
         let q1 = deg.to_radians();
         let c = k.position(&k.reference(), &[q1]).unwrap();
-        let p = VelocityProblem::new(&k.model, &k.geometry, &c.q, &k.inputs).unwrap();
+        let p = VelocityProblem::new(
+            &k.model,
+            &k.geometry,
+            &c.q,
+            &k.inputs,
+            screwkit_kinematics::Par::Seq,
+        )
+        .unwrap();
         assert_eq!(p.factor.rank, 3, "J1 = {deg}°");
         assert!(p.factor.smallest_kept().unwrap() > 0.05, "J1 = {deg}°");
         let s = k

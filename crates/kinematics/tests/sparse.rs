@@ -149,13 +149,20 @@ fn mobility(file: &str, params: &[&str], sparse: bool) -> screwkit_kinematics::M
     let t = Topology::new(&m);
     let tol = screwkit_kinematics::DEFAULT_RANK_TOLERANCE;
     if sparse {
-        screwkit_kinematics::Mobility::sparse_at_reference(&m, &t, tol).unwrap()
+        screwkit_kinematics::Mobility::sparse_at_reference(
+            &m,
+            &t,
+            tol,
+            screwkit_kinematics::Par::Seq,
+        )
+        .unwrap()
     } else {
         screwkit_kinematics::Mobility::from_matrix(
             &m,
             &t,
             &screwkit_kinematics::ConstraintMatrix::reference(&m, &t).unwrap(),
             tol,
+            screwkit_kinematics::Par::Seq,
         )
         .unwrap()
     }

@@ -135,7 +135,13 @@ fn mobility_paths_are_the_rank_decisions() {
     let all = studies("");
     let (_, node, sh) = &all[2];
     let m = screwkit_test_support::load_graph("bennett.toml", &[]);
-    let mob = screwkit_kinematics::Mobility::at_reference(&m, &Topology::new(&m), 1e-9).unwrap();
+    let mob = screwkit_kinematics::Mobility::at_reference(
+        &m,
+        &Topology::new(&m),
+        1e-9,
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap();
     assert_eq!(num(at(node, sh, "mobility")), mob.mobility as f64);
     assert_eq!(num(at(node, sh, "rank")), mob.rank as f64);
     assert_eq!(num(at(node, sh, "gruebler_kutzbach")), -2.0);

@@ -169,8 +169,13 @@ impl Job {
         let source = &self.source;
         match self.task {
             Task::Mobility => {
-                let mut mobility = Mobility::at_reference(&m, &topology, self.tolerance)
-                    .map_err(|e| kinematics_error(e, source))?;
+                let mut mobility = Mobility::at_reference(
+                    &m,
+                    &topology,
+                    self.tolerance,
+                    screwkit_kinematics::Par::Seq,
+                )
+                .map_err(|e| kinematics_error(e, source))?;
                 mobility.singular_values = Vec::new();
                 let finite = if self.finite {
                     let f: FiniteMobility =

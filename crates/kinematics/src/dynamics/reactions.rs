@@ -31,7 +31,6 @@ use crate::motion::MotionState;
 use crate::self_stress::CARRIED_THRESHOLD;
 use crate::solve::Kinematics;
 use faer::Mat;
-use faer::linalg::solvers::SolveLstsq;
 use nalgebra::Vector3;
 use screwkit_graph::JointId;
 use screwkit_screw::{Transform, Twist, Wrench};
@@ -103,7 +102,8 @@ pub fn reactions_of_cases(
     let screws = world_screws(model, &k.geometry, &poses, &state.q);
     let (c, l) = (model.center, model.length_scale);
     let ct = loop_power_matrix(model, &screws);
-    let lsq = LeastSquares::new(&ct, DEFAULT_RANK_TOLERANCE)?;
+    let par = k.options.par;
+    let lsq = LeastSquares::new(&ct, DEFAULT_RANK_TOLERANCE, par)?;
 
     // Loop wrenches back to world wrenches, and onto the joints with the loops' signs.
     let world = |y: &[f64], lp: usize| {
@@ -166,7 +166,7 @@ pub fn reactions_of_cases(
     // G has full column rank (each loop's chord joint is in that loop only, so distinct loop
     // wrenches load the joints differently): a pivoted QR solves its least squares, at a
     // fraction of an SVD's cost.
-    let g_qr = (!null.is_empty()).then(|| g.col_piv_qr());
+    let g_qr = (!null.is_empty()).then(|| crate::dense::HouseholderQr::pivoted(g.as_ref(), par));
 
     let mut out = Vec::with_capacity(drives.len());
     for drive in drives {
@@ -190,7 +190,7 @@ pub fn reactions_of_cases(
         spread(&y, &mut w);
         if let Some(qr) = &g_qr {
             let wp = Mat::<f64>::from_fn(6 * nj, 1, |r, _| local(r / 6, &w[r / 6])[r % 6]);
-            let coef = qr.solve_lstsq(&wp);
+            let coef = qr.solve_lstsq(wp.as_ref(), par);
             for (s, n) in null.iter().enumerate() {
                 let scaled: Vec<f64> = n.iter().map(|x| -x * coef[(s, 0)]).collect();
                 spread(&scaled, &mut w);

@@ -6,7 +6,7 @@ use super::local::Local;
 use crate::lsq::LeastSquares;
 use crate::model::KinematicModel;
 use crate::motion::lie_bias;
-use faer::Mat;
+use faer::{Mat, Par};
 
 /// Symmetric matrices M_k with Q_k(x) = w_kᵀ b(Σ x_a k_a) / scale, by polarisation of the
 /// quadratic bias, and the largest |(I − J J⁺) b| / scale over the pairs (the second-order
@@ -130,7 +130,7 @@ pub(super) fn binary_cone(forms: &[Vec<Vec<f64>>]) -> Vec<Candidate> {
 /// (a smooth branch's tangent space) is kept once per subspace with its dimension; the zeros on
 /// curved components (e.g. a quadric cone, the tangent cone of a 2-dimensional motion at its
 /// vertex) are gathered into one candidate of up to three well-spread generators.
-pub(super) fn sampled_cone(forms: &[Vec<Vec<f64>>], samples: usize) -> Vec<Candidate> {
+pub(super) fn sampled_cone(forms: &[Vec<Vec<f64>>], samples: usize, par: Par) -> Vec<Candidate> {
     let m = forms[0].len();
     let largest = forms.iter().map(|f| form_size(f)).fold(0.0, f64::max);
     let mut rng = Rng::new();
@@ -143,7 +143,7 @@ pub(super) fn sampled_cone(forms: &[Vec<Vec<f64>>], samples: usize) -> Vec<Candi
     let mut curved: Vec<(Vec<f64>, bool, usize)> = Vec::new();
     for start in starts {
         let known: Vec<Vec<Vec<f64>>> = linear.iter().map(|c| c.basis.clone()).collect();
-        let Some(x) = deflated_zero(forms, start, largest, &known) else {
+        let Some(x) = deflated_zero(forms, start, largest, &known, par) else {
             continue;
         };
         // A zero where the forms are degenerate converges only to ~1e-6: a looser test.
@@ -157,7 +157,7 @@ pub(super) fn sampled_cone(forms: &[Vec<Vec<f64>>], samples: usize) -> Vec<Candi
         let flat = forms
             .iter()
             .all(|f| mat_vec(f, &x).iter().all(|g| g.abs() <= 1e-6 * largest));
-        let c = component_at(forms, &x, largest, &mut rng);
+        let c = component_at(forms, &x, largest, &mut rng, par);
         if c.linear {
             linear.push(Candidate {
                 basis: c.basis,
@@ -240,6 +240,7 @@ pub(super) fn component_at(
     x: &[f64],
     largest: f64,
     rng: &mut Rng,
+    par: Par,
 ) -> Component {
     let m = x.len();
     let normal: Vec<Vec<f64>> = {
@@ -255,7 +256,7 @@ pub(super) fn component_at(
         let start: Vec<f64> = (0..m)
             .map(|i| x[i] + EPS * normal.iter().zip(&y).map(|(n, c)| c * n[i]).sum::<f64>())
             .collect();
-        let Some(mut z) = sphere_zero(forms, normalize(&start), largest) else {
+        let Some(mut z) = sphere_zero(forms, normalize(&start), largest, par) else {
             continue;
         };
         if dot(&z, x) < 0.0 {
@@ -278,11 +279,10 @@ pub(super) fn component_at(
         // Chords of unit perturbations onto a (d − 1)-dimensional set of directions have
         // singular values ≈ √(samples / (m − 1)) each; the others are O(ε).
         let expected = (chords.len() as f64 / normal.len() as f64).sqrt();
-        if let Ok(svd) = c.thin_svd() {
-            let s = svd.S().column_vector();
-            for i in 0..s.nrows() {
-                if s[i] > 0.1 * expected {
-                    basis.push((0..m).map(|j| svd.V()[(j, i)]).collect());
+        if let Ok(svd) = crate::dense::svd(c.as_ref(), true, par) {
+            for (i, &s) in svd.s.iter().enumerate() {
+                if s > 0.1 * expected {
+                    basis.push((0..m).map(|j| svd.v[(j, i)]).collect());
                 }
             }
         }
@@ -304,8 +304,13 @@ pub(super) fn component_at(
 }
 
 /// Gauss–Newton for a common zero of the forms on the unit sphere.
-pub(super) fn sphere_zero(forms: &[Vec<Vec<f64>>], x: Vec<f64>, largest: f64) -> Option<Vec<f64>> {
-    deflated_zero(forms, x, largest, &[])
+pub(super) fn sphere_zero(
+    forms: &[Vec<Vec<f64>>],
+    x: Vec<f64>,
+    largest: f64,
+    par: Par,
+) -> Option<Vec<f64>> {
+    deflated_zero(forms, x, largest, &[], par)
 }
 
 /// Gauss–Newton for a common zero of the forms on the unit sphere away from the subspaces
@@ -318,6 +323,7 @@ pub(super) fn deflated_zero(
     mut x: Vec<f64>,
     largest: f64,
     known: &[Vec<Vec<f64>>],
+    par: Par,
 ) -> Option<Vec<f64>> {
     let m = x.len();
     // Projection of x onto each known subspace and the squared distance 1 − |P x|².
@@ -362,7 +368,7 @@ pub(super) fn deflated_zero(
         });
         let mut rhs: Vec<f64> = r.iter().map(|v| -mu * v).collect();
         rhs.push(0.0);
-        let step = LeastSquares::new(&g, 1e-12).ok()?.solve(&rhs);
+        let step = LeastSquares::new(&g, 1e-12, par).ok()?.solve(&rhs);
         let moved: Vec<f64> = x.iter().zip(&step).map(|(a, d)| a + d).collect();
         x = normalize(&moved);
     }

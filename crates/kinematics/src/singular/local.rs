@@ -8,7 +8,7 @@ use crate::lsq::LeastSquares;
 use crate::model::{Geometry, KinematicModel, body_poses, world_screws};
 use crate::motion::lie_bias;
 use crate::position::newton;
-use faer::Mat;
+use faer::{Mat, Par};
 
 /// The world constraint matrix at q with its factorisation.
 pub(super) struct Local {
@@ -24,6 +24,7 @@ pub(super) fn local(
     geo: &Geometry<f64>,
     q: &[f64],
     tol: f64,
+    par: Par,
 ) -> Result<Local, KinematicsError> {
     let poses = body_poses(model, geo, q);
     let screws = world_screws(model, geo, &poses, q);
@@ -48,7 +49,7 @@ pub(super) fn local(
             cols: j.ncols(),
         });
     }
-    let ls = LeastSquares::new(&j, tol)?;
+    let ls = LeastSquares::new(&j, tol, par)?;
     let mut scale = 0.0f64;
     for c in 0..j.ncols() {
         let n2: f64 = (0..j.nrows()).map(|r| j[(r, c)].powi(2)).sum();
@@ -140,7 +141,7 @@ pub(super) fn probe(
             ));
             break;
         }
-        let l = match local(model, geo, &qn, opts.rank_tolerance) {
+        let l = match local(model, geo, &qn, opts.rank_tolerance, opts.solver.par) {
             Ok(l) => l,
             Err(e) => {
                 failure = Some(format!("step {}: {e}", s + 1));

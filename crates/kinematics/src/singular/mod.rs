@@ -102,7 +102,7 @@ use crate::motion::{body_twists, lie_bias};
 use crate::position::SolverOptions;
 use crate::solve::Kinematics;
 use cone::{binary_cone, quadratic_forms, sampled_cone};
-use faer::Mat;
+use faer::{Mat, Par};
 use linalg::{canonical_sign, dot, identity, normalize, orthonormalize};
 use local::{local, probe};
 use nearby::nearby;
@@ -334,8 +334,9 @@ pub fn second_order_defect(
     q: &[f64],
     qd: &[f64],
     rank_tolerance: f64,
+    par: Par,
 ) -> Result<f64, KinematicsError> {
-    let l = local(model, geo, q, rank_tolerance)?;
+    let l = local(model, geo, q, rank_tolerance, par)?;
     let r = l.outside_range(&lie_bias(model, &l.screws, qd));
     let q2: f64 = qd.iter().map(|v| v * v).sum();
     Ok(dot(&r, &r).sqrt() / (l.scale * q2.max(1e-300)))
@@ -364,14 +365,20 @@ pub fn finite_mobility(
             "the configuration is not assembled (loop-closure residual {residual:.2e})"
         )));
     }
-    let here = local(model, geo, q, opts.rank_tolerance)?;
+    let here = local(model, geo, q, opts.rank_tolerance, opts.solver.par)?;
     let rank_here = here.ls.rank;
     let null = here.ls.null_space();
     let first_order = null.len();
     let label = |v: &[f64]| tangent(model, v);
 
     // 1. Idle freedoms, and the non-idle first-order space K′.
-    let idle = idle_subspace(model, &here.screws, &null, opts.rank_tolerance)?;
+    let idle = idle_subspace(
+        model,
+        &here.screws,
+        &null,
+        opts.rank_tolerance,
+        opts.solver.par,
+    )?;
     let kprime = non_idle(&null, &idle);
     let mp = kprime.len();
 
@@ -394,7 +401,7 @@ pub fn finite_mobility(
     } else if mp == 2 {
         binary_cone(&forms)
     } else {
-        sampled_cone(&forms, opts.samples)
+        sampled_cone(&forms, opts.samples, opts.solver.par)
     };
     let second_order = SecondOrder {
         forms: here.j.nrows() - rank_here,
@@ -571,6 +578,7 @@ pub(super) fn idle_subspace(
     screws: &[screwkit_screw::Twist<f64>],
     null: &[Vec<f64>],
     tol: f64,
+    par: Par,
 ) -> Result<Vec<Vec<f64>>, KinematicsError> {
     let k = null.len();
     if k == 0 {
@@ -601,7 +609,7 @@ pub(super) fn idle_subspace(
                 }
             }
         }
-        for y in LeastSquares::new(&m, tol)?.null_space() {
+        for y in LeastSquares::new(&m, tol, par)?.null_space() {
             let mut qd = vec![0.0; null[0].len()];
             for (yi, nv) in y.iter().zip(null) {
                 for (q, x) in qd.iter_mut().zip(nv) {

@@ -29,9 +29,15 @@ pub(super) fn nearby(
     p: &Probe,
     opts: &SingularOptions,
 ) -> Result<Nearby, KinematicsError> {
-    let here = local(model, geo, &p.end, opts.rank_tolerance)?;
+    let here = local(model, geo, &p.end, opts.rank_tolerance, opts.solver.par)?;
     let null = here.ls.null_space();
-    let idle = idle_subspace(model, &here.screws, &null, opts.rank_tolerance)?;
+    let idle = idle_subspace(
+        model,
+        &here.screws,
+        &null,
+        opts.rank_tolerance,
+        opts.solver.par,
+    )?;
     let kprime = non_idle(&null, &idle);
     let m = kprime.len();
     // The probe moved, so the motion there is at least one-dimensional.
@@ -61,8 +67,8 @@ pub(super) fn nearby(
             .collect::<Vec<_>>(),
     );
     // The followed tangent is a zero of the cone there up to the step's curvature error.
-    let x = sphere_zero(&forms, x.clone(), largest).unwrap_or(x);
-    let c = component_at(&forms, &x, largest, &mut Rng::new());
+    let x = sphere_zero(&forms, x.clone(), largest, opts.solver.par).unwrap_or(x);
+    let c = component_at(&forms, &x, largest, &mut Rng::new(), opts.solver.par);
     Ok(Nearby {
         first_order: m,
         dimension: c.dimension.clamp(1, m),

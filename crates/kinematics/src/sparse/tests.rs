@@ -95,7 +95,7 @@ fn the_qr_fallback_recovers_a_known_solution() {
     let qr = factor.qr().expect("the ring's QR fits the default memory");
     let rows = 6 * st.blocks();
     let mut rhs = faer::Mat::from_fn(rows, 1, |i, _| b[i / 6][i % 6]);
-    qr.solve_lstsq_in_place_with_conj(Conj::No, rhs.as_mut());
+    qr_lstsq_in_place(qr, rhs.as_mut(), st.par());
     let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
     let err: Vec<f64> = (0..st.unknowns).map(|i| rhs[(i, 0)] - x0[i]).collect();
     assert!(

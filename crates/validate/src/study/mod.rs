@@ -381,8 +381,13 @@ pub fn run(s: &Study, p: &Prepared) -> Result<Node, RunError> {
             rank_tolerance,
             finite,
         } => {
-            let mob = Mobility::at_reference(&p.mechanism, &p.topology, *rank_tolerance)
-                .map_err(|e| kin(e, &p.source))?;
+            let mob = Mobility::at_reference(
+                &p.mechanism,
+                &p.topology,
+                *rank_tolerance,
+                screwkit_kinematics::Par::Seq,
+            )
+            .map_err(|e| kin(e, &p.source))?;
             // As `screwkit mobility`: the finite analysis steps the dense solver, so above the
             // dense size it is not analysed and its fields are null.
             let finite =
