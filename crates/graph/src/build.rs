@@ -30,7 +30,9 @@ pub const MAX_GRAPH_ELEMENTS: usize = 200_000;
 /// A `--param NAME=VALUE` given on the command line: VALUE is an expression (`18`, `90deg`).
 #[derive(Debug, Clone)]
 pub struct ParamOverride {
+    /// The param's name.
     pub name: String,
+    /// Its value as written: an expression of the file's params (`18`, `90deg`, `2*a`).
     pub value: String,
 }
 

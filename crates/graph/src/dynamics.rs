@@ -38,6 +38,7 @@ pub struct BodyMass {
 /// `[[body]]` and `[dynamics]` of a file; empty when it has neither.
 #[derive(Debug, Clone, Default)]
 pub struct DynamicsSpec {
+    /// The `[[body]]` tables (and each module copy's `[[module.body]]`), one per body at most.
     pub bodies: Vec<BodyMass>,
     /// m/s², world frame; `None` without gravity.
     pub gravity: Option<Vec3Expr>,
@@ -53,8 +54,11 @@ impl DynamicsSpec {
 /// One body's mass properties evaluated in `T`, at the reference configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassValues<T: Scalar> {
+    /// The body.
     pub body: BodyId,
+    /// Mass (kg).
     pub mass: T,
+    /// Centre of mass (m), world frame at the reference configuration.
     pub com: Vector3<T>,
     /// The inertia tensor about the centre of mass (world axes, reference configuration).
     pub inertia: Matrix3<T>,

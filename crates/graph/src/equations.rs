@@ -90,6 +90,7 @@ fn prismatic(d: &Vec3Expr) -> ScrewExpr {
 
 /// A joint's symbolic screws and the unit axes they are written with.
 pub struct JointScrews {
+    /// One screw per freedom, in the order of [`Mechanism::joint_twists`].
     pub screws: Vec<ScrewExpr>,
     /// `(name, axis as written)`: `name` = that axis normalised.
     pub unit_axes: Vec<(String, Vec3Expr)>,
@@ -193,11 +194,14 @@ pub fn freedom_labels(m: &Mechanism, joint: JointId) -> Vec<String> {
 
 /// The symbolic loop-closure equations of a mechanism.
 pub struct LoopClosure<'m> {
+    /// The mechanism whose loops these are.
     pub mechanism: &'m Mechanism,
+    /// Its topology: the loops, each closed by one chord.
     pub topology: &'m Topology,
 }
 
 impl<'m> LoopClosure<'m> {
+    /// The equations of `mechanism`'s loops in `topology` (built from the same mechanism).
     pub fn new(mechanism: &'m Mechanism, topology: &'m Topology) -> Self {
         Self {
             mechanism,

@@ -58,7 +58,9 @@ pub enum ErrorKind {
 #[derive(Debug, Clone, thiserror::Error)]
 #[error("{message}")]
 pub struct GraphError {
+    /// What kind of error.
     pub kind: ErrorKind,
+    /// The message, naming the offending value.
     pub message: String,
     /// Where in the file, when the error has a place (overrides from the command line do not).
     pub span: Option<Span>,
@@ -69,6 +71,7 @@ pub struct GraphError {
 }
 
 impl GraphError {
+    /// An error of `kind` with `message`, no span, label or help yet.
     pub fn new(kind: ErrorKind, message: impl Into<String>) -> Self {
         Self {
             kind,
@@ -79,12 +82,14 @@ impl GraphError {
         }
     }
 
+    /// The same error pointing at `span` of the file, with a short `label` under it.
     pub fn at(mut self, span: Span, label: impl Into<String>) -> Self {
         self.span = Some(span);
         self.label = label.into();
         self
     }
 
+    /// The same error with a hint how to fix it.
     pub fn help(mut self, help: impl Into<String>) -> Self {
         self.help = help.into();
         self

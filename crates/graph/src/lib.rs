@@ -9,25 +9,27 @@
 //! Does not own: numerical solving, rank decisions or derivatives (the kinematics crate),
 //! printing diagnostics (the CLI), or reading files from disk — callers pass a [`Source`].
 
+#![deny(missing_docs)]
+
 pub mod build;
-pub mod dynamics;
+mod dynamics;
 pub mod equations;
-pub mod error;
+mod error;
 pub mod expr;
-pub mod ids;
-pub mod model;
+mod ids;
+mod model;
 pub mod raw;
-pub mod raw_structure;
-pub mod source;
+mod raw_structure;
+mod source;
 pub mod structure;
-pub mod topology;
+mod topology;
 
 pub use build::{ParamOverride, load};
-pub use dynamics::{BodyMass, DynamicsSpec};
+pub use dynamics::{BodyMass, DynamicsSpec, MassValues, inertia_tensor};
 pub use equations::LoopClosure;
 pub use error::{ErrorKind, GraphError, Span};
 pub use ids::{BodyId, FreedomId, JointId};
-pub use model::{Joint, JointKind, Mechanism, Param, Point};
+pub use model::{Joint, JointKind, Mechanism, Param, Point, Vec3Expr};
 pub use source::{NotUtf8, Source};
 pub use structure::{Anchor, StructureSpec};
-pub use topology::{Loop, LoopTerm, Topology};
+pub use topology::{Loop, LoopTerm, MAX_LOOP_TERMS, Topology};

@@ -18,11 +18,17 @@ pub type Vec3Expr = [Expr; 3];
 /// The seven joint kinds of the format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum JointKind {
+    /// One rotation about `axis` through `at`.
     Revolute,
+    /// One translation along `axis`.
     Prismatic,
+    /// A screw motion about `axis` through `at`: `pitch` metres of translation per radian.
     Helical,
+    /// A rotation about `axis` through `at`, then a translation along it (two freedoms).
     Cylindrical,
+    /// Two rotations through `at`, about the first then the second of `axes` (a Hooke joint).
     Universal,
+    /// Three rotations about world x, y, z through the centre `at` (a ball joint).
     Spherical,
     /// A weld: no freedom, six constraints. Its two bodies keep their reference relative pose;
     /// `at` is where they are joined (the structure's link, the drawings' joint).
@@ -30,6 +36,7 @@ pub enum JointKind {
 }
 
 impl JointKind {
+    /// Every kind, in the order of the format's documentation.
     pub const ALL: [JointKind; 7] = [
         JointKind::Revolute,
         JointKind::Prismatic,
@@ -40,6 +47,7 @@ impl JointKind {
         JointKind::Fixed,
     ];
 
+    /// The kind's name in a graph file (`kind = "revolute"`).
     pub fn name(self) -> &'static str {
         match self {
             JointKind::Revolute => "revolute",
@@ -52,6 +60,7 @@ impl JointKind {
         }
     }
 
+    /// The kind a graph file names, if any.
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|k| k.name() == name)
     }
@@ -79,7 +88,9 @@ impl JointKind {
 /// A joint: an edge of the mechanism graph.
 #[derive(Debug, Clone)]
 pub struct Joint {
+    /// The joint's id (unique; joint `O` of a module's copy k is `O#k`).
     pub id: String,
+    /// Its kind.
     pub kind: JointKind,
     /// `[body_a, body_b]`: the joint's rates are the motion of `body_b` relative to `body_a`.
     pub bodies: [BodyId; 2],
@@ -99,32 +110,45 @@ pub struct Joint {
 /// A named point fixed to a body, whose motion is reported.
 #[derive(Debug, Clone)]
 pub struct Point {
+    /// The point's id (unique; point `A` of a module's copy k is `A#k`).
     pub id: String,
+    /// The body it is fixed to.
     pub body: BodyId,
+    /// Where it is in the reference configuration (world frame, metres).
     pub at: Vec3Expr,
+    /// Where the point is defined in the file.
     pub span: Span,
 }
 
 /// A design parameter: its defining expression (of earlier params) and its value.
 #[derive(Debug, Clone)]
 pub struct Param {
+    /// The param's name.
     pub name: String,
+    /// Its defining expression, of earlier params.
     pub expr: Expr,
+    /// Its value, evaluated (with `--param` overrides applied).
     pub value: f64,
     /// Set from the command line rather than the file.
     pub overridden: bool,
+    /// Where it is defined in the file (`None` when overridden from the command line).
     pub span: Option<Span>,
 }
 
 /// A mechanism graph, resolved and validated.
 #[derive(Debug, Clone)]
 pub struct Mechanism {
+    /// The mechanism's `name`.
     pub name: String,
     /// The file it came from, for messages.
     pub file: String,
+    /// The fixed body: the frame every pose is relative to.
     pub ground: BodyId,
+    /// Body names, numbered by first mention (top-level joints, then modules in order).
     pub bodies: Vec<String>,
+    /// Joints in file order (module copies expanded); each one edge of the graph.
     pub joints: Vec<Joint>,
+    /// Named points in file order.
     pub points: Vec<Point>,
     /// Actuated joints, in the order of `[input]`.
     pub inputs: Vec<JointId>,
@@ -137,6 +161,7 @@ pub struct Mechanism {
 }
 
 impl Mechanism {
+    /// Number of freedoms (joint variables) of all joints together.
     pub fn freedoms(&self) -> usize {
         self.joints.iter().map(|j| j.kind.freedoms()).sum()
     }
@@ -152,10 +177,12 @@ impl Mechanism {
         offsets
     }
 
+    /// The body named `name`, if any.
     pub fn body_index(&self, name: &str) -> Option<BodyId> {
         self.bodies.iter().position(|b| b == name).map(BodyId::new)
     }
 
+    /// The joint with id `id`, if any.
     pub fn joint_index(&self, id: &str) -> Option<JointId> {
         self.joints
             .iter()
@@ -163,14 +190,17 @@ impl Mechanism {
             .map(JointId::new)
     }
 
+    /// Every body's id, in order.
     pub fn body_ids(&self) -> impl ExactSizeIterator<Item = BodyId> + use<> {
         (0..self.bodies.len()).map(BodyId::new)
     }
 
+    /// Every joint's id, in order.
     pub fn joint_ids(&self) -> impl ExactSizeIterator<Item = JointId> + use<> {
         (0..self.joints.len()).map(JointId::new)
     }
 
+    /// The param named `name`, if any.
     pub fn param(&self, name: &str) -> Option<&Param> {
         self.params.iter().find(|p| p.name == name)
     }

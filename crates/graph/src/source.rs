@@ -5,11 +5,14 @@ use crate::error::{ErrorKind, GraphError};
 /// A graph file's name (as the user gave it) and its text.
 #[derive(Debug, Clone)]
 pub struct Source {
+    /// The file's name as the user gave it (for messages).
     pub name: String,
+    /// The file's text.
     pub text: String,
 }
 
 impl Source {
+    /// A source named `name` with text `text`.
     pub fn new(name: impl Into<String>, text: impl Into<String>) -> Self {
         Self {
             name: name.into(),
@@ -60,7 +63,9 @@ impl Source {
 /// each bad sequence replaced by U+FFFD (for showing the line; the span underlines the first).
 #[derive(Debug, Clone)]
 pub struct NotUtf8 {
+    /// The error, spanning the first bad byte sequence.
     pub error: GraphError,
+    /// The file as text, each bad sequence replaced by U+FFFD.
     pub source: Source,
 }
 

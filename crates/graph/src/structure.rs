@@ -13,76 +13,115 @@ use crate::error::Span;
 /// An anchor of a body: a joint's `at` point or a named point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Anchor {
+    /// The `at` point of a joint (index into [`Mechanism::joints`](crate::Mechanism::joints)).
     Joint(usize),
+    /// A named point (index into [`Mechanism::points`](crate::Mechanism::points)).
     Point(usize),
 }
 
+/// The material of every member.
 #[derive(Debug, Clone, PartialEq)]
 pub enum MaterialSpec {
     /// A built-in material by name (the structure crate knows the names).
     Named(String),
-    /// E (Pa), ν, ρ (kg/m³).
-    Values { e: f64, nu: f64, rho: f64 },
+    /// The material by its values.
+    Values {
+        /// Young's modulus E (Pa).
+        e: f64,
+        /// Poisson's ratio ν.
+        nu: f64,
+        /// Density ρ (kg/m³).
+        rho: f64,
+    },
 }
 
+/// A member's cross-section (lengths in metres).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SectionSpec {
+    /// A circular tube.
     Tube {
+        /// Outer diameter (m).
         outer: f64,
+        /// Wall thickness (m), less than the outer radius.
         wall: f64,
     },
+    /// A solid circular bar.
     Solid {
+        /// Diameter (m).
         diameter: f64,
     },
+    /// Any section by its properties.
     Generic {
+        /// Area A (m²).
         area: f64,
+        /// Second moment of area about the section's y axis (m⁴).
         iy: f64,
+        /// Second moment of area about the section's z axis (m⁴).
         iz: f64,
+        /// Torsion constant J (m⁴), at most Iy + Iz.
         j: f64,
+        /// Timoshenko shear coefficient κ in (0, 1], if given.
         shear_coefficient: Option<f64>,
+        /// Outer-fibre distance (m) for stresses, if given.
         outer_fibre: Option<f64>,
     },
 }
 
+/// The beam theory of the elements.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BeamSpec {
+    /// With shear deformation (`"timoshenko"`, the default).
     Timoshenko,
+    /// Without it (`"euler-bernoulli"`).
     EulerBernoulli,
 }
 
 /// A value with where it was written (`None` for defaults and files without `[structure]`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct At<T> {
+    /// The value.
     pub value: T,
+    /// Where it was written.
     pub span: Option<Span>,
 }
 
 impl<T> At<T> {
+    /// A default: `value` written nowhere.
     pub fn default_value(value: T) -> Self {
         At { value, span: None }
     }
 }
 
+/// A `[[structure.member]]`: a beam of a body between two of its anchors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MemberSpec {
+    /// The body (index into [`Mechanism::bodies`](crate::Mechanism::bodies)).
     pub body: usize,
+    /// Its two ends, anchors of that body.
     pub between: [Anchor; 2],
     /// This member's own section, if given.
     pub section: Option<At<SectionSpec>>,
+    /// Where it is written.
     pub span: Span,
 }
 
+/// A `[[structure.support]]`: an anchor held in some world directions.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SupportSpec {
+    /// The anchor held.
     pub at: Anchor,
     /// ux uy uz rx ry rz (world axes) held.
     pub fix: [bool; 6],
+    /// Where it is written.
     pub span: Span,
 }
 
+/// A `[[structure.load]]`: a force and moment at an anchor, or an acceleration of every member.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadSpec {
+    /// The load case it belongs to, by name.
     pub case: String,
+    /// Where the force and moment act; `None` for an acceleration.
     pub at: Option<Anchor>,
     /// N, world frame.
     pub force: [f64; 3],
@@ -90,25 +129,33 @@ pub struct LoadSpec {
     pub moment: [f64; 3],
     /// m/s², the self-weight of every member.
     pub acceleration: Option<[f64; 3]>,
+    /// Where it is written.
     pub span: Span,
 }
 
+/// The `[structure]` table resolved, or its defaults ([`StructureSpec::default`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StructureSpec {
+    /// The material of every member.
     pub material: At<MaterialSpec>,
     /// The section of members with no other.
     pub section: At<SectionSpec>,
     /// Sections by body (each body at most once).
     pub body_sections: Vec<(usize, At<SectionSpec>)>,
+    /// The beam theory.
     pub beam: BeamSpec,
+    /// Elements per member (default [`DEFAULT_ELEMENTS`]).
     pub elements: usize,
     /// Joints that transmit everything, in file order.
     pub latched: Vec<usize>,
     /// The body whose anchors are held, all six freedoms (`mount = "B"`); `None`: the
     /// mechanism's ground.
     pub mount: Option<usize>,
+    /// Members listed explicitly (other bodies get members from their anchors).
     pub members: Vec<MemberSpec>,
+    /// Supports besides the mount.
     pub supports: Vec<SupportSpec>,
+    /// Load cases' loads, in file order.
     pub loads: Vec<LoadSpec>,
     /// Where the table is (`None` when the file has none).
     pub span: Option<Span>,

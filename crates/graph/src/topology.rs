@@ -18,7 +18,9 @@ use std::collections::VecDeque;
 /// `bodies[0]` to `bodies[1]` (its positive sense), −1 against it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LoopTerm {
+    /// The joint.
     pub joint: JointId,
+    /// +1 along the joint's positive sense, −1 against it.
     pub sign: i8,
 }
 
@@ -62,9 +64,11 @@ pub struct Topology {
     pub graph: UnGraph<BodyId, JointId>,
     /// For each body, the tree joint to its parent and the parent (`None` for the ground).
     pub parent: Vec<Option<(JointId, BodyId)>>,
+    /// For each body its depth in the spanning tree (0 for the ground).
     pub depth: Vec<usize>,
     /// Joints in the spanning tree, in the order they were reached.
     pub tree: Vec<JointId>,
+    /// The cycle basis: one loop per chord, independent (see [`Topology::new`]).
     pub loops: Vec<Loop>,
 }
 
