@@ -210,7 +210,7 @@ pub fn prepare(s: &Study, source: Source, mechanism: Mechanism) -> Result<Prepar
                 let mut out = vec![0.0; k.inputs.len()];
                 for a in given {
                     let f = k.freedom(&a.joint).map_err(|e| bad(e, &a.span, field))?;
-                    let Some(i) = k.inputs.iter().position(|&x| x == f) else {
+                    let Some(i) = k.inputs.iter().position(|&x| x == f.index()) else {
                         let names: Vec<&str> = k
                             .inputs
                             .iter()
@@ -420,8 +420,13 @@ pub fn run(s: &Study, p: &Prepared) -> Result<Node, RunError> {
             rank_tolerance,
             finite,
         } => {
-            let mob = Mobility::at_reference(&p.mechanism, &p.topology, *rank_tolerance)
-                .map_err(|e| kin(e, &p.source))?;
+            let mob = Mobility::at_reference(
+                &p.mechanism,
+                &p.topology,
+                *rank_tolerance,
+                screwkit_kinematics::Par::Seq,
+            )
+            .map_err(|e| kin(e, &p.source))?;
             // As `screwkit mobility`: the finite analysis steps the dense solver, so above the
             // dense size it is not analysed and its fields are null.
             let finite =
