@@ -166,14 +166,80 @@ impl Frame {
         out
     }
 
+    /// The 12×12 geometric stiffness in local axes of an axial force `p` (N, tension
+    /// positive), constant along the element: the second variation of p/2 ∫ (u'² + v'² + w'² +
+    /// (I_p/A) θₓ'²) dx with the cubic Hermite bending and linear axial and torsion shape
+    /// functions — the consistent geometric stiffness of McGuire, Gallagher & Ziemian (2000,
+    /// *Matrix Structural Analysis*, 2nd ed., eq. 9.18) with its end-moment terms dropped. The torsional term is the Wagner effect of a doubly symmetric
+    /// section (I_p/A = r₀²). The bending terms are the Euler–Bernoulli ones also for a
+    /// Timoshenko element: shear lowers the critical load through its stiffness, K, only.
+    pub fn local_geometric_stiffness(&self, p: f64) -> Matrix12 {
+        let l = self.length;
+        let s = &self.section;
+        let mut k = Matrix12::zeros();
+        place2(&mut k, [0, 6], p / l);
+        place2(&mut k, [3, 9], p * s.polar_moment() / (s.area() * l));
+        let c = p / (30.0 * l);
+        let plane = c * Matrix4::new(
+            36.0,
+            3.0 * l,
+            -36.0,
+            3.0 * l, //
+            3.0 * l,
+            4.0 * l * l,
+            -3.0 * l,
+            -l * l, //
+            -36.0,
+            -3.0 * l,
+            36.0,
+            -3.0 * l, //
+            3.0 * l,
+            -l * l,
+            -3.0 * l,
+            4.0 * l * l,
+        );
+        place4(&mut k, [1, 5, 7, 11], &plane, false);
+        place4(&mut k, [2, 4, 8, 10], &plane, true);
+        k
+    }
+
+    /// [`Frame::local_geometric_stiffness`] in world axes.
+    pub fn global_geometric_stiffness(&self, p: f64) -> Matrix12 {
+        self.to_world(&self.local_geometric_stiffness(p))
+    }
+
     pub fn global_stiffness(&self) -> Matrix12 {
-        let t = self.transformation();
-        t.transpose() * self.local_stiffness() * t
+        self.to_world(&self.local_stiffness())
     }
 
     pub fn global_mass(&self) -> Matrix12 {
-        let t = self.transformation();
-        t.transpose() * self.local_mass() * t
+        self.to_world(&self.local_mass())
+    }
+
+    /// Λᵀ A Λ for a local matrix A, by its 3×3 blocks (Λ is block diagonal): a quarter of the
+    /// work of the 12×12 products, which the assembly of 200,000 elements feels.
+    fn to_world(&self, a: &Matrix12) -> Matrix12 {
+        let r = &self.rotation;
+        let rt = r.transpose();
+        let mut out = Matrix12::zeros();
+        for i in 0..4 {
+            for j in 0..4 {
+                let block: Matrix3<f64> = a.fixed_view::<3, 3>(3 * i, 3 * j).into_owned();
+                out.fixed_view_mut::<3, 3>(3 * i, 3 * j)
+                    .copy_from(&(rt * block * r));
+            }
+        }
+        out
+    }
+
+    /// Λ v: twelve end values from world to local axes.
+    pub fn to_local(&self, v: &Vector12) -> Vector12 {
+        blockwise(&self.rotation, v)
+    }
+
+    /// Λᵀ v: twelve end values from local to world axes.
+    pub fn from_local(&self, v: &Vector12) -> Vector12 {
+        blockwise(&self.rotation.transpose(), v)
     }
 
     /// Consistent nodal loads (local axes) of a uniform load `q` per unit length given in local
@@ -199,7 +265,7 @@ impl Frame {
     /// (m/s², world): the distributed load ρA·a.
     pub fn self_weight(&self, a: &Vector3<f64>) -> Vector12 {
         let q = self.rotation * (a * (self.material.rho * self.section.area()));
-        self.transformation().transpose() * self.local_uniform_load(&q)
+        self.from_local(&self.local_uniform_load(&q))
     }
 
     /// End forces on the element (local axes) of its six independent internal forces
@@ -225,6 +291,16 @@ impl Frame {
         }
         b
     }
+}
+
+/// The rotation `r` applied to each of the four 3-vectors of `v`.
+fn blockwise(r: &Matrix3<f64>, v: &Vector12) -> Vector12 {
+    let mut out = Vector12::zeros();
+    for b in 0..4 {
+        let part: Vector3<f64> = v.fixed_rows::<3>(3 * b).into_owned();
+        out.fixed_rows_mut::<3>(3 * b).copy_from(&(r * part));
+    }
+    out
 }
 
 /// Bending stiffness of one plane, freedoms (v1, θ1, v2, θ2) with θ = dv/dx.
