@@ -32,8 +32,8 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use screwkit_graph::{ParamOverride, Source, Topology, load};
+use screwkit_kinematics::SparseStructure;
 use screwkit_kinematics::engine;
-use screwkit_kinematics::sparse::SparseStructure;
 use screwkit_kinematics::{
     DEFAULT_RANK_TOLERANCE, InverseDynamics, Kinematics, MassModel, MassProperties, Mobility, Par,
     Profile, Trajectory, TrajectorySpec,

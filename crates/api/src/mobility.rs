@@ -7,7 +7,7 @@
 use crate::Error;
 use crate::load::kinematics_error;
 use screwkit_graph::{Mechanism, Source, Topology};
-use screwkit_kinematics::constraint::ConstraintMatrix;
+use screwkit_kinematics::ConstraintMatrix;
 use screwkit_kinematics::{FiniteMobility, Mobility, RankMethod, SelfStress};
 use serde::Serialize;
 use serde_json::Value;

@@ -10,9 +10,9 @@ use crate::dynamics::{DynamicsDocument, SolvedDynamics};
 use crate::load::kinematics_error;
 use nalgebra::Vector3;
 use screwkit_graph::{Mechanism, Source};
+use screwkit_kinematics::Conditioning;
 use screwkit_kinematics::mobility::DENSE_RANK_ENTRIES;
 use screwkit_kinematics::model::KinematicModel;
-use screwkit_kinematics::position::Conditioning;
 use screwkit_kinematics::{Configuration, Kinematics, KinematicsError, MotionState, Sensitivity};
 use serde::Serialize;
 use serde_json::Value;
@@ -118,7 +118,7 @@ pub fn sensitivity_params(
                 ),
                 format!(
                     "the params of this file are: {}",
-                    screwkit_kinematics::sensitivity::param_names(m)
+                    screwkit_kinematics::param_names(m)
                 ),
             ));
         }

@@ -23,7 +23,7 @@ pub fn reference_study(
         .map_err(|e| kinematics_error(e, source))?;
     // A family (a module count param) at a singular reference: its branches over the count.
     if study.mobility.mobility > 0
-        && screwkit_kinematics::branch_study::module_count_param(source).is_some()
+        && screwkit_kinematics::module_count_param(source).is_some()
         && singular_reference(m)
     {
         let overrides = param_overrides(params)?;

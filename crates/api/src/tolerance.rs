@@ -164,7 +164,7 @@ impl Tolerance {
                     ),
                     format!(
                         "the params of this file are: {}",
-                        screwkit_kinematics::sensitivity::param_names(m)
+                        screwkit_kinematics::param_names(m)
                     ),
                 ));
             };

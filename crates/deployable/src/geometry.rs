@@ -352,7 +352,7 @@ pub fn ring_file_at(
     };
     let k = Kinematics::new(&m, &Topology::new(&m)).map_err(err)?;
     let q = k.reference();
-    let residual = screwkit_kinematics::closure::residual_norm(&k.model, &k.geometry, &q);
+    let residual = screwkit_kinematics::residual_norm(&k.model, &k.geometry, &q);
     let params = m.param_values_f64();
     let pos = m
         .point_positions::<f64>(&params)

@@ -38,14 +38,6 @@ pub fn loop_residuals<T: Scalar>(
         .collect()
 }
 
-/// The stacked conditioned residual (6 per loop).
-pub fn residual_vector(model: &KinematicModel, geo: &Geometry<f64>, q: &[f64]) -> Vec<f64> {
-    loop_residuals(model, geo, q)
-        .iter()
-        .flat_map(|r| condition(r, &model.center, model.length_scale))
-        .collect()
-}
-
 /// Largest absolute component of the raw residuals (radians and metres): what is reported.
 pub fn residual_norm(model: &KinematicModel, geo: &Geometry<f64>, q: &[f64]) -> f64 {
     loop_residuals(model, geo, q)

@@ -1,6 +1,6 @@
-//! Position, velocity and acceleration on the sparse loop system ([`crate::sparse`]).
+//! Position, velocity and acceleration on the sparse loop system (`crate::sparse`).
 //!
-//! The same equations as [`crate::position`] and [`crate::motion`] — Newton on log Π exp with
+//! The same equations as `crate::position` and [`crate::motion`] — Newton on log Π exp with
 //! the exact Jacobian, velocity from the screw columns, acceleration with the Lie-bracket bias
 //! Σ_{i<j}[q̇_i S_i, q̇_j S_j] — but every column and bias is formed loop by loop in the loop's
 //! own frame (the products P_<i that Newton needs anyway) and every solve is sparse. Rows of a

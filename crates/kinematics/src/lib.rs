@@ -4,13 +4,13 @@
 //! ([`Mobility`], by SVD with a stated relative tolerance and the singular-value gap) and the
 //! states of self-stress it leaves, with the joints that carry them ([`SelfStress`]); the
 //! kinematic model ([`model`]); position kinematics by Newton continuation on the
-//! product-of-exponentials closure ([`position`]) and the time step of a driven motion from a
-//! full state ([`step`]); velocity and acceleration — by Lie brackets
+//! product-of-exponentials closure ([`Configuration`], [`SolverOptions`]) and the time step of a driven motion from a
+//! full state ([`StepFrom`]); velocity and acceleration — by Lie brackets
 //! and, independently, by num-dual — with body and point motion ([`motion`]); finite mobility
-//! and singular configurations ([`singular`]); exact design sensitivities ([`sensitivity`]);
+//! and singular configurations ([`singular`]); exact design sensitivities ([`Sensitivity`]);
 //! motion profiles and driven trajectories ([`trajectory`], the one driven-motion engine),
 //! the input sweep built on it ([`input_sweep`]) and the reference study a generic report
-//! renders ([`study`]) with its 3D view's frames ([`view_frames`]); moving frames defined by points ([`frames`]); inverse dynamics — drive
+//! renders ([`ReferenceStudy`]) with its 3D view's frames ([`view_frames`]); moving frames defined by points ([`frames`]); inverse dynamics — drive
 //! forces by virtual power, energies, joint wrenches ([`dynamics`]); the facade
 //! [`Kinematics`].
 //!
@@ -20,35 +20,36 @@
 #![deny(missing_docs)]
 
 pub mod bodies;
-pub mod branch;
-pub mod branch_study;
-pub mod closure;
-pub mod constraint;
+mod branch;
+mod branch_study;
+mod closure;
+mod constraint;
 mod dense;
-pub mod drive_sweep;
+mod drive_sweep;
 pub mod dynamics;
 pub mod engine;
-pub mod error;
+mod error;
 pub mod frames;
 pub mod input_sweep;
-pub mod lsq;
+mod lsq;
 pub mod mobility;
 pub mod model;
 pub mod motion;
-pub mod position;
-pub mod self_stress;
-pub mod sensitivity;
+mod position;
+mod self_stress;
+mod sensitivity;
 pub mod singular;
-pub mod solve;
-pub mod sparse;
-pub mod sparse_rank;
-pub mod step;
-pub mod study;
+mod solve;
+mod sparse;
+mod sparse_rank;
+mod step;
+mod study;
 pub mod trajectory;
 pub mod view_frames;
 
 pub use branch::{BranchDirection, BranchError, Departure};
-pub use branch_study::BranchStudy;
+pub use branch_study::{BranchStudy, CountRow, LARGEST_COUNT, NamedBranch, module_count_param};
+pub use closure::residual_norm;
 pub use constraint::ConstraintMatrix;
 pub use drive_sweep::{DriveSample, DriveSweep};
 pub use dynamics::{
@@ -61,11 +62,14 @@ pub use error::{Failure, KinematicsError};
 pub use faer::Par;
 pub use mobility::{DEFAULT_RANK_TOLERANCE, Mobility, RankMethod};
 pub use motion::{BodyMotion, MotionState, PointMotion};
-pub use position::{CONDITIONING_CUTOFF, Conditioning, Configuration, SolverOptions};
+pub use position::{
+    CONDITIONING_CUTOFF, Conditioning, Configuration, SolverOptions, continue_to, newton,
+};
 pub use self_stress::SelfStress;
-pub use sensitivity::{PointSensitivity, Sensitivity};
+pub use sensitivity::{PointSensitivity, Sensitivity, dual_geometry, param_names};
 pub use singular::{Branch, FiniteMobility, SingularOptions};
 pub use solve::{Engine, Kinematics, SPARSE_FROM_FREEDOMS};
+pub use sparse::{QR_MEMORY, QR_TRIGGER, SparseFailure, SparseStructure};
 pub use step::StepFrom;
 pub use study::{ReferenceStudy, StudyOptions};
 pub use trajectory::{

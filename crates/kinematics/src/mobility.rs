@@ -30,7 +30,7 @@ pub enum RankMethod {
     #[serde(rename = "dense SVD")]
     DenseSvd,
     /// Shift-invert on the sparse normal matrix: the smallest singular values only (see
-    /// [`crate::sparse_rank`]).
+    /// `crate::sparse_rank`).
     #[serde(rename = "sparse shift-invert")]
     SparseShiftInvert,
 }

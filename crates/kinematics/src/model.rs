@@ -61,7 +61,7 @@ pub struct KinematicModel {
     pub point_ids: Vec<String>,
     /// The body each point is on.
     pub point_body: Vec<BodyId>,
-    /// Centre and length scale for conditioning (see [`crate::constraint`]).
+    /// Centre and length scale for conditioning (see `crate::constraint`).
     pub center: Vector3<f64>,
     /// m: the linear rows are divided by it.
     pub length_scale: f64,

@@ -501,7 +501,7 @@ pub fn dual_point_motion(
 /// The loop residual's Jacobian with respect to the freedoms in `columns`, by num-dual:
 /// column c is d/dt log P(q + t e_f) at t = 0 for f = `columns[c]`, conditioned. Forward
 /// differentiation of the closure itself, so neither the world screws of method (a) nor the
-/// dexp⁻¹ formula of [`crate::closure::residual_and_jacobian`] enter.
+/// dexp⁻¹ formula of `crate::closure::residual_and_jacobian` enter.
 pub fn dual_jacobian(
     model: &KinematicModel,
     geo: &Geometry<f64>,

@@ -164,7 +164,7 @@ pub fn sensitivity(
 
 impl Kinematics {
     /// Sensitivities of `state` with respect to the param `param` of `m` (the mechanism this
-    /// was built from). See [`sensitivity`].
+    /// was built from). See `sensitivity`.
     pub fn sensitivity(
         &self,
         m: &Mechanism,

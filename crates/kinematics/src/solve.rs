@@ -21,7 +21,7 @@ pub enum Engine {
     Auto,
     /// Truncated-SVD least squares on dense matrices: the reference, with full diagnostics.
     Dense,
-    /// The sparse normal-equations solver ([`crate::sparse`]), falling back as `Auto` does.
+    /// The sparse normal-equations solver (`crate::sparse`), falling back as `Auto` does.
     Sparse,
 }
 
@@ -48,7 +48,7 @@ pub struct Kinematics {
     pub engine: Engine,
     /// The motion branch (numbered from 1 as `mobility` lists them) along which a solve leaves
     /// the reference configuration when it is singular; `None`: the one the inputs single out
-    /// ([`crate::branch`]).
+    /// (`crate::branch`).
     pub branch: Option<usize>,
     /// The sparse structure for the inputs it was built for (symbolic analysis is reused
     /// across every solve with the same inputs).

@@ -30,8 +30,6 @@ pub struct SparseRank {
     pub smallest_kept: Option<f64>,
     /// σ/σ_max of the largest dropped one.
     pub largest_dropped: Option<f64>,
-    /// Freedoms that are in no loop (free: they add to the mobility without a rank test).
-    pub unconstrained: usize,
     /// Subspace iterations used in all.
     pub iterations: usize,
     /// Whether the iteration settled (the dropped count and the smallest kept value stopped
@@ -57,14 +55,12 @@ pub fn sparse_rank(
         in_loop[f.freedom] = true;
     }
     let unknowns: Vec<usize> = (0..n).filter(|&f| in_loop[f]).collect();
-    let unconstrained = n - unknowns.len();
     if unknowns.is_empty() {
         return Ok(SparseRank {
             rank: 0,
             smallest: Vec::new(),
             smallest_kept: None,
             largest_dropped: None,
-            unconstrained,
             iterations: 0,
             settled: true,
         });
@@ -140,7 +136,6 @@ pub fn sparse_rank(
                 smallest: ritz,
                 smallest_kept,
                 largest_dropped,
-                unconstrained,
                 iterations,
                 settled,
             });

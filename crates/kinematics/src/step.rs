@@ -45,7 +45,7 @@ pub struct StepFrom<'a> {
 impl Kinematics {
     /// Position, velocity and acceleration at the input `targets`, `rates`, `accels`, one time
     /// step after the state `from`: a Taylor-predicted chord step on one factorisation where it
-    /// is safe (see [`crate::step`]), else [`Kinematics::position_and_motion`] from `from.q`.
+    /// is safe (see `crate::step`), else [`Kinematics::position_and_motion`] from `from.q`.
     pub fn time_step(
         &self,
         from: StepFrom<'_>,

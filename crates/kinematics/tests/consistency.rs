@@ -6,8 +6,8 @@
 //! solve and the num-dual one, which takes nothing from it.
 
 use screwkit_kinematics::motion::{VelocityProblem, body_twists, dual_motion};
-use screwkit_kinematics::position::{continue_to, newton};
 use screwkit_kinematics::{Failure, Kinematics, KinematicsError, SolverOptions};
+use screwkit_kinematics::{continue_to, newton};
 use screwkit_test_support::kinematics;
 
 type Rates = Result<(Vec<f64>, Vec<f64>), KinematicsError>;

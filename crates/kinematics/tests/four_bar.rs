@@ -103,7 +103,7 @@ fn newton_returns_at_every_iteration_budget() {
     // fall through to `unreachable!`. Loose tolerances make the first residual within tolerance
     // a large one (above the 1e-15 that ends the polish early), so for some budget it is
     // reached exactly on the last iteration.
-    use screwkit_kinematics::position::newton;
+    use screwkit_kinematics::newton;
     use screwkit_kinematics::{Failure, SolverOptions};
     let k = kinematics("four-bar.toml", &[]);
     let passive: Vec<usize> = (1..k.model.freedom_count()).collect();

@@ -11,10 +11,10 @@
 //!    closed form) wherever it exists, and names the dead centre where it does not.
 
 use screwkit_graph::{Source, load};
-use screwkit_kinematics::sparse::{QR_MEMORY, QR_TRIGGER, SparseFailure, SparseStructure};
 use screwkit_kinematics::{
     CONDITIONING_CUTOFF, Configuration, Engine, Failure, Kinematics, KinematicsError,
 };
+use screwkit_kinematics::{QR_MEMORY, QR_TRIGGER, SparseFailure, SparseStructure};
 use screwkit_test_support::{kinematics_of, overrides, read_graph};
 
 /// A graph given as text (an example file's, or one written here), loaded.

@@ -4,7 +4,7 @@
 //! out-of-plane wrenches; a loop of full rank carries none), never from screwkit's output.
 
 use screwkit_graph::{Mechanism, Source, Topology, load};
-use screwkit_kinematics::constraint::ConstraintMatrix;
+use screwkit_kinematics::ConstraintMatrix;
 use screwkit_kinematics::{DEFAULT_RANK_TOLERANCE, Mobility, SelfStress};
 use screwkit_test_support::{load_graph, read_graph};
 

@@ -6,8 +6,8 @@
 //! same configuration, rates and accelerations to 1e-9 relative.
 
 use screwkit_graph::Topology;
-use screwkit_kinematics::sparse::{SparseFailure, SparseStructure};
 use screwkit_kinematics::{Engine, RankMethod};
+use screwkit_kinematics::{SparseFailure, SparseStructure};
 use screwkit_test_support::{graph_files, kinematics, load_graph};
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {

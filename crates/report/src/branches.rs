@@ -6,7 +6,7 @@
 
 use crate::format::fixed;
 use screwkit_kinematics::BranchStudy;
-use screwkit_kinematics::branch_study::NamedBranch;
+use screwkit_kinematics::NamedBranch;
 use serde::Serialize;
 
 /// One row of the table.
@@ -21,7 +21,7 @@ pub struct RowView {
     pub millis: String,
 }
 
-fn counts(r: &screwkit_kinematics::branch_study::CountRow) -> RowView {
+fn counts(r: &screwkit_kinematics::CountRow) -> RowView {
     let failed = r.failure.is_some();
     RowView {
         count: r.count,

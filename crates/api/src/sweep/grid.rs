@@ -238,7 +238,7 @@ pub fn axes(
                 ),
                 format!(
                     "the params of this file are: {}",
-                    screwkit_kinematics::sensitivity::param_names(base)
+                    screwkit_kinematics::param_names(base)
                 ),
             ));
         };

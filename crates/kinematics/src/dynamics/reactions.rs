@@ -12,7 +12,7 @@
 //! (added with the loop's sign at each of its joints) keeps every body balanced, and its power
 //! on the freedoms is Cᵀ y with C the loop-closure matrix at this configuration. So the
 //! freedom equations are Cᵀ y = τ − W⁰·S, a freedoms × 6·loops system, solved by the
-//! truncated SVD ([`LeastSquares`]) at the rank tolerance of the mobility
+//! truncated SVD (`LeastSquares`) at the rank tolerance of the mobility
 //! ([`crate::DEFAULT_RANK_TOLERANCE`]), whose singular-value gap is reported.
 //!
 //! Its null space is the states of self-stress (one per redundant constraint, as in
