@@ -10,7 +10,7 @@ use crate::Error;
 use crate::load::kinematics_error;
 use crate::simulate::{self, DURATION_HELP, VALUE_HELP, value};
 use crate::solve::v3;
-use screwkit_graph::{JointKind, Mechanism, Source};
+use screwkit_graph::{BodyId, JointKind, Mechanism, Source};
 use screwkit_kinematics::model::{Factor, KinematicModel, body_poses};
 use screwkit_kinematics::{Kinematics, Trajectory, TrajectorySpec, bodies::Bodies};
 use serde::Serialize;
@@ -99,7 +99,7 @@ impl<'a> ModelDocument<'a> {
     /// The model of `k`, whose joints (in file order) are of the kinds `joint_kinds`.
     pub fn new(k: &'a Kinematics, joint_kinds: &[JointKind]) -> Self {
         let model: &'a KinematicModel = &k.model;
-        let name = |b: usize| model.body_names[b].as_str();
+        let name = |b: BodyId| model.body_names[b].as_str();
         let freedoms = model
             .freedoms
             .iter()
