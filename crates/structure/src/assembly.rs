@@ -17,9 +17,12 @@ pub type Csc = SparseColMat<usize, f64>;
 /// A node freedom as Σ coefficient · reduced freedom.
 pub type Combination = Vec<(usize, f64)>;
 
+/// The numbering of the reduced freedoms of a model and each node freedom's expression in them.
 #[derive(Debug, Clone)]
 pub struct DofMap {
+    /// Number of free reduced freedoms (indices `0..free`).
     pub free: usize,
+    /// Number of fixed (supported) freedoms (indices `free..free + fixed`).
     pub fixed: usize,
     /// The name of each reduced freedom (index: free ones first, then fixed).
     pub names: Vec<Freedom>,
@@ -27,6 +30,7 @@ pub struct DofMap {
 }
 
 impl DofMap {
+    /// The map of `model`; refuses a node following two masters and a supported slave.
     pub fn new(model: &Model) -> Result<Self, StructureError> {
         let n = model.nodes.len();
         let mut slave_of: Vec<Option<usize>> = vec![None; n];
@@ -235,9 +239,11 @@ pub struct Assembled {
     pub k_ff: SparseColMat<usize, f64>,
     /// Stiffness rows of the fixed freedoms, columns of the free ones (for reactions).
     pub k_sf: SparseColMat<usize, f64>,
+    /// Every element's frame data, in element order.
     pub frames: Vec<Frame>,
 }
 
+/// Every element's [`Frame`], in element order.
 pub fn frames(model: &Model) -> Result<Vec<Frame>, StructureError> {
     (0..model.elements.len())
         .map(|i| model.frame(ElementId(i)))
@@ -377,6 +383,7 @@ fn assemble(
     ))
 }
 
+/// The reduced stiffness of `model` under `map`, with the element frames it used.
 pub fn stiffness(model: &Model, map: &DofMap) -> Result<Assembled, StructureError> {
     let frames = frames(model)?;
     let (k_ff, k_sf) = assemble(model, map, &frames, |_, f| f.global_stiffness())?;

@@ -19,7 +19,9 @@ use crate::model::ElementId;
 use crate::section::Section;
 use nalgebra::{Matrix3, Matrix4, SMatrix, SVector, Vector3};
 
+/// A 12×12 element matrix over the end freedoms (node 1's ux uy uz rx ry rz, then node 2's).
 pub type Matrix12 = SMatrix<f64, 12, 12>;
+/// A 12-vector over an element's end freedoms, ordered as [`Matrix12`].
 pub type Vector12 = SVector<f64, 12>;
 /// End forces of an element's six independent internal forces (see [`Frame::basic_forces`]).
 pub type Matrix12x6 = SMatrix<f64, 12, 6>;
@@ -30,19 +32,25 @@ pub enum BeamTheory {
     /// Shear-deformable, Cowper's shear coefficient (the default, as the contract says).
     #[default]
     Timoshenko,
+    /// No shear deformation (Φ = 0).
     EulerBernoulli,
 }
 
 /// The geometry and stiffness data of one element, ready to produce its matrices.
 #[derive(Debug, Clone)]
 pub struct Frame {
+    /// Length between the end nodes (m).
     pub length: f64,
     /// Rows are the local axes x, y, z in world coordinates (local = R · world).
     pub rotation: Matrix3<f64>,
+    /// Cross-section, in local y–z.
     pub section: Section,
+    /// Material.
     pub material: Material,
-    /// Shear parameter for bending in x–y (with Iz) and in x–z (with Iy).
+    /// Shear parameter Φy = 12 E Iz / (κ G A L²) for bending in x–y; 0 for Euler–Bernoulli
+    /// or a section rigid in shear.
     pub phi_y: f64,
+    /// Shear parameter Φz = 12 E Iy / (κ G A L²) for bending in x–z; 0 likewise.
     pub phi_z: f64,
 }
 
@@ -80,6 +88,8 @@ pub fn local_axes(
 }
 
 impl Frame {
+    /// The element `id` from `x1` to `x2` (m, world axes); refuses coincident nodes and a
+    /// reference vector parallel to the axis (see [`local_axes`]).
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         id: ElementId,
@@ -122,6 +132,7 @@ impl Frame {
         t
     }
 
+    /// Total mass ρ A L (kg).
     pub fn mass(&self) -> f64 {
         self.material.rho * self.section.area() * self.length
     }
@@ -208,10 +219,12 @@ impl Frame {
         self.to_world(&self.local_geometric_stiffness(p))
     }
 
+    /// [`Frame::local_stiffness`] in world axes.
     pub fn global_stiffness(&self) -> Matrix12 {
         self.to_world(&self.local_stiffness())
     }
 
+    /// [`Frame::local_mass`] (consistent) in world axes.
     pub fn global_mass(&self) -> Matrix12 {
         self.to_world(&self.local_mass())
     }

@@ -18,10 +18,12 @@ use crate::model::{ElementId, Model};
 use faer::Mat;
 use nalgebra::DMatrix;
 
+/// The largest number of rows or columns of the equilibrium matrix the dense SVD accepts.
 pub const DENSE_LIMIT: usize = 2500;
 /// Names of an element's internal-force unknowns, in column order.
 pub const UNKNOWN_NAMES: [&str; 6] = ["N", "T", "Mz1", "Mz2", "My1", "My2"];
 
+/// Options of [`equilibrium`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EquilibriumOptions {
     /// Singular values at or below this times the largest count as zero.
@@ -41,30 +43,43 @@ impl Default for EquilibriumOptions {
     }
 }
 
+/// The result of [`equilibrium`]: the counts, the spectrum they rest on and the bases.
 #[derive(Debug, Clone)]
 pub struct EquilibriumAnalysis {
+    /// Rows of A: the free freedoms analysed.
     pub rows: usize,
+    /// Columns of A: six internal-force unknowns per element (fewer if planar).
     pub unknowns: usize,
+    /// Numerical rank r of A.
     pub rank: usize,
+    /// m = rows − r, rigid-body motions included.
     pub mechanisms: usize,
+    /// s = unknowns − r.
     pub self_stress_states: usize,
+    /// The relative singular-value tolerance used.
     pub tolerance: f64,
     /// Singular values over the largest, descending.
     pub singular_values: Vec<f64>,
     /// Smallest kept and largest dropped relative singular value, and their ratio.
     pub smallest_kept: Option<f64>,
+    /// Largest relative singular value counted as zero, if any.
     pub largest_dropped: Option<f64>,
+    /// `smallest_kept / largest_dropped`, when both exist: how clear the rank decision is.
     pub gap: Option<f64>,
     /// The freedom of each row and the (element, unknown index) of each column.
     pub row_names: Vec<Freedom>,
+    /// Each column's element and unknown index (into [`UNKNOWN_NAMES`]).
     pub column_names: Vec<(ElementId, usize)>,
     /// Self-stress states, physical units (N, N m), each scaled to a largest entry of 1.
     pub self_stress: Vec<Vec<f64>>,
     /// Mechanism displacements on the rows (m, rad), each scaled to a largest entry of 1.
     pub mechanism_modes: Vec<Vec<f64>>,
+    /// The length (m, the mean element length) that balanced moment rows and columns.
     pub length_scale: f64,
 }
 
+/// The equilibrium-matrix analysis of `model`'s supported structure (see the module docs);
+/// refuses a matrix above [`DENSE_LIMIT`].
 pub fn equilibrium(
     model: &Model,
     options: &EquilibriumOptions,

@@ -6,9 +6,19 @@ use crate::model::{ElementId, LinkId, NodeId};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Freedom {
     /// Dof `dof` (0..6: ux uy uz rx ry rz, world axes) of an independent node.
-    Node { node: NodeId, dof: usize },
+    Node {
+        /// The node.
+        node: NodeId,
+        /// Its dof, 0..6 in [`DOF_NAMES`](crate::DOF_NAMES) order.
+        dof: usize,
+    },
     /// Released freedom `index` of a link (a joint's relative motion).
-    Link { link: LinkId, index: usize },
+    Link {
+        /// The link.
+        link: LinkId,
+        /// Position of the freedom among the link's released motions.
+        index: usize,
+    },
 }
 
 impl std::fmt::Display for Freedom {
@@ -24,39 +34,73 @@ impl std::fmt::Display for Freedom {
 /// their share of the (Jacobi-scaled, unit) null vector.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motion {
+    /// Each moving freedom with its component of the null vector, by decreasing magnitude.
     pub freedoms: Vec<(Freedom, f64)>,
 }
 
+/// Why a structural model could not be built or analysed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StructureError {
+    /// An invalid cross-section (a non-positive or non-finite size or property).
     #[error("section: {0}")]
     Section(String),
+    /// An invalid or unknown material.
     #[error("material: {0}")]
     Material(String),
+    /// An element that cannot be formed (its geometry, section or material is unusable).
     #[error("element {element}: {reason}")]
-    Element { element: usize, reason: String },
+    Element {
+        /// The element's index in [`Model::elements`](crate::Model::elements).
+        element: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// An inconsistent model (a bad reference, support or link).
     #[error("model: {0}")]
     Model(String),
+    /// An invalid load case.
     #[error("load case `{case}`: {reason}")]
-    Load { case: String, reason: String },
+    Load {
+        /// The case's name.
+        case: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The supported structure is a mechanism: its stiffness is singular on the free freedoms.
     #[error("{}", mechanism_message(*.count, .motions))]
-    Mechanism { count: usize, motions: Vec<Motion> },
+    Mechanism {
+        /// Number of independent motions (the dimension of the stiffness null space found).
+        count: usize,
+        /// The motions, each named by the freedoms that move in it.
+        motions: Vec<Motion>,
+    },
+    /// The mass matrix is not positive definite on the free freedoms (a free freedom without
+    /// mass), so the modal problem is ill-posed.
     #[error("the mass matrix is not positive definite on the free freedoms ({0})")]
     Mass(String),
     #[error(
         "modal iteration did not converge in {iterations} iterations: largest relative eigenvalue change {change:.2e} above the tolerance {tolerance:.1e}"
     )]
+    /// The iterative eigensolver stopped before its eigenvalues settled.
     NotConverged {
+        /// Iterations performed.
         iterations: usize,
+        /// Largest relative eigenvalue change of the last iteration.
         change: f64,
+        /// The relative tolerance it had to reach.
         tolerance: f64,
     },
+    /// A dense computation was refused because its matrix is too large.
     #[error("{what} has {size} rows or columns, above the dense limit {limit}")]
     TooLarge {
+        /// The matrix refused.
         what: &'static str,
+        /// Its larger dimension.
         size: usize,
+        /// The largest dimension allowed.
         limit: usize,
     },
+    /// A factorisation or decomposition failed (e.g. a non-finite entry).
     #[error("the linear algebra failed: {0}")]
     Numerical(String),
 }

@@ -31,13 +31,16 @@ use screwkit_kinematics::bodies::{Bodies, Shape};
 use screwkit_kinematics::model::{body_poses, world_screws};
 use screwkit_kinematics::{Kinematics, KinematicsError};
 
+/// Why a mechanism's structural model could not be built.
 #[derive(Debug, thiserror::Error)]
 pub enum BuildError {
     /// The `[structure]` table asks for something impossible: an input error with a span.
     #[error(transparent)]
     Input(#[from] GraphError),
+    /// The configuration (body poses, joint screws) could not be solved.
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// The model built is invalid (a section, material, element or link).
     #[error(transparent)]
     Structure(#[from] StructureError),
 }
@@ -45,6 +48,7 @@ pub enum BuildError {
 /// What a link stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LinkRole {
+    /// The joint with this index (file order): its released motions are the joint's freedoms.
     Joint(usize),
     /// A rigid tie inside this body.
     Rigid(usize),
@@ -53,6 +57,7 @@ pub enum LinkRole {
 /// The model with the names a user reads results by.
 #[derive(Debug, Clone)]
 pub struct MechanismStructure {
+    /// The structural model, in world axes at the solved configuration.
     pub model: Model,
     /// Every anchor (joints in file order, then points) with its id and the node reported for
     /// it: for a joint, the node of its first body.
@@ -65,7 +70,9 @@ pub struct MechanismStructure {
     pub link_role: Vec<LinkRole>,
     /// Names of the rigid bodies.
     pub rigid_bodies: Vec<String>,
+    /// Names of all bodies, by body index.
     pub body_names: Vec<String>,
+    /// Ids of all joints, by joint index (file order).
     pub joint_ids: Vec<String>,
 }
 
@@ -91,6 +98,7 @@ impl MechanismStructure {
         &self.anchors.iter().find(|x| x.0 == a).expect("anchor").1
     }
 
+    /// The node reported for an anchor (for a joint, the node of its first body).
     pub fn node_of(&self, anchor: Anchor) -> NodeId {
         self.anchors
             .iter()

@@ -20,26 +20,38 @@ use crate::material::Material;
 use crate::section::Section;
 use nalgebra::Vector3;
 
+/// A node: its index in [`Model::nodes`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct NodeId(pub usize);
+/// An element: its index in [`Model::elements`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ElementId(pub usize);
+/// A link: its index in [`Model::links`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct LinkId(pub usize);
 
+/// A prismatic 3D frame element between two nodes; local x runs from `nodes[0]` to `nodes[1]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Element {
+    /// End nodes, start then end (distinct positions).
     pub nodes: [NodeId; 2],
+    /// Cross-section, in the element's local y–z axes.
     pub section: Section,
+    /// Material.
     pub material: Material,
+    /// Whether shear deformation is included.
     pub theory: BeamTheory,
     /// A vector in the local x–y plane (see [`crate::element::local_axes`] for the default).
     pub reference: Option<Vector3<f64>>,
 }
 
+/// A node (the slave) that follows another's rigid motion plus its released motions (see the
+/// module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Link {
+    /// The node whose rigid motion is followed.
     pub master: NodeId,
+    /// The following node; it may follow only one master and may not be supported.
     pub slave: NodeId,
     /// Released motions at the slave, each (translation; rotation) in world axes.
     pub released: Vec<[f64; 6]>,
@@ -64,8 +76,10 @@ pub fn screw_about(axis: Vector3<f64>, pitch: f64) -> [f64; 6] {
     [pitch * a.x, pitch * a.y, pitch * a.z, a.x, a.y, a.z]
 }
 
+/// A force and moment applied at a node.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NodalLoad {
+    /// The loaded node.
     pub node: NodeId,
     /// N, world axes.
     pub force: Vector3<f64>,
@@ -76,7 +90,9 @@ pub struct NodalLoad {
 /// Loads that act together; a result per case.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct LoadCase {
+    /// Name; results are reported under it.
     pub name: String,
+    /// Nodal forces and moments.
     pub nodal: Vec<NodalLoad>,
     /// Body acceleration (m/s²) giving every element's self-weight as a consistent load; for
     /// gravity, g pointing down (e.g. (0, 0, −9.80665)).
@@ -84,6 +100,7 @@ pub struct LoadCase {
 }
 
 impl LoadCase {
+    /// An empty case named `name`.
     pub fn new(name: impl Into<String>) -> Self {
         LoadCase {
             name: name.into(),
@@ -91,6 +108,7 @@ impl LoadCase {
         }
     }
 
+    /// Adds a force (N, world axes) at `node`.
     pub fn force(mut self, node: NodeId, force: Vector3<f64>) -> Self {
         self.nodal.push(NodalLoad {
             node,
@@ -100,6 +118,7 @@ impl LoadCase {
         self
     }
 
+    /// Adds a moment (N m, world axes) at `node`.
     pub fn moment(mut self, node: NodeId, moment: Vector3<f64>) -> Self {
         self.nodal.push(NodalLoad {
             node,
@@ -109,19 +128,25 @@ impl LoadCase {
         self
     }
 
+    /// Sets the body acceleration (m/s²) of the self-weight load.
     pub fn acceleration(mut self, a: Vector3<f64>) -> Self {
         self.acceleration = Some(a);
         self
     }
 }
 
+/// A linear frame model: nodes, elements, links, supports and load cases.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Model {
+    /// Node positions (m, world axes).
     pub nodes: Vec<Vector3<f64>>,
+    /// Frame elements.
     pub elements: Vec<Element>,
+    /// Links; add them with [`Model::add_link`], which checks that a slave has one master.
     pub links: Vec<Link>,
     /// Fixed freedoms per node (ux uy uz rx ry rz); only independent nodes may be supported.
     pub supports: Vec<(NodeId, [bool; 6])>,
+    /// Load cases, analysed independently.
     pub cases: Vec<LoadCase>,
     /// Which nodes already follow a master: [`Model::add_link`]'s check without a scan of every
     /// link (quadratic on a ring of 50,000 joints).
@@ -145,10 +170,12 @@ pub const ALL: [bool; 6] = [true; 6];
 pub const PINNED: [bool; 6] = [true, true, true, false, false, false];
 
 impl Model {
+    /// An empty model.
     pub fn new() -> Self {
         Self::default()
     }
 
+    /// Adds a node at `position` (m, world axes).
     pub fn add_node(&mut self, position: Vector3<f64>) -> NodeId {
         self.nodes.push(position);
         NodeId(self.nodes.len() - 1)

@@ -49,26 +49,38 @@ pub struct Labels {
     pub links: Vec<String>,
 }
 
+/// Why a model cannot be written as an OpenSeesPy script.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum OpenSeesError {
     #[error(
         "{what} (node {master} → node {slave}) releases the motion {motion:?} (translation; rotation), which is not along world axes: OpenSees's equalDOF ties world freedoms only"
     )]
+    /// A link releases a motion that is not along one world freedom.
     Unaligned {
+        /// What the link stands for (from [`Labels::links`], else `link k`).
         what: String,
+        /// The master node's index.
         master: usize,
+        /// The slave node's index.
         slave: usize,
+        /// The released motion (translation; rotation), world axes.
         motion: [f64; 6],
     },
     #[error(
         "{what} releases motions between nodes {master} and {slave}, {distance:e} m apart: an OpenSees release needs coincident nodes"
     )]
+    /// A link with releases joins nodes that are not coincident.
     Offset {
+        /// What the link stands for (from [`Labels::links`], else `link k`).
         what: String,
+        /// The master node's index.
         master: usize,
+        /// The slave node's index.
         slave: usize,
+        /// Their distance (m).
         distance: f64,
     },
+    /// The model itself is invalid.
     #[error(transparent)]
     Structure(#[from] StructureError),
 }

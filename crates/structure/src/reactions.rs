@@ -46,7 +46,9 @@ use screwkit_kinematics::{Kinematics, MotionState};
 /// point (the joint's `at` point in this configuration), world axes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompliantReaction {
+    /// The joint's id.
     pub joint: String,
+    /// Where the wrench is reduced (m, world axes).
     pub point: Vector3<f64>,
     /// N.
     pub force: Vector3<f64>,
@@ -57,6 +59,7 @@ pub struct CompliantReaction {
 /// Every joint's compliant wrench, in file order, with the checks of the static solve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompliantReactions {
+    /// One per joint, in file order.
     pub joints: Vec<CompliantReaction>,
     /// ‖f − K u‖ / ‖f‖ of the static solve.
     pub residual: f64,

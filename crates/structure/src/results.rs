@@ -36,6 +36,7 @@ pub enum AnalysisError {
     /// The structure is a mechanism: the message names its motions and how to fix it.
     #[error("{0}")]
     Mechanism(String),
+    /// The model or a solve failed otherwise.
     #[error(transparent)]
     Structure(#[from] StructureError),
 }
@@ -123,9 +124,11 @@ pub fn analyse_with(
 /// One load case, summarised by anchor.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseSummary {
+    /// The load case's name.
     pub case: String,
     /// Largest anchor translation (m) and the anchor it is at.
     pub max_displacement: f64,
+    /// The id of the anchor with the largest translation.
     pub max_displacement_at: String,
     /// Per anchor (file order): its translation (m) and its body's small rotation (rad).
     pub anchors: Vec<(String, [f64; 3], [f64; 3])>,
@@ -133,6 +136,7 @@ pub struct CaseSummary {
     pub reactions: Vec<(String, [f64; 3], [f64; 3])>,
     /// Largest von Mises stress at the outer fibres (Pa) and the member (body) it is in.
     pub max_von_mises: Option<f64>,
+    /// The body whose member carries [`CaseSummary::max_von_mises`].
     pub max_von_mises_member: Option<String>,
     /// Largest translation of any node, interior nodes of members included (m).
     pub max_node_displacement: f64,

@@ -12,19 +12,33 @@ use std::f64::consts::PI;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Section {
     /// A circular tube: outer diameter and wall thickness (m).
-    Tube { outer: f64, wall: f64 },
+    Tube {
+        /// Outer diameter (m).
+        outer: f64,
+        /// Wall thickness (m), below half the outer diameter.
+        wall: f64,
+    },
     /// A solid circle of this diameter (m).
-    Solid { diameter: f64 },
+    Solid {
+        /// Diameter (m).
+        diameter: f64,
+    },
     /// Any section given by its properties (m², m⁴). `shear_coefficient` κ (As = κA, the same
     /// in both directions) is optional: without it the section is rigid in shear (Φ = 0 even
     /// for a Timoshenko element), as a code without shear areas would treat it.
     /// `outer_fibre` is the largest distance from the centroid, needed for stresses.
     Generic {
+        /// Area A (m²).
         area: f64,
+        /// Second moment about the local y axis (m⁴).
         iy: f64,
+        /// Second moment about the local z axis (m⁴).
         iz: f64,
+        /// Saint-Venant torsion constant J (m⁴).
         j: f64,
+        /// Shear coefficient κ, or `None` for a section rigid in shear.
         shear_coefficient: Option<f64>,
+        /// Largest distance from the centroid (m), or `None` if stresses are not wanted.
         outer_fibre: Option<f64>,
     },
 }
@@ -54,6 +68,7 @@ impl Section {
         Ok(Section::Tube { outer, wall })
     }
 
+    /// A solid circle; refuses a non-positive or non-finite diameter.
     pub fn solid(diameter: f64) -> Result<Self, StructureError> {
         positive("solid diameter", diameter)?;
         Ok(Section::Solid { diameter })
@@ -155,6 +170,7 @@ impl Section {
         }
     }
 
+    /// Area (m²).
     pub fn area(&self) -> f64 {
         match (*self, self.radii()) {
             (Section::Generic { area, .. }, _) => area,

@@ -5,7 +5,7 @@
 //! K is positive definite on a supported structure and factored once (the static solution's
 //! factor). With θ = 1/λ the problem is K⁻¹(−K_G) φ = θ φ, self-adjoint in the K inner product,
 //! whose largest positive θ are the lowest positive λ: the same block Krylov iteration as the
-//! modes ([`super::modal`]) with K in place of M. K_G is indefinite: a member in tension
+//! modes ([`super::modal`](mod@super::modal)) with K in place of M. K_G is indefinite: a member in tension
 //! stiffens (θ < 0: the load reversed would buckle it), so a case whose members are all in
 //! tension has no positive λ — an answer, not an error. Linear buckling assumes the
 //! pre-buckling deformation small and the axial forces proportional to the load.

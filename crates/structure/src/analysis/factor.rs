@@ -36,6 +36,8 @@ const PROBE_ITERATIONS: usize = 30;
 /// The probe stops after three iterations when its smallest Ritz value is this many times τ.
 const CLEAR: f64 = 1e3;
 
+/// A sparse Cholesky factor of a diagonally scaled stiffness on the free freedoms, with the
+/// probe's estimate of its conditioning; solves K u = f.
 pub struct Factor {
     llt: Cholesky,
     scale: Vec<f64>,

@@ -1,5 +1,5 @@
-//! Analyses of an assembled model: linear static ([`statics`]), modal ([`modal`]) and linear
-//! buckling ([`buckling`]), all on one guarded sparse Cholesky factorisation ([`factor`]).
+//! Analyses of an assembled model: linear static ([`statics`]), modal ([`modal`](mod@modal)) and linear
+//! buckling ([`buckling`](mod@buckling)), all on one guarded sparse Cholesky factorisation ([`factor`]).
 
 pub mod buckling;
 pub mod factor;

@@ -6,7 +6,7 @@
 //! the whole basis, and after every block step Rayleigh–Ritz on the expanded basis,
 //! T = Qᵀ M Z, gives the Ritz values θ = 1/(ω² − σ). The k lowest have converged when each ω²
 //! changes by at most `tolerance` relative to itself in one step and every Ritz residual is
-//! small ([`block_krylov`]); a basis of an eigenvalue of multiplicity up to b is found whole
+//! small (`block_krylov`); a basis of an eigenvalue of multiplicity up to b is found whole
 //! (symmetric sections give pairs). Compared with subspace iteration on 2k vectors this needs
 //! several times fewer solves. Modes are mass-normalised (φᵀ M φ = 1). With σ = 0 a mechanism
 //! is refused (as in statics); a negative σ admits free structures, whose rigid motions appear
@@ -19,6 +19,7 @@ use crate::model::{Model, NodeId};
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{DMatrix, DVector};
 
+/// Options of [`modal`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModalOptions {
     /// How many of the lowest modes.
@@ -42,6 +43,7 @@ impl Default for ModalOptions {
     }
 }
 
+/// One natural mode of free vibration.
 #[derive(Debug, Clone)]
 pub struct Mode {
     /// ω² (rad²/s²).
@@ -56,13 +58,16 @@ pub struct Mode {
     pub residual: f64,
 }
 
+/// The lowest modes of a model and how the eigensolver reached them.
 #[derive(Debug, Clone)]
 pub struct ModalSolution {
+    /// The modes found, by increasing eigenvalue.
     pub modes: Vec<Mode>,
     /// Block steps taken.
     pub iterations: usize,
     /// The largest Krylov basis (vectors).
     pub subspace: usize,
+    /// The relative eigenvalue-change tolerance used ([`ModalOptions::tolerance`]).
     pub tolerance: f64,
     /// Total mass of the elements (kg).
     pub mass: f64,
@@ -84,6 +89,8 @@ fn check(options: &ModalOptions) -> Result<(), StructureError> {
     Ok(())
 }
 
+/// The lowest [`ModalOptions::modes`] modes of K φ = ω² M φ on the free freedoms (consistent
+/// mass) by shift-invert block Krylov; with the default zero shift a mechanism is refused.
 pub fn modal(model: &Model, options: &ModalOptions) -> Result<ModalSolution, StructureError> {
     check(options)?;
     let map = DofMap::new(model)?;

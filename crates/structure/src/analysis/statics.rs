@@ -20,8 +20,10 @@ pub struct ElementStress {
     pub von_mises_with_shear: f64,
 }
 
+/// The linear static response of a model to one load case.
 #[derive(Debug, Clone)]
 pub struct StaticSolution {
+    /// The load case's name.
     pub case: String,
     /// Per node: ux uy uz rx ry rz (m, rad), world axes.
     pub displacements: Vec<[f64; 6]>,
