@@ -1,11 +1,11 @@
 //! Linear 3D frame analysis of a structure: the numerical core of screwkit's structural half.
 //!
-//! **Owns**: cross-sections ([`section`]) and materials ([`material`]); the 3D frame element,
+//! **Owns**: cross-sections ([`Section`]) and materials ([`Material`]); the 3D frame element,
 //! Timoshenko or Euler–Bernoulli, with consistent mass and loads ([`element`]); the model of
 //! nodes, elements, links (joints as released relative motions, rigid offsets), supports and
 //! load cases ([`model`]); sparse assembly with faer ([`assembly`]); linear static, modal and
 //! linear buckling analysis with mechanism detection ([`analysis`]); and the equilibrium-matrix analysis of
-//! Pellegrino & Calladine — mechanisms and states of self-stress ([`equilibrium`]); and the mass
+//! Pellegrino & Calladine — mechanisms and states of self-stress ([`equilibrium`](mod@equilibrium)); and the mass
 //! properties of bodies built of uniform members, for the inverse dynamics ([`mass`]);
 //! and the compliant joint wrenches of a moving overconstrained mechanism ([`reactions`]).
 //!
@@ -16,19 +16,21 @@
 //!
 //! Units are SI throughout; freedoms are six per node in world axes, ux uy uz rx ry rz.
 
+#![deny(missing_docs)]
+
 pub mod analysis;
 pub mod assembly;
 pub mod element;
 pub mod equilibrium;
-pub mod error;
+mod error;
 pub mod from_mechanism;
 pub mod mass;
-pub mod material;
+mod material;
 pub mod model;
 pub mod opensees;
 pub mod reactions;
 pub mod results;
-pub mod section;
+mod section;
 
 pub use analysis::{
     BucklingMode, BucklingOptions, BucklingSolution, ModalOptions, ModalSolution, Mode,

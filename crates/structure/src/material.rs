@@ -2,6 +2,7 @@
 
 use crate::error::StructureError;
 
+/// A linear elastic isotropic material (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Material {
     /// Young's modulus (Pa).
@@ -53,4 +54,4 @@ impl Material {
 }
 
 /// Names [`Material::named`] knows.
-pub const BUILT_IN: &[&str] = &["al7075-t6"];
+pub(crate) const BUILT_IN: &[&str] = &["al7075-t6"];
