@@ -74,8 +74,7 @@ pub enum StructureError {
         /// The motions, each named by the freedoms that move in it.
         motions: Vec<Motion>,
     },
-    /// The mass matrix is not positive definite on the free freedoms (a free freedom without
-    /// mass), so the modal problem is ill-posed.
+    /// The mass matrix is not positive definite on the free freedoms.
     #[error("the mass matrix is not positive definite on the free freedoms ({0})")]
     Mass(String),
     #[error(
@@ -100,7 +99,7 @@ pub enum StructureError {
         /// The largest dimension allowed.
         limit: usize,
     },
-    /// A factorisation or decomposition failed (e.g. a non-finite entry).
+    /// The sparse assembly, a factorisation or a decomposition failed.
     #[error("the linear algebra failed: {0}")]
     Numerical(String),
 }
