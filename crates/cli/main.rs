@@ -21,10 +21,6 @@ use clap::Parser;
 fn main() -> std::process::ExitCode {
     restore_default_sigpipe();
     diagnostics::install();
-    // Kinematics passes its options' `Par`; the structure crate's faer calls still read the
-    // global, which this sets to one thread until they take one too.
-    #[allow(deprecated)]
-    screwkit_kinematics::single_threaded();
     let cli = args::Cli::parse();
     match commands::run(cli) {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -68,12 +68,13 @@ pub fn structure(a: StructureArgs) -> Result<(), CliError> {
         ));
     }
     let buckling = a.buckling.as_deref().map(|c| (c, a.buckling_modes));
-    let result = analyse_with(&s, a.modes, buckling).map_err(|e| match e {
-        AnalysisError::Mechanism(message) => {
-            CliError::compute(format!("{}: {message}", source.name))
-        }
-        AnalysisError::Structure(e) => CliError::compute(format!("{}: {e}", source.name)),
-    })?;
+    let result =
+        analyse_with(&s, a.modes, buckling, screwkit_structure::Par::Seq).map_err(|e| match e {
+            AnalysisError::Mechanism(message) => {
+                CliError::compute(format!("{}: {message}", source.name))
+            }
+            AnalysisError::Structure(e) => CliError::compute(format!("{}: {e}", source.name)),
+        })?;
     let eq = result.equilibrium.as_ref();
     if a.json {
         let cases: Vec<Value> = result

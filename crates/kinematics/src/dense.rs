@@ -13,14 +13,17 @@ use faer::linalg::{householder, matmul, qr, svd as faer_svd};
 use faer::{Accum, Conj, Mat, MatRef, Par};
 
 /// The factors of a singular value decomposition A = U Σ Vᵀ, singular values largest first.
-pub(crate) struct Svd {
+pub struct Svd {
+    /// The left singular vectors, one a column.
     pub u: Mat<f64>,
+    /// The singular values, largest first.
     pub s: Vec<f64>,
+    /// The right singular vectors, one a column.
     pub v: Mat<f64>,
 }
 
 /// The SVD of `a`: thin (min(rows, cols) columns of U and V) or full (square U and V).
-pub(crate) fn svd(a: MatRef<'_, f64>, thin: bool, par: Par) -> Result<Svd, SvdError> {
+pub fn svd(a: MatRef<'_, f64>, thin: bool, par: Par) -> Result<Svd, SvdError> {
     let (m, n) = a.shape();
     let size = m.min(n);
     let (cols_u, cols_v, compute) = if thin {

@@ -24,7 +24,7 @@ mod branch;
 mod branch_study;
 mod closure;
 mod constraint;
-mod dense;
+pub mod dense;
 mod drive_sweep;
 pub mod dynamics;
 pub mod engine;
@@ -75,14 +75,3 @@ pub use study::{ReferenceStudy, StudyOptions};
 pub use trajectory::{
     InvalidTrajectory, Profile, ProfileValue, Sample, SimulationError, Trajectory, TrajectorySpec,
 };
-
-/// Set faer's process-wide parallelism to one thread. Nothing in this crate reads it (every
-/// factorisation here takes [`SolverOptions::par`]); faer's convenience methods elsewhere do
-/// (the structure crate's, as of issue 13), and one thread keeps their numbers the same on
-/// every machine too.
-#[deprecated(
-    note = "kinematics takes `SolverOptions::par`; call this only for faer calls elsewhere that still read the global (crates/structure)"
-)]
-pub fn single_threaded() {
-    faer::set_global_parallelism(faer::Par::Seq);
-}

@@ -34,11 +34,6 @@ pyo3::create_exception!(
 #[pymodule]
 fn _screwkit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
-    // The CLI's setting: the dense linear algebra on one thread, so that every number is the
-    // command's to the last digit (a sweep's parallelism is across configurations). Kinematics
-    // passes its options' `Par`; the structure crate's faer calls still read the global.
-    #[allow(deprecated)]
-    screwkit_kinematics::single_threaded();
     m.add("GraphError", py.get_type::<GraphError>())?;
     m.add("KinematicsError", py.get_type::<KinematicsError>())?;
     m.add_class::<mechanism::Mechanism>()?;

@@ -55,7 +55,7 @@ fn main() {
     let asm = assembly::stiffness(&st.model, &map).unwrap();
     eprintln!("stiffness {:?} nnz {}", t.elapsed(), asm.k_ff.val().len());
     let t = Instant::now();
-    let f = Factor::new(&asm.k_ff, &map).unwrap();
+    let f = Factor::new(&asm.k_ff, &map, screwkit_structure::Par::Seq).unwrap();
     eprintln!(
         "factor+probe {:?} smallest {:e}",
         t.elapsed(),

@@ -15,7 +15,7 @@
 use crate::assembly::DofMap;
 use crate::error::{Freedom, StructureError};
 use crate::model::{ElementId, Model};
-use faer::Mat;
+use faer::{Mat, Par};
 use nalgebra::DMatrix;
 
 /// The largest number of rows or columns of the equilibrium matrix the dense SVD accepts.
@@ -32,6 +32,9 @@ pub struct EquilibriumOptions {
     /// ux uy rz, the in-plane internal forces): the classical planar counts. Refused when the
     /// in-plane and out-of-plane problems are coupled.
     pub planar: bool,
+    /// faer's parallelism for the dense SVD (one thread by default: the same numbers on every
+    /// machine).
+    pub par: Par,
 }
 
 impl Default for EquilibriumOptions {
@@ -39,6 +42,7 @@ impl Default for EquilibriumOptions {
         EquilibriumOptions {
             tolerance: 1e-9,
             planar: false,
+            par: Par::Seq,
         }
     }
 }
@@ -183,11 +187,9 @@ pub fn equilibrium(
     let (sv, u, v) = if nr == 0 || nc == 0 {
         (Vec::new(), Mat::identity(nr, nr), Mat::identity(nc, nc))
     } else {
-        let svd = sub
-            .svd()
+        let svd = screwkit_kinematics::dense::svd(sub.as_ref(), false, options.par)
             .map_err(|e| StructureError::Numerical(format!("dense SVD: {e:?}")))?;
-        let s: Vec<f64> = svd.S().column_vector().iter().copied().collect();
-        (s, svd.U().to_owned(), svd.V().to_owned())
+        (svd.s, svd.u, svd.v)
     };
     let largest = sv.first().copied().unwrap_or(0.0);
     let relative: Vec<f64> = sv

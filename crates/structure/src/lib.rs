@@ -39,6 +39,9 @@ pub use analysis::{
 pub use element::BeamTheory;
 pub use equilibrium::{EquilibriumAnalysis, EquilibriumOptions, equilibrium};
 pub use error::{Freedom, Motion, StructureError};
+/// faer's parallelism, for [`analyse_with`], [`Factor::new`](analysis::factor::Factor::new) and the
+/// options that drive a factorisation.
+pub use faer::Par;
 pub use material::Material;
 pub use model::{Element, ElementId, LinkId, LoadCase, Model, NodeId};
 pub use results::{AnalysisError, CaseSummary, StructureAnalysis, analyse, analyse_with};

@@ -14,6 +14,7 @@ use crate::equilibrium::{EquilibriumAnalysis, EquilibriumOptions, equilibrium};
 use crate::error::{Freedom, StructureError};
 use crate::from_mechanism::{LinkRole, MechanismStructure};
 use crate::model::NodeId;
+use faer::Par;
 
 /// The analysis of a structure.
 #[derive(Debug, Clone)]
@@ -42,24 +43,32 @@ pub enum AnalysisError {
 }
 
 /// Statics of every case, the `modes` lowest frequencies (none for 0) and the equilibrium
-/// counts. A structure that is a mechanism is refused before anything is solved.
+/// counts, on one thread. A structure that is a mechanism is refused before anything is solved.
 pub fn analyse(s: &MechanismStructure, modes: usize) -> Result<StructureAnalysis, AnalysisError> {
-    analyse_with(s, modes, None)
+    analyse_with(s, modes, None, Par::Seq)
 }
 
 /// [`analyse`], and with `buckling` = (case, k) the `k` lowest positive load factors of that
-/// load case, on the same factorisation.
+/// load case, on the same factorisation; `par` drives every factorisation and solve (faer's
+/// parallelism: `Par::Seq` gives the same numbers on every machine).
 pub fn analyse_with(
     s: &MechanismStructure,
     modes: usize,
     buckling: Option<(&str, usize)>,
+    par: Par,
 ) -> Result<StructureAnalysis, AnalysisError> {
     if let Some((case, _)) = buckling
         && !s.model.cases.iter().any(|c| c.name == case)
     {
         return Err(unknown_case(&s.model, case).into());
     }
-    let eq = match equilibrium(&s.model, &EquilibriumOptions::default()) {
+    let eq = match equilibrium(
+        &s.model,
+        &EquilibriumOptions {
+            par,
+            ..EquilibriumOptions::default()
+        },
+    ) {
         Ok(eq) => Some(eq),
         Err(StructureError::TooLarge { .. }) => None,
         Err(e) => return Err(e.into()),
@@ -76,7 +85,7 @@ pub fn analyse_with(
     } else {
         let map = DofMap::new(&s.model)?;
         let asm = assembly::stiffness(&s.model, &map)?;
-        let factor = Factor::new(&asm.k_ff, &map).map_err(|e| mechanism_or(e, s))?;
+        let factor = Factor::new(&asm.k_ff, &map, par).map_err(|e| mechanism_or(e, s))?;
         let statics = if s.model.cases.is_empty() {
             Vec::new()
         } else {
@@ -87,6 +96,7 @@ pub fn analyse_with(
         } else {
             let options = ModalOptions {
                 modes,
+                par,
                 ..ModalOptions::default()
             };
             let m = modal_on(&s.model, &map, &asm, Some(&factor), &options)
@@ -102,6 +112,7 @@ pub fn analyse_with(
                     .expect("checked above");
                 let options = BucklingOptions {
                     modes: k,
+                    par,
                     ..BucklingOptions::default()
                 };
                 Some(buckling_on(

@@ -63,6 +63,7 @@ fn pin_jointed(
 const PLANAR: EquilibriumOptions = EquilibriumOptions {
     tolerance: 1e-9,
     planar: true,
+    par: screwkit_structure::Par::Seq,
 };
 
 fn counts(a: &EquilibriumAnalysis) -> (usize, usize) {

@@ -10,6 +10,7 @@ mod identity;
 mod mass;
 mod mechanism;
 mod modal;
+mod parallelism;
 mod reactions;
 mod sections;
 mod statics;

@@ -16,6 +16,7 @@ use super::statics::{StaticSolution, solve_static_on};
 use crate::assembly::{self, Assembled, DofMap, matvec};
 use crate::error::StructureError;
 use crate::model::{Model, NodeId};
+use faer::Par;
 
 /// What to compute.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,6 +27,8 @@ pub struct BucklingOptions {
     pub tolerance: f64,
     /// Largest number of block steps.
     pub max_iterations: usize,
+    /// faer's parallelism for the factorisation [`buckling`] makes (one thread by default).
+    pub par: Par,
 }
 
 impl Default for BucklingOptions {
@@ -38,6 +41,7 @@ impl Default for BucklingOptions {
             // linear buckling itself can promise.
             tolerance: 1e-6,
             max_iterations: 200,
+            par: Par::Seq,
         }
     }
 }
@@ -80,7 +84,7 @@ pub fn buckling(
 ) -> Result<BucklingSolution, StructureError> {
     let map = DofMap::new(model)?;
     let asm = assembly::stiffness(model, &map)?;
-    let factor = Factor::new(&asm.k_ff, &map)?;
+    let factor = Factor::new(&asm.k_ff, &map, options.par)?;
     let statics = solve_static_on(model, &map, &asm, &factor)?;
     let solution = statics
         .iter()

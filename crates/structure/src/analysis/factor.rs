@@ -22,7 +22,7 @@ use faer::sparse::linalg::cholesky::{
     LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
-use faer::{Conj, Mat, MatMut, Side};
+use faer::{Conj, Mat, MatMut, Par, Side};
 use nalgebra::DMatrix;
 use std::sync::Arc;
 
@@ -48,8 +48,13 @@ pub struct Factor {
 
 impl Factor {
     /// Factor a symmetric positive semi-definite matrix on the free freedoms of `map`; a
-    /// singular one is refused with the motions it leaves.
-    pub fn new(a: &SparseColMat<usize, f64>, map: &DofMap) -> Result<Self, StructureError> {
+    /// singular one is refused with the motions it leaves. `par` drives the numeric
+    /// factorisation and every later solve on the factor.
+    pub fn new(
+        a: &SparseColMat<usize, f64>,
+        map: &DofMap,
+        par: Par,
+    ) -> Result<Self, StructureError> {
         let n = a.ncols();
         let d = diagonal(a);
         let zero: Vec<usize> = (0..n).filter(|&i| d[i].is_nan() || d[i] <= 0.0).collect();
@@ -61,13 +66,13 @@ impl Factor {
         let gershgorin = row_sums(&scaled).into_iter().fold(0.0, f64::max);
         let tau = NULL_TOLERANCE * gershgorin;
         let symbolic = Arc::new(grouped_symbolic(&scaled, map)?);
-        let llt = Cholesky::new(symbolic.clone(), &scaled);
+        let llt = Cholesky::new(symbolic.clone(), &scaled, par);
         let (null, smallest) = match &llt {
             Ok(f) => probe(f, &scaled, tau, n),
             Err(_) => {
                 // Cholesky broke down: a null space of roundoff size with the wrong sign.
                 let shifted = scaled_matrix(a, &scale, &zero, BREAKDOWN_SHIFT)?;
-                let f = Cholesky::new(symbolic, &shifted).map_err(|e| {
+                let f = Cholesky::new(symbolic, &shifted, par).map_err(|e| {
                     StructureError::Numerical(format!(
                         "sparse Cholesky failed even with a shift of {BREAKDOWN_SHIFT:e}: {e:?}"
                     ))
@@ -118,6 +123,7 @@ impl Factor {
 struct Cholesky {
     symbolic: Arc<SymbolicCholesky<usize>>,
     values: Vec<f64>,
+    par: Par,
 }
 
 impl Cholesky {
@@ -126,8 +132,8 @@ impl Cholesky {
     fn new(
         symbolic: Arc<SymbolicCholesky<usize>>,
         a: &SparseColMat<usize, f64>,
+        par: Par,
     ) -> Result<Self, String> {
-        let par = faer::get_global_parallelism();
         let mut values = vec![0.0; symbolic.len_val()];
         let mut mem = MemBuffer::try_new(
             symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
@@ -144,12 +150,16 @@ impl Cholesky {
                 Default::default(),
             )
             .map_err(|e| format!("{e:?}"))?;
-        Ok(Cholesky { symbolic, values })
+        Ok(Cholesky {
+            symbolic,
+            values,
+            par,
+        })
     }
 
     /// Solve L Lᵀ X = B for the columns of `b` in place.
     fn solve_in_place(&self, b: MatMut<'_, f64>) {
-        let par = faer::get_global_parallelism();
+        let par = self.par;
         let mut mem = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(b.ncols(), par));
         LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
             Conj::No,

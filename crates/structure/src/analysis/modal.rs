@@ -16,6 +16,7 @@ use super::factor::{Factor, start_vectors};
 use crate::assembly::{self, Assembled, DofMap, matvec};
 use crate::error::StructureError;
 use crate::model::{Model, NodeId};
+use faer::Par;
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{DMatrix, DVector};
 
@@ -30,6 +31,9 @@ pub struct ModalOptions {
     pub max_iterations: usize,
     /// Shift σ (rad²/s²), zero or negative.
     pub shift: f64,
+    /// faer's parallelism for a factorisation of its own (one thread by default: the same
+    /// numbers on every machine).
+    pub par: Par,
 }
 
 impl Default for ModalOptions {
@@ -39,6 +43,7 @@ impl Default for ModalOptions {
             tolerance: 1e-10,
             max_iterations: 200,
             shift: 0.0,
+            par: Par::Seq,
         }
     }
 }
@@ -120,7 +125,7 @@ pub fn modal_on(
     let factor = match factor {
         Some(f) if options.shift == 0.0 => f,
         _ => {
-            own = Factor::new(&combine(&asm.k_ff, &m, -options.shift)?, map)?;
+            own = Factor::new(&combine(&asm.k_ff, &m, -options.shift)?, map, options.par)?;
             &own
         }
     };

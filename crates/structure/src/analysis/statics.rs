@@ -6,6 +6,7 @@ use crate::assembly::{self, Assembled, DofMap, matvec};
 use crate::element::{Frame, Vector12};
 use crate::error::StructureError;
 use crate::model::{Model, NodeId};
+use faer::Par;
 use nalgebra::DMatrix;
 
 /// Peak stresses of an element (Pa), evaluated at its two ends.
@@ -43,14 +44,15 @@ pub struct StaticSolution {
     pub smallest_relative_eigenvalue: f64,
 }
 
-/// Solve every load case of the model.
+/// Solve every load case of the model, on one thread ([`solve_static_on`] takes a [`Factor`]
+/// made with any parallelism).
 pub fn solve_static(model: &Model) -> Result<Vec<StaticSolution>, StructureError> {
     if model.cases.is_empty() {
         return Err(StructureError::Model("the model has no load case".into()));
     }
     let map = DofMap::new(model)?;
     let asm = assembly::stiffness(model, &map)?;
-    let factor = Factor::new(&asm.k_ff, &map)?;
+    let factor = Factor::new(&asm.k_ff, &map, Par::Seq)?;
     solve_static_on(model, &map, &asm, &factor)
 }
 
