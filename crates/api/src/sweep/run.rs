@@ -217,11 +217,11 @@ impl Job {
 /// Compute every configuration on `jobs` workers and return the rows in sweep order.
 ///
 /// Each worker is a one-thread rayon pool that takes the next configuration in sweep order
-/// until none is left. One thread per pool, not one pool of `jobs` threads: the dense linear
-/// algebra (faer) splits a large factorisation across the threads of the rayon pool it runs in,
-/// so in a shared pool the solvers inside one configuration would use several threads, and
-/// their last digits would depend on `--jobs`. This way the parallelism is across
-/// configurations only and every configuration's numbers are what `--jobs 1` gives. The calling
+/// until none is left. One thread per pool, not one pool of `jobs` threads: the solvers run
+/// with their options' `par` (`Par::Seq` by default), and a `Par::rayon(0)` there would split a
+/// factorisation across the threads of the pool it runs in, making the last digits depend on
+/// `--jobs`. This way the parallelism is across configurations only and every configuration's
+/// numbers are what `--jobs 1` gives, whatever the options say. The calling
 /// thread collects the rows (in whatever order they finish) and calls `done` with the number
 /// of rows finished after each one (for a progress bar).
 pub fn run_all(
