@@ -352,7 +352,7 @@ pub fn ring_file_at(
     };
     let k = Kinematics::new(&m, &Topology::new(&m)).map_err(err)?;
     let q = k.reference();
-    let residual = screwkit_kinematics::closure::residual_norm(&k.model, &k.geometry, &q);
+    let residual = screwkit_kinematics::residual_norm(&k.model, &k.geometry, &q);
     let params = m.param_values_f64();
     let pos = m
         .point_positions::<f64>(&params)
@@ -775,13 +775,16 @@ pub fn mobility_row(
         overrides.push(format!("units={n}"));
     }
     let m = load_graph(&graphs_dir.join(file), &overrides)?;
-    let mob =
-        Mobility::at_reference(&m, &Topology::new(&m), DEFAULT_RANK_TOLERANCE).map_err(|e| {
-            GeometryError::Solve {
-                file: file.to_string(),
-                message: e.to_string(),
-            }
-        })?;
+    let mob = Mobility::at_reference(
+        &m,
+        &Topology::new(&m),
+        DEFAULT_RANK_TOLERANCE,
+        screwkit_kinematics::Par::Seq,
+    )
+    .map_err(|e| GeometryError::Solve {
+        file: file.to_string(),
+        message: e.to_string(),
+    })?;
     let latched = file.contains("latched");
     let what = match units {
         Some(n) => format!("ring N = {n}"),

@@ -14,6 +14,7 @@
 
 use crate::error::{Result, Span};
 use crate::expr::Expr;
+use crate::ids::BodyId;
 use crate::model::{Mechanism, Vec3Expr, eval, eval3};
 use nalgebra::{Matrix3, Vector3};
 use screwkit_screw::Scalar;
@@ -22,7 +23,7 @@ use screwkit_screw::Scalar;
 #[derive(Debug, Clone)]
 pub struct BodyMass {
     /// The body (index into [`Mechanism::bodies`]).
-    pub body: usize,
+    pub body: BodyId,
     /// kg.
     pub mass: Expr,
     /// The centre of mass at the reference configuration, world frame (m).
@@ -37,6 +38,7 @@ pub struct BodyMass {
 /// `[[body]]` and `[dynamics]` of a file; empty when it has neither.
 #[derive(Debug, Clone, Default)]
 pub struct DynamicsSpec {
+    /// The `[[body]]` tables (and each module copy's `[[module.body]]`), one per body at most.
     pub bodies: Vec<BodyMass>,
     /// m/s², world frame; `None` without gravity.
     pub gravity: Option<Vec3Expr>,
@@ -52,8 +54,11 @@ impl DynamicsSpec {
 /// One body's mass properties evaluated in `T`, at the reference configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassValues<T: Scalar> {
-    pub body: usize,
+    /// The body.
+    pub body: BodyId,
+    /// Mass (kg).
     pub mass: T,
+    /// Centre of mass (m), world frame at the reference configuration.
     pub com: Vector3<T>,
     /// The inertia tensor about the centre of mass (world axes, reference configuration).
     pub inertia: Matrix3<T>,

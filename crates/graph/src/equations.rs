@@ -6,6 +6,7 @@
 //! kinematics crate.
 
 use crate::expr::{Expr, Func};
+use crate::ids::JointId;
 use crate::model::{JointKind, Mechanism, Vec3Expr};
 use crate::topology::{LoopTerm, Topology};
 use serde::Serialize;
@@ -89,6 +90,7 @@ fn prismatic(d: &Vec3Expr) -> ScrewExpr {
 
 /// A joint's symbolic screws and the unit axes they are written with.
 pub struct JointScrews {
+    /// One screw per freedom, in the order of [`Mechanism::joint_twists`].
     pub screws: Vec<ScrewExpr>,
     /// `(name, axis as written)`: `name` = that axis normalised.
     pub unit_axes: Vec<(String, Vec3Expr)>,
@@ -96,7 +98,7 @@ pub struct JointScrews {
 
 /// The unit screws of a joint's freedoms, symbolically, in the order of
 /// [`Mechanism::joint_twists`]; expression axes appear as named unit axes.
-pub fn joint_screws_named(m: &Mechanism, joint: usize) -> JointScrews {
+pub fn joint_screws_named(m: &Mechanism, joint: JointId) -> JointScrews {
     let j = &m.joints[joint];
     let default_axis = [Expr::number(0.0), Expr::number(0.0), Expr::number(1.0)];
     let mut unit_axes = Vec::new();
@@ -146,7 +148,7 @@ pub fn joint_screws_named(m: &Mechanism, joint: usize) -> JointScrews {
 }
 
 /// The unit screws of a joint's freedoms, fully expanded in the params (unit axes written out).
-pub fn joint_screws(m: &Mechanism, joint: usize) -> Vec<ScrewExpr> {
+pub fn joint_screws(m: &Mechanism, joint: JointId) -> Vec<ScrewExpr> {
     let named = joint_screws_named(m, joint);
     let defs: Vec<(String, Vec3Expr)> = named
         .unit_axes
@@ -180,7 +182,7 @@ fn axis_text(name: &str, a: &Vec3Expr) -> String {
 }
 
 /// Freedom labels: the joint id, or `id.1`, `id.2`, … for multi-freedom joints.
-pub fn freedom_labels(m: &Mechanism, joint: usize) -> Vec<String> {
+pub fn freedom_labels(m: &Mechanism, joint: JointId) -> Vec<String> {
     let j = &m.joints[joint];
     let n = j.kind.freedoms();
     if n == 1 {
@@ -192,11 +194,14 @@ pub fn freedom_labels(m: &Mechanism, joint: usize) -> Vec<String> {
 
 /// The symbolic loop-closure equations of a mechanism.
 pub struct LoopClosure<'m> {
+    /// The mechanism whose loops these are.
     pub mechanism: &'m Mechanism,
+    /// Its topology: the loops, each closed by one chord.
     pub topology: &'m Topology,
 }
 
 impl<'m> LoopClosure<'m> {
+    /// The equations of `mechanism`'s loops in `topology` (built from the same mechanism).
     pub fn new(mechanism: &'m Mechanism, topology: &'m Topology) -> Self {
         Self {
             mechanism,
@@ -274,12 +279,13 @@ impl<'m> LoopClosure<'m> {
             ));
         }
         out.push_str("\nScrews:\n");
-        let width = (0..m.joints.len())
+        let width = m
+            .joint_ids()
             .flat_map(|j| freedom_labels(m, j))
             .map(|l| l.chars().count())
             .max()
             .unwrap_or(0);
-        for j in 0..m.joints.len() {
+        for j in m.joint_ids() {
             let named = joint_screws_named(m, j);
             for (label, s) in freedom_labels(m, j).iter().zip(&named.screws) {
                 let c: Vec<String> = s.iter().map(|e| e.to_text()).collect();
@@ -354,7 +360,8 @@ impl<'m> LoopClosure<'m> {
             ));
         }
         out.push_str("\\end{align*}\n\\begin{align*}\n");
-        let rows: Vec<String> = (0..m.joints.len())
+        let rows: Vec<String> = m
+            .joint_ids()
             .flat_map(|j| {
                 let named = joint_screws_named(m, j);
                 let mut rows: Vec<String> = freedom_labels(m, j)
@@ -424,7 +431,8 @@ impl<'m> LoopClosure<'m> {
             .collect();
         let values = m.param_values_f64();
         let numeric = m.joint_twists::<f64>(&values).ok();
-        let screws = (0..m.joints.len())
+        let screws = m
+            .joint_ids()
             .map(|j| {
                 let freedoms = freedom_labels(m, j)
                     .into_iter()
@@ -434,7 +442,7 @@ impl<'m> LoopClosure<'m> {
                         label,
                         symbolic: s.iter().map(|e| e.to_text()).collect(),
                         value: numeric.as_ref().map(|n| {
-                            let t = &n[j][f];
+                            let t = &n[j.index()][f];
                             [t.w.x, t.w.y, t.w.z, t.v.x, t.v.y, t.v.z]
                         }),
                     })
@@ -576,7 +584,7 @@ pub struct ScrewMathml {
     /// The freedom label (`O2`, `S.2`).
     pub label: String,
     /// The joint's index in [`Mechanism::joints`].
-    pub joint: usize,
+    pub joint: JointId,
     /// A `<math>` element: `$_label = (ω_x, ω_y, ω_z; v_x, v_y, v_z)`.
     pub screw: String,
     /// `<math>` elements defining the unit axes the screw is written with (symbolic axes only;
@@ -640,7 +648,7 @@ impl LoopClosure<'_> {
     pub fn screws_mathml(&self) -> Vec<ScrewMathml> {
         let m = self.mechanism;
         let mut out = Vec::with_capacity(m.freedoms());
-        for j in 0..m.joints.len() {
+        for j in m.joint_ids() {
             let named = joint_screws_named(m, j);
             // Unit-axis symbols print as `<mi>u_ID.x</mi>`; write them as u with a subscript.
             let pretty = |s: String| -> String {

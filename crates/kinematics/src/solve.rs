@@ -9,7 +9,8 @@ use crate::position::{
     passive_conditioning,
 };
 use crate::sparse::{SparseFailure, SparseStructure};
-use screwkit_graph::{Mechanism, Topology};
+use faer::Par;
+use screwkit_graph::{FreedomId, Mechanism, Topology};
 use std::sync::{Arc, Mutex};
 
 /// Which linear algebra the facade solves with.
@@ -20,7 +21,7 @@ pub enum Engine {
     Auto,
     /// Truncated-SVD least squares on dense matrices: the reference, with full diagnostics.
     Dense,
-    /// The sparse normal-equations solver ([`crate::sparse`]), falling back as `Auto` does.
+    /// The sparse normal-equations solver (`crate::sparse`), falling back as `Auto` does.
     Sparse,
 }
 
@@ -28,7 +29,9 @@ pub enum Engine {
 /// microseconds and gives the complete singular-value picture.
 pub const SPARSE_FROM_FREEDOMS: usize = 64;
 
-type StructureCache = Arc<Mutex<Option<(Vec<usize>, Arc<Result<SparseStructure, SparseFailure>>)>>>;
+/// The sparse structure and the inputs and parallelism it was built for.
+type StructureCache =
+    Arc<Mutex<Option<(Vec<usize>, Par, Arc<Result<SparseStructure, SparseFailure>>)>>>;
 
 /// A mechanism ready to be solved: model, geometry at the file's params, and the input freedoms.
 #[derive(Debug, Clone)]
@@ -45,7 +48,7 @@ pub struct Kinematics {
     pub engine: Engine,
     /// The motion branch (numbered from 1 as `mobility` lists them) along which a solve leaves
     /// the reference configuration when it is singular; `None`: the one the inputs single out
-    /// ([`crate::branch`]).
+    /// (`crate::branch`).
     pub branch: Option<usize>,
     /// The sparse structure for the inputs it was built for (symbolic analysis is reused
     /// across every solve with the same inputs).
@@ -77,7 +80,7 @@ impl Kinematics {
     pub fn set_inputs(&mut self, labels: &[String]) -> Result<(), KinematicsError> {
         let mut inputs = Vec::with_capacity(labels.len());
         for l in labels {
-            let f = self.freedom(l)?;
+            let f = self.freedom(l)?.index();
             if inputs.contains(&f) {
                 return Err(KinematicsError::BadInput(format!(
                     "input `{l}` is given twice"
@@ -90,7 +93,7 @@ impl Kinematics {
     }
 
     /// A freedom by label, with a helpful error.
-    pub fn freedom(&self, label: &str) -> Result<usize, KinematicsError> {
+    pub fn freedom(&self, label: &str) -> Result<FreedomId, KinematicsError> {
         self.model.freedom_index(label).ok_or_else(|| {
             let known: Vec<&str> = self.model.freedoms.iter().take(12).map(|f| f.label.as_str()).collect();
             KinematicsError::BadInput(format!(
@@ -120,19 +123,22 @@ impl Kinematics {
         }
     }
 
-    /// The sparse structure for the current inputs (built once, then shared).
+    /// The sparse structure for the current inputs and [`SolverOptions::par`] (built once,
+    /// then shared).
     pub fn sparse_structure(&self) -> Arc<Result<SparseStructure, SparseFailure>> {
         let mut cache = self.structure.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((inputs, s)) = cache.as_ref()
+        if let Some((inputs, par, s)) = cache.as_ref()
             && *inputs == self.inputs
+            && *par == self.options.par
         {
             return s.clone();
         }
         let passive: Vec<usize> = (0..self.model.freedom_count())
             .filter(|f| !self.inputs.contains(f))
             .collect();
-        let s = Arc::new(SparseStructure::new(&self.model, &passive));
-        *cache = Some((self.inputs.clone(), s.clone()));
+        let par = self.options.par;
+        let s = Arc::new(SparseStructure::new(&self.model, &passive).map(|st| st.with_par(par)));
+        *cache = Some((self.inputs.clone(), par, s.clone()));
         s
     }
 
@@ -388,7 +394,13 @@ impl Kinematics {
     /// limit.
     pub fn passive_conditioning(&self, q: &[f64]) -> Result<Conditioning, KinematicsError> {
         crate::constraint::check_dense_model(&self.model)?;
-        passive_conditioning(&self.model, &self.geometry, q, &self.inputs)
+        passive_conditioning(
+            &self.model,
+            &self.geometry,
+            q,
+            &self.inputs,
+            self.options.par,
+        )
     }
 
     /// Velocities and accelerations at an assembled configuration `q` (Lie-bracket method).
@@ -474,7 +486,13 @@ impl Kinematics {
     /// (idle ones excepted).
     fn dense_problem(&self, q: &[f64]) -> Result<(VelocityProblem, VelocityInfo), KinematicsError> {
         crate::constraint::check_dense_model(&self.model)?;
-        let problem = VelocityProblem::new(&self.model, &self.geometry, q, &self.inputs)?;
+        let problem = VelocityProblem::new(
+            &self.model,
+            &self.geometry,
+            q,
+            &self.inputs,
+            self.options.par,
+        )?;
         let info = problem.info(&self.model);
         if info.free_passive > info.idle {
             return Err(KinematicsError::Underactuated {

@@ -30,8 +30,20 @@ fn a_weld_adds_no_freedom_and_keeps_the_counts() {
         let t = Topology::new(&m);
         // Both rank paths: the dense SVD and the sparse shift-invert iteration.
         for mob in [
-            Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).unwrap(),
-            Mobility::sparse_at_reference(&m, &t, DEFAULT_RANK_TOLERANCE).unwrap(),
+            Mobility::at_reference(
+                &m,
+                &t,
+                DEFAULT_RANK_TOLERANCE,
+                screwkit_kinematics::Par::Seq,
+            )
+            .unwrap(),
+            Mobility::sparse_at_reference(
+                &m,
+                &t,
+                DEFAULT_RANK_TOLERANCE,
+                screwkit_kinematics::Par::Seq,
+            )
+            .unwrap(),
         ] {
             assert_eq!(
                 (mob.mobility, mob.rank, mob.redundant_constraints),
@@ -91,7 +103,7 @@ fn newton_returns_at_every_iteration_budget() {
     // fall through to `unreachable!`. Loose tolerances make the first residual within tolerance
     // a large one (above the 1e-15 that ends the polish early), so for some budget it is
     // reached exactly on the last iteration.
-    use screwkit_kinematics::position::newton;
+    use screwkit_kinematics::newton;
     use screwkit_kinematics::{Failure, SolverOptions};
     let k = kinematics("four-bar.toml", &[]);
     let passive: Vec<usize> = (1..k.model.freedom_count()).collect();

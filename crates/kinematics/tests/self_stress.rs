@@ -4,15 +4,29 @@
 //! out-of-plane wrenches; a loop of full rank carries none), never from screwkit's output.
 
 use screwkit_graph::{Mechanism, Source, Topology, load};
-use screwkit_kinematics::constraint::ConstraintMatrix;
+use screwkit_kinematics::ConstraintMatrix;
 use screwkit_kinematics::{DEFAULT_RANK_TOLERANCE, Mobility, SelfStress};
 use screwkit_test_support::{load_graph, read_graph};
 
 fn analyse(m: &Mechanism) -> (Mobility, SelfStress) {
     let topology = Topology::new(m);
     let c = ConstraintMatrix::reference(m, &topology).unwrap();
-    let mobility = Mobility::from_matrix(m, &topology, &c, DEFAULT_RANK_TOLERANCE).unwrap();
-    let stress = SelfStress::from_matrix(m, &topology, &c, mobility.rank).unwrap();
+    let mobility = Mobility::from_matrix(
+        m,
+        &topology,
+        &c,
+        DEFAULT_RANK_TOLERANCE,
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap();
+    let stress = SelfStress::from_matrix(
+        m,
+        &topology,
+        &c,
+        mobility.rank,
+        screwkit_kinematics::Par::Seq,
+    )
+    .unwrap();
     (mobility, stress)
 }
 

@@ -6,8 +6,8 @@
 //! same configuration, rates and accelerations to 1e-9 relative.
 
 use screwkit_graph::Topology;
-use screwkit_kinematics::sparse::{SparseFailure, SparseStructure};
 use screwkit_kinematics::{Engine, RankMethod};
+use screwkit_kinematics::{SparseFailure, SparseStructure};
 use screwkit_test_support::{graph_files, kinematics, load_graph};
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {
@@ -149,13 +149,20 @@ fn mobility(file: &str, params: &[&str], sparse: bool) -> screwkit_kinematics::M
     let t = Topology::new(&m);
     let tol = screwkit_kinematics::DEFAULT_RANK_TOLERANCE;
     if sparse {
-        screwkit_kinematics::Mobility::sparse_at_reference(&m, &t, tol).unwrap()
+        screwkit_kinematics::Mobility::sparse_at_reference(
+            &m,
+            &t,
+            tol,
+            screwkit_kinematics::Par::Seq,
+        )
+        .unwrap()
     } else {
         screwkit_kinematics::Mobility::from_matrix(
             &m,
             &t,
             &screwkit_kinematics::ConstraintMatrix::reference(&m, &t).unwrap(),
             tol,
+            screwkit_kinematics::Par::Seq,
         )
         .unwrap()
     }

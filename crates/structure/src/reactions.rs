@@ -46,7 +46,9 @@ use screwkit_kinematics::{Kinematics, MotionState};
 /// point (the joint's `at` point in this configuration), world axes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompliantReaction {
+    /// The joint's id.
     pub joint: String,
+    /// Where the wrench is reduced (m, world axes).
     pub point: Vector3<f64>,
     /// N.
     pub force: Vector3<f64>,
@@ -57,6 +59,7 @@ pub struct CompliantReaction {
 /// Every joint's compliant wrench, in file order, with the checks of the static solve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompliantReactions {
+    /// One per joint, in file order.
     pub joints: Vec<CompliantReaction>,
     /// ‖f − K u‖ / ‖f‖ of the static solve.
     pub residual: f64,
@@ -121,7 +124,7 @@ pub fn compliant_reactions_of_cases(
     let mut held: Vec<(usize, usize)> = (k.inputs.iter())
         .map(|&f| {
             let j = k.model.freedoms[f].joint;
-            (j, f - k.model.joint_freedoms(j).start)
+            (j.index(), f - k.model.joint_freedoms(j).start)
         })
         .collect();
     held.sort_unstable_by(|a, b| b.cmp(a));
@@ -148,7 +151,7 @@ pub fn compliant_reactions_of_cases(
     for (i, drive) in drives.iter().enumerate() {
         let mut case = LoadCase::new(format!("d'Alembert {}", i + 1));
         for (b, w) in drive.wrenches.iter().enumerate() {
-            if b == m.ground || (w.f.norm() == 0.0 && w.m.norm() == 0.0) {
+            if b == m.ground.index() || (w.f.norm() == 0.0 && w.m.norm() == 0.0) {
                 continue;
             }
             let Some(node) = carrier[b] else {
@@ -243,7 +246,7 @@ pub fn compliant_reactions_of_cases(
             let second = s
                 .body_anchors
                 .iter()
-                .find(|(b, a, _)| *b == joint.bodies[1] && *a == Anchor::Joint(j))
+                .find(|(b, a, _)| *b == joint.bodies[1].index() && *a == Anchor::Joint(j))
                 .map(|x| x.2);
             let sign = if second == Some(l.slave) { 1.0 } else { -1.0 };
             let x = model.nodes[l.slave.0];

@@ -12,7 +12,7 @@
 //! (added with the loop's sign at each of its joints) keeps every body balanced, and its power
 //! on the freedoms is Cᵀ y with C the loop-closure matrix at this configuration. So the
 //! freedom equations are Cᵀ y = τ − W⁰·S, a freedoms × 6·loops system, solved by the
-//! truncated SVD ([`LeastSquares`]) at the rank tolerance of the mobility
+//! truncated SVD (`LeastSquares`) at the rank tolerance of the mobility
 //! ([`crate::DEFAULT_RANK_TOLERANCE`]), whose singular-value gap is reported.
 //!
 //! Its null space is the states of self-stress (one per redundant constraint, as in
@@ -31,8 +31,8 @@ use crate::motion::MotionState;
 use crate::self_stress::CARRIED_THRESHOLD;
 use crate::solve::Kinematics;
 use faer::Mat;
-use faer::linalg::solvers::SolveLstsq;
 use nalgebra::Vector3;
+use screwkit_graph::JointId;
 use screwkit_screw::{Transform, Twist, Wrench};
 
 /// A consistent system leaves a relative residual at roundoff.
@@ -105,7 +105,8 @@ pub fn reactions_of_cases(
     let screws = world_screws(model, &k.geometry, &poses, &state.q);
     let (c, l) = (model.center, model.length_scale);
     let ct = loop_power_matrix(model, &screws);
-    let lsq = LeastSquares::new(&ct, DEFAULT_RANK_TOLERANCE)?;
+    let par = k.options.par;
+    let lsq = LeastSquares::new(&ct, DEFAULT_RANK_TOLERANCE, par)?;
 
     // Loop wrenches back to world wrenches, and onto the joints with the loops' signs.
     let world = |y: &[f64], lp: usize| {
@@ -113,9 +114,9 @@ pub fn reactions_of_cases(
         let f = Vector3::new(y[6 * lp + 3], y[6 * lp + 4], y[6 * lp + 5]) / l;
         Wrench::new(f, mc + c.cross(&f))
     };
-    let loop_joints: Vec<Vec<(usize, f64)>> = (model.loops.iter())
+    let loop_joints: Vec<Vec<(JointId, f64)>> = (model.loops.iter())
         .map(|factors| {
-            let mut js: Vec<(usize, f64)> = Vec::new();
+            let mut js: Vec<(JointId, f64)> = Vec::new();
             for fac in factors {
                 let j = model.freedoms[fac.freedom].joint;
                 if !js.iter().any(|(x, _)| *x == j) {
@@ -168,7 +169,7 @@ pub fn reactions_of_cases(
     // G has full column rank (each loop's chord joint is in that loop only, so distinct loop
     // wrenches load the joints differently): a pivoted QR solves its least squares, at a
     // fraction of an SVD's cost.
-    let g_qr = (!null.is_empty()).then(|| g.col_piv_qr());
+    let g_qr = (!null.is_empty()).then(|| crate::dense::HouseholderQr::pivoted(g.as_ref(), par));
 
     let mut out = Vec::with_capacity(drives.len());
     for drive in drives {
@@ -192,7 +193,7 @@ pub fn reactions_of_cases(
         spread(&y, &mut w);
         if let Some(qr) = &g_qr {
             let wp = Mat::<f64>::from_fn(6 * nj, 1, |r, _| local(r / 6, &w[r / 6])[r % 6]);
-            let coef = qr.solve_lstsq(&wp);
+            let coef = qr.solve_lstsq(wp.as_ref(), par);
             for (s, n) in null.iter().enumerate() {
                 let scaled: Vec<f64> = n.iter().map(|x| -x * coef[(s, 0)]).collect();
                 spread(&scaled, &mut w);

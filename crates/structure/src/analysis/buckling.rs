@@ -5,7 +5,7 @@
 //! K is positive definite on a supported structure and factored once (the static solution's
 //! factor). With θ = 1/λ the problem is K⁻¹(−K_G) φ = θ φ, self-adjoint in the K inner product,
 //! whose largest positive θ are the lowest positive λ: the same block Krylov iteration as the
-//! modes ([`super::modal`]) with K in place of M. K_G is indefinite: a member in tension
+//! modes ([`super::modal`](mod@super::modal)) with K in place of M. K_G is indefinite: a member in tension
 //! stiffens (θ < 0: the load reversed would buckle it), so a case whose members are all in
 //! tension has no positive λ — an answer, not an error. Linear buckling assumes the
 //! pre-buckling deformation small and the axial forces proportional to the load.
@@ -16,6 +16,7 @@ use super::statics::{StaticSolution, solve_static_on};
 use crate::assembly::{self, Assembled, DofMap, matvec};
 use crate::error::StructureError;
 use crate::model::{Model, NodeId};
+use faer::Par;
 
 /// What to compute.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,6 +27,8 @@ pub struct BucklingOptions {
     pub tolerance: f64,
     /// Largest number of block steps.
     pub max_iterations: usize,
+    /// faer's parallelism for the factorisation [`buckling`] makes (one thread by default).
+    pub par: Par,
 }
 
 impl Default for BucklingOptions {
@@ -38,6 +41,7 @@ impl Default for BucklingOptions {
             // linear buckling itself can promise.
             tolerance: 1e-6,
             max_iterations: 200,
+            par: Par::Seq,
         }
     }
 }
@@ -80,7 +84,7 @@ pub fn buckling(
 ) -> Result<BucklingSolution, StructureError> {
     let map = DofMap::new(model)?;
     let asm = assembly::stiffness(model, &map)?;
-    let factor = Factor::new(&asm.k_ff, &map)?;
+    let factor = Factor::new(&asm.k_ff, &map, options.par)?;
     let statics = solve_static_on(model, &map, &asm, &factor)?;
     let solution = statics
         .iter()
