@@ -17,6 +17,7 @@ pub mod mechanism;
 pub mod mobility;
 pub mod simulate;
 pub mod solve;
+pub mod structure;
 pub mod study;
 pub mod sweep;
 pub mod tolerance;
