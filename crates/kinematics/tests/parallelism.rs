@@ -95,23 +95,11 @@ const CHILD: &str = "SCREWKIT_TEST_GLOBAL_PARALLELISM_DISABLED";
 #[test]
 fn no_factorisation_reads_the_global_parallelism() {
     // The global is process-wide and the tests of this binary run side by side, so the check
-    // runs alone in a child: this binary again, filtered to the ignored test below.
-    let exe = std::env::current_exe().expect("the test binary");
-    let out = std::process::Command::new(exe)
-        .args([
-            "parallelism::every_path_runs_with_the_global_disabled",
-            "--exact",
-            "--ignored",
-            "--test-threads=1",
-        ])
-        .env(CHILD, "1")
-        .output()
-        .expect("the test binary runs");
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success() && text.contains("1 passed"),
-        "the child failed (a faer call read the global parallelism?):\n{text}\n{}",
-        String::from_utf8_lossy(&out.stderr)
+    // runs alone in a child: this binary again, filtered to the ignored test below (a faer
+    // call that reads the global panics there).
+    screwkit_test_support::run_ignored_test_alone(
+        "parallelism::every_path_runs_with_the_global_disabled",
+        CHILD,
     );
 }
 
