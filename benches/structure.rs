@@ -20,7 +20,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use screwkit_graph::structure::SupportSpec;
-use screwkit_graph::{Anchor, Mechanism, ParamOverride, Source, StructureSpec, Topology, load};
+use screwkit_graph::{
+    Anchor, JointId, Mechanism, ParamOverride, Source, StructureSpec, Topology, load,
+};
 use screwkit_kinematics::Kinematics;
 use screwkit_structure::from_mechanism::{MechanismStructure, build};
 use screwkit_structure::{ModalOptions, analyse, modal, solve_static};
@@ -50,7 +52,7 @@ fn spec(m: &Mechanism, elements: usize, on_hubs: bool) -> StructureSpec {
         for (i, j) in m.joints.iter().enumerate() {
             if j.id.starts_with("Q2_L9#") && j.id != "Q2_L9#1" {
                 s.supports.push(SupportSpec {
-                    at: Anchor::Joint(i),
+                    at: Anchor::Joint(JointId::new(i)),
                     fix: [true; 6],
                     span: 0..0,
                 });

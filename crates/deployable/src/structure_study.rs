@@ -25,7 +25,7 @@
 
 use crate::geometry::{GeometryError, Scaling, table2_column};
 use screwkit_graph::structure::{At, MemberSpec, SectionSpec, StructureSpec, SupportSpec};
-use screwkit_graph::{Anchor, Mechanism, ParamOverride, Source, Topology, load};
+use screwkit_graph::{Anchor, BodyId, JointId, Mechanism, ParamOverride, Source, Topology, load};
 use screwkit_kinematics::Kinematics;
 use screwkit_structure::analysis::{ModalOptions, modal, solve_static};
 use screwkit_structure::from_mechanism::{BuildError, MechanismStructure, build};
@@ -223,9 +223,14 @@ fn ring_of(case: &RingCase) -> Result<(Mechanism, f64, StructureSpec), Structure
 
 /// The two members of every chord present: A1–B–C1 (L34#k), G1–H–I1 (L56#k).
 fn chord_members(m: &Mechanism) -> Vec<MemberSpec> {
-    let joint = |id: &str| m.joints.iter().position(|j| j.id == id).map(Anchor::Joint);
+    let joint = |id: &str| {
+        m.joints
+            .iter()
+            .position(|j| j.id == id)
+            .map(|j| Anchor::Joint(JointId::new(j)))
+    };
     let point = |id: &str| m.points.iter().position(|p| p.id == id).map(Anchor::Point);
-    let body = |id: &str| m.bodies.iter().position(|b| b == id);
+    let body = |id: &str| m.bodies.iter().position(|b| b == id).map(BodyId::new);
     let mut out = Vec::new();
     for k in 1.. {
         if m.joints.iter().all(|j| j.id != format!("O#{k}")) {
@@ -401,7 +406,7 @@ fn on_bottom_hubs(m: &Mechanism, spec: &StructureSpec, every: usize) -> Structur
         };
         if k != 1 && (k - 1).is_multiple_of(every) {
             held.supports.push(SupportSpec {
-                at: Anchor::Joint(i),
+                at: Anchor::Joint(JointId::new(i)),
                 fix: [true; 6],
                 span: 0..0,
             });

@@ -9,12 +9,13 @@
 //! no loads — so any mechanism can be analysed (`screwkit structure`).
 
 use crate::error::Span;
+use crate::ids::{BodyId, JointId};
 
 /// An anchor of a body: a joint's `at` point or a named point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Anchor {
     /// The `at` point of a joint (index into [`Mechanism::joints`](crate::Mechanism::joints)).
-    Joint(usize),
+    Joint(JointId),
     /// A named point (index into [`Mechanism::points`](crate::Mechanism::points)).
     Point(usize),
 }
@@ -96,7 +97,7 @@ impl<T> At<T> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct MemberSpec {
     /// The body (index into [`Mechanism::bodies`](crate::Mechanism::bodies)).
-    pub body: usize,
+    pub body: BodyId,
     /// Its two ends, anchors of that body.
     pub between: [Anchor; 2],
     /// This member's own section, if given.
@@ -141,16 +142,16 @@ pub struct StructureSpec {
     /// The section of members with no other.
     pub section: At<SectionSpec>,
     /// Sections by body (each body at most once).
-    pub body_sections: Vec<(usize, At<SectionSpec>)>,
+    pub body_sections: Vec<(BodyId, At<SectionSpec>)>,
     /// The beam theory.
     pub beam: BeamSpec,
     /// Elements per member (default [`DEFAULT_ELEMENTS`]).
     pub elements: usize,
     /// Joints that transmit everything, in file order.
-    pub latched: Vec<usize>,
+    pub latched: Vec<JointId>,
     /// The body whose anchors are held, all six freedoms (`mount = "B"`); `None`: the
     /// mechanism's ground.
-    pub mount: Option<usize>,
+    pub mount: Option<BodyId>,
     /// Members listed explicitly (other bodies get members from their anchors).
     pub members: Vec<MemberSpec>,
     /// Supports besides the mount.
@@ -191,7 +192,7 @@ impl Default for StructureSpec {
 
 impl StructureSpec {
     /// The section of a member of `body` (its body's, else the default).
-    pub fn section_of(&self, body: usize) -> &At<SectionSpec> {
+    pub fn section_of(&self, body: BodyId) -> &At<SectionSpec> {
         self.body_sections
             .iter()
             .find(|(b, _)| *b == body)

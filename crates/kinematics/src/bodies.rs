@@ -17,7 +17,7 @@
 use crate::error::KinematicsError;
 use nalgebra::Vector3;
 use screwkit_graph::structure::MemberSpec;
-use screwkit_graph::{Anchor, Mechanism};
+use screwkit_graph::{Anchor, JointId, Mechanism};
 use screwkit_screw::Transform;
 
 /// Relative tolerance (of the mechanism's size) for coincident sites and for collinearity.
@@ -120,7 +120,7 @@ impl Bodies {
         let mut anchors: Vec<Vec<Anchor>> = vec![Vec::new(); m.bodies.len()];
         for (j, joint) in m.joints.iter().enumerate() {
             for &b in &joint.bodies {
-                anchors[b].push(Anchor::Joint(j));
+                anchors[b].push(Anchor::Joint(JointId::new(j)));
             }
         }
         for (p, point) in m.points.iter().enumerate() {
@@ -151,7 +151,7 @@ impl Bodies {
                 let reference: Vec<Vector3<f64>> = anchors.iter().map(position).collect();
                 let listed: Vec<[Anchor; 2]> = members
                     .iter()
-                    .filter(|s| s.body == b)
+                    .filter(|s| s.body.index() == b)
                     .map(|s| s.between)
                     .collect();
                 build_body(m.bodies[b].clone(), anchors, reference, &listed, tol)

@@ -12,7 +12,7 @@
 
 use crate::bodies::Bodies;
 use nalgebra::Vector3;
-use screwkit_graph::{Anchor, BodyId, Mechanism};
+use screwkit_graph::{Anchor, BodyId, JointId, Mechanism};
 use screwkit_screw::Transform;
 
 /// Most frames a view keeps (a sweep of 2 × 60 steps every other one).
@@ -91,7 +91,7 @@ pub fn pick(n: usize, max: usize) -> Vec<usize> {
 
 fn anchor_name(m: &Mechanism, a: &Anchor) -> String {
     match *a {
-        Anchor::Joint(j) => m.joints.get(j).map(|x| x.id.clone()),
+        Anchor::Joint(j) => m.joints.get(j.index()).map(|x| x.id.clone()),
         Anchor::Point(p) => m.points.get(p).map(|x| x.id.clone()),
     }
     .unwrap_or_default()
@@ -158,8 +158,8 @@ impl ViewFrames {
                 continue;
             }
             let (Some(sa), Some(sb)) = (
-                bodies.bodies[a].site(Anchor::Joint(j)),
-                bodies.bodies[b].site(Anchor::Joint(j)),
+                bodies.bodies[a].site(Anchor::Joint(JointId::new(j))),
+                bodies.bodies[b].site(Anchor::Joint(JointId::new(j))),
             ) else {
                 continue;
             };

@@ -7,7 +7,7 @@
 //! e.g. `-- 24 8` (the ring) or `-- 2000 4 hubs` (resting on every bottom hub).
 
 use screwkit_graph::structure::SupportSpec;
-use screwkit_graph::{Anchor, ParamOverride, Source, Topology, load};
+use screwkit_graph::{Anchor, JointId, ParamOverride, Source, Topology, load};
 use screwkit_kinematics::Kinematics;
 use screwkit_structure::analysis::factor::Factor;
 use screwkit_structure::assembly::{self, DofMap};
@@ -38,7 +38,7 @@ fn main() {
         for (i, j) in m.joints.iter().enumerate() {
             if j.id.starts_with("Q2_L9#") && j.id != "Q2_L9#1" {
                 s.supports.push(SupportSpec {
-                    at: Anchor::Joint(i),
+                    at: Anchor::Joint(JointId::new(i)),
                     fix: [true; 6],
                     span: 0..0,
                 });

@@ -26,7 +26,7 @@ use crate::model::{ALL, Element, ElementId, LinkId, LoadCase, Model, NodeId};
 use crate::section::Section;
 use nalgebra::Vector3;
 use screwkit_graph::structure::{At, BeamSpec, MaterialSpec, SectionSpec, StructureSpec};
-use screwkit_graph::{Anchor, ErrorKind, GraphError, Mechanism};
+use screwkit_graph::{Anchor, BodyId, ErrorKind, GraphError, JointId, Mechanism};
 use screwkit_kinematics::bodies::{Bodies, Shape};
 use screwkit_kinematics::model::{body_poses, world_screws};
 use screwkit_kinematics::{Kinematics, KinematicsError};
@@ -49,9 +49,9 @@ pub enum BuildError {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LinkRole {
     /// The joint with this index (file order): its released motions are the joint's freedoms.
-    Joint(usize),
+    Joint(JointId),
     /// A rigid tie inside this body.
-    Rigid(usize),
+    Rigid(BodyId),
 }
 
 /// The model with the names a user reads results by.
@@ -63,9 +63,9 @@ pub struct MechanismStructure {
     /// it: for a joint, the node of its first body.
     pub anchors: Vec<(Anchor, String, NodeId)>,
     /// Every (body, anchor) with its node: a joint appears once for each of its two bodies.
-    pub body_anchors: Vec<(usize, Anchor, NodeId)>,
+    pub body_anchors: Vec<(BodyId, Anchor, NodeId)>,
     /// The body of each element.
-    pub element_body: Vec<usize>,
+    pub element_body: Vec<BodyId>,
     /// What each link stands for.
     pub link_role: Vec<LinkRole>,
     /// Names of the rigid bodies.
@@ -215,7 +215,7 @@ pub fn build(
         .map(|s| s.iter().map(|p| model.add_node(*p)).collect())
         .collect();
     // The held body: the table's `mount`, else the mechanism's ground.
-    let ground = spec.mount.unwrap_or(m.ground.index());
+    let ground = spec.mount.unwrap_or(m.ground).index();
     let mut fixed: Vec<(NodeId, [bool; 6])> = node[ground].iter().map(|&n| (n, ALL)).collect();
 
     // Members.
@@ -237,13 +237,13 @@ pub fn build(
                     let own = spec
                         .members
                         .iter()
-                        .filter(|x| x.body == b)
+                        .filter(|x| x.body.index() == b)
                         .find(|x| {
                             let ends = [body.site(x.between[0]), body.site(x.between[1])];
                             ends == [Some(*s), Some(*t)]
                         })
                         .and_then(|x| x.section.as_ref());
-                    let sec = section(own.unwrap_or_else(|| spec.section_of(b)))?;
+                    let sec = section(own.unwrap_or_else(|| spec.section_of(BodyId::new(b))))?;
                     let template = Element {
                         nodes: [node[b][*s], node[b][*t]],
                         section: sec,
@@ -261,7 +261,10 @@ pub fn build(
                                 body.name
                             ))
                         })?;
-                    element_body.extend(std::iter::repeat_n(b, model.elements.len() - before));
+                    element_body.extend(std::iter::repeat_n(
+                        BodyId::new(b),
+                        model.elements.len() - before,
+                    ));
                 }
                 // Sites on no member: a rigid bracket to the nearest site on one.
                 let on: Vec<usize> = members.iter().flatten().copied().collect();
@@ -296,13 +299,13 @@ pub fn build(
             a,
             b,
             released: Vec::new(),
-            role: LinkRole::Rigid(body),
+            role: LinkRole::Rigid(BodyId::new(body)),
         })
         .collect();
     // Per joint, once: `latched` lists every joint of a ring latched "all" (50,000 of them).
     let mut latched = vec![false; m.joints.len()];
     for &j in &spec.latched {
-        if let Some(l) = latched.get_mut(j) {
+        if let Some(l) = latched.get_mut(j.index()) {
             *l = true;
         }
     }
@@ -310,7 +313,7 @@ pub fn build(
         let [ba, bb] = joint.bodies.map(|b| b.index());
         let site = |b: usize| {
             bodies.bodies[b]
-                .site(Anchor::Joint(j))
+                .site(Anchor::Joint(JointId::new(j)))
                 .expect("a joint is an anchor of its bodies")
         };
         let (na, nb) = (node[ba][site(ba)], node[bb][site(bb)]);
@@ -319,7 +322,7 @@ pub fn build(
         } else {
             let p = model.nodes[na.0];
             k.model
-                .joint_freedoms(screwkit_graph::JointId::new(j))
+                .joint_freedoms(JointId::new(j))
                 .map(|f| {
                     let s = &screws[f];
                     let v = s.v + s.w.cross(&p);
@@ -331,7 +334,7 @@ pub fn build(
             a: na,
             b: nb,
             released,
-            role: LinkRole::Joint(j),
+            role: LinkRole::Joint(JointId::new(j)),
         });
     }
 
@@ -340,9 +343,9 @@ pub fn build(
     for (j, joint) in m.joints.iter().enumerate() {
         let b = joint.bodies[0];
         let s = bodies.bodies[b]
-            .site(Anchor::Joint(j))
+            .site(Anchor::Joint(JointId::new(j)))
             .expect("on its body");
-        anchors.push((Anchor::Joint(j), joint.id.clone(), node[b][s]));
+        anchors.push((Anchor::Joint(JointId::new(j)), joint.id.clone(), node[b][s]));
     }
     for (p, point) in m.points.iter().enumerate() {
         let s = bodies.bodies[point.body]
@@ -353,7 +356,7 @@ pub fn build(
     let mut body_anchors = Vec::new();
     for (b, body) in bodies.bodies.iter().enumerate() {
         for (i, a) in body.anchors.iter().enumerate() {
-            body_anchors.push((b, *a, node[b][body.site_of[i]]));
+            body_anchors.push((BodyId::new(b), *a, node[b][body.site_of[i]]));
         }
     }
     let mut node_of_anchor = std::collections::HashMap::new();
@@ -470,7 +473,7 @@ pub fn build(
 }
 
 /// The element ids of a body.
-pub fn elements_of(s: &MechanismStructure, body: usize) -> Vec<ElementId> {
+pub fn elements_of(s: &MechanismStructure, body: BodyId) -> Vec<ElementId> {
     s.element_body
         .iter()
         .enumerate()
@@ -480,7 +483,7 @@ pub fn elements_of(s: &MechanismStructure, body: usize) -> Vec<ElementId> {
 }
 
 /// The link of a joint, if it has one.
-pub fn link_of(s: &MechanismStructure, joint: usize) -> Option<LinkId> {
+pub fn link_of(s: &MechanismStructure, joint: JointId) -> Option<LinkId> {
     s.link_role
         .iter()
         .position(|r| *r == LinkRole::Joint(joint))

@@ -13,7 +13,7 @@
 
 use crate::from_mechanism::{BuildError, material, section};
 use nalgebra::Matrix3;
-use screwkit_graph::Mechanism;
+use screwkit_graph::{BodyId, Mechanism};
 use screwkit_kinematics::MassProperties;
 use screwkit_kinematics::bodies::{Bodies, Shape};
 
@@ -29,7 +29,7 @@ pub fn member_mass(m: &Mechanism) -> Result<Vec<MassProperties<f64>>, BuildError
     for (b, body) in bodies.bodies.iter().enumerate() {
         let mut total = MassProperties::zero();
         if let Shape::Members { members, .. } = &body.shape {
-            let sec = section(spec.section_of(b))?;
+            let sec = section(spec.section_of(BodyId::new(b)))?;
             for &[s, t] in members {
                 let (p, q) = (body.reference[body.sites[s]], body.reference[body.sites[t]]);
                 let len = (q - p).norm();

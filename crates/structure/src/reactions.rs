@@ -38,7 +38,7 @@ use crate::assembly;
 use crate::from_mechanism::{BuildError, build, link_of};
 use crate::model::{LoadCase, NodalLoad, NodeId};
 use nalgebra::Vector3;
-use screwkit_graph::{Anchor, ErrorKind, GraphError, Mechanism};
+use screwkit_graph::{Anchor, ErrorKind, GraphError, JointId, Mechanism};
 use screwkit_kinematics::dynamics::{DriveState, InverseDynamics, Reactions};
 use screwkit_kinematics::{Kinematics, MotionState};
 
@@ -117,7 +117,9 @@ pub fn compliant_reactions_of_cases(
     spec.supports.clear();
     spec.loads.clear();
     let mut s = build(m, k, &state.q, &spec)?;
-    let joint_link: Vec<_> = (0..m.joints.len()).map(|j| link_of(&s, j)).collect();
+    let joint_link: Vec<_> = (0..m.joints.len())
+        .map(|j| link_of(&s, JointId::new(j)))
+        .collect();
     let model = &mut s.model;
 
     // Hold the inputs: their link no longer releases them.
@@ -141,7 +143,7 @@ pub fn compliant_reactions_of_cases(
             .pose
             .transform_point(&inv.mass.bodies[b].com);
         *c = (s.body_anchors.iter())
-            .filter(|(body, _, _)| *body == b)
+            .filter(|(body, _, _)| body.index() == b)
             .map(|x| x.2)
             .min_by(|x, y| {
                 let d = |n: &NodeId| (model.nodes[n.0] - com).norm();
@@ -246,7 +248,7 @@ pub fn compliant_reactions_of_cases(
             let second = s
                 .body_anchors
                 .iter()
-                .find(|(b, a, _)| *b == joint.bodies[1].index() && *a == Anchor::Joint(j))
+                .find(|(b, a, _)| *b == joint.bodies[1] && *a == Anchor::Joint(JointId::new(j)))
                 .map(|x| x.2);
             let sign = if second == Some(l.slave) { 1.0 } else { -1.0 };
             let x = model.nodes[l.slave.0];

@@ -12,8 +12,8 @@
 //! six rows and an element six columns), and it keeps the dense SVD of the equilibrium matrix
 //! below its size limit for the larger files.
 
-use screwkit_graph::Topology;
 use screwkit_graph::structure::StructureSpec;
+use screwkit_graph::{JointId, Topology};
 use screwkit_kinematics::ConstraintMatrix;
 use screwkit_structure::equilibrium::DENSE_LIMIT;
 use screwkit_structure::from_mechanism::build;
@@ -62,7 +62,7 @@ fn equilibrium_counts_equal_mobility_and_redundancy_on_every_graph() {
         ];
         for (label, latched) in latch_sets {
             let mut spec: StructureSpec = m.structure.clone().unwrap_or_default();
-            spec.latched = latched.clone();
+            spec.latched = latched.iter().copied().map(JointId::new).collect();
             spec.elements = 1;
             spec.loads.clear();
             spec.supports.clear();

@@ -3,7 +3,7 @@
 
 use super::{Builder, list, missing, required_in};
 use crate::error::{ErrorKind, GraphError, Result, Span};
-use crate::ids::BodyId;
+use crate::ids::{BodyId, JointId};
 use crate::raw::{SNum, SStr, SVec};
 use crate::raw_structure::{
     RawLoad, RawMember, RawSection, RawStructure, RawSupport, SectionField, StrOr,
@@ -261,24 +261,22 @@ impl Builder<'_> {
         })
     }
 
-    fn structure_body(&self, b: &SStr) -> Result<usize> {
-        self.body_index
-            .get(b.get_ref())
-            .map(|b| b.index())
-            .ok_or_else(|| {
-                GraphError::new(
-                    ErrorKind::UnknownBody,
-                    format!("`{}` is not a body of this mechanism", b.get_ref()),
-                )
-                .at(b.span(), "unknown body")
-                .help(format!("the bodies are: {}", list(&self.bodies)))
-            })
+    fn structure_body(&self, b: &SStr) -> Result<BodyId> {
+        self.body_index.get(b.get_ref()).copied().ok_or_else(|| {
+            GraphError::new(
+                ErrorKind::UnknownBody,
+                format!("`{}` is not a body of this mechanism", b.get_ref()),
+            )
+            .at(b.span(), "unknown body")
+            .help(format!("the bodies are: {}", list(&self.bodies)))
+        })
     }
 
-    fn structure_joint(&self, j: &SStr) -> Result<usize> {
+    fn structure_joint(&self, j: &SStr) -> Result<JointId> {
         self.joints
             .iter()
             .position(|x| &x.id == j.get_ref())
+            .map(JointId::new)
             .ok_or_else(|| {
                 GraphError::new(
                     ErrorKind::UnknownJoint,
@@ -303,7 +301,7 @@ impl Builder<'_> {
                 "ambiguous anchor",
                 "rename the point: anchors are named by joint or point ids",
             )),
-            (Some(j), None) => Ok(Anchor::Joint(j)),
+            (Some(j), None) => Ok(Anchor::Joint(JointId::new(j))),
             (None, Some(p)) => Ok(Anchor::Point(p)),
             (None, None) => {
                 let mut names: Vec<String> = self.joints.iter().map(|j| j.id.clone()).collect();
@@ -324,16 +322,16 @@ impl Builder<'_> {
         }
     }
 
-    fn on_body(&self, a: Anchor, body: usize) -> bool {
+    fn on_body(&self, a: Anchor, body: BodyId) -> bool {
         match a {
-            Anchor::Joint(j) => self.joints[j].bodies.contains(&BodyId::new(body)),
-            Anchor::Point(p) => self.points[p].body.index() == body,
+            Anchor::Joint(j) => self.joints[j].bodies.contains(&body),
+            Anchor::Point(p) => self.points[p].body == body,
         }
     }
 
-    fn latched(&self, l: &Spanned<StrOr<Vec<SStr>>>) -> Result<Vec<usize>> {
+    fn latched(&self, l: &Spanned<StrOr<Vec<SStr>>>) -> Result<Vec<JointId>> {
         match l.get_ref() {
-            StrOr::Str(s) if s == "all" => Ok((0..self.joints.len()).collect()),
+            StrOr::Str(s) if s == "all" => Ok((0..self.joints.len()).map(JointId::new).collect()),
             StrOr::Str(s) => Err(bad(
                 l.span(),
                 format!("`latched = \"{s}\"`: a list of joint ids or \"all\""),
@@ -381,7 +379,7 @@ impl Builder<'_> {
                 "write `between = [\"A\", \"B\"]` with joint or point ids on the body",
             ));
         }
-        let mut anchors = [Anchor::Joint(0); 2];
+        let mut anchors = [Anchor::Joint(JointId::new(0)); 2];
         for (i, e) in ends.iter().enumerate() {
             let a = self.anchor(e)?;
             if !self.on_body(a, body) {
