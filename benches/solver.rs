@@ -140,7 +140,7 @@ fn bench_position(c: &mut Criterion) {
         for &n in f.sizes.iter().filter(|&&n| (f.joints)(n) <= max_joints()) {
             let (_, k) = mechanism(f, n);
             let passive: Vec<usize> = (0..k.model.freedom_count())
-                .filter(|x| !k.inputs.contains(x))
+                .filter(|&x| !k.inputs.contains(&screwkit_graph::FreedomId::new(x)))
                 .collect();
             let st = SparseStructure::new(&k.model, &passive).expect("sparse structure");
             let mut q = k.reference();

@@ -80,7 +80,7 @@ pub fn per_input(
         let f = k
             .freedom(name)
             .map_err(|e| flag_error(e, &format!("{flag} {name}=…"), source))?;
-        let Some(i) = k.inputs.iter().position(|&x| x == f.index()) else {
+        let Some(i) = k.inputs.iter().position(|&x| x == f) else {
             let inputs: Vec<&str> = k
                 .inputs
                 .iter()

@@ -374,7 +374,11 @@ fn compliant_hinge_forces_balance_every_bar_and_the_mount_along_the_deployment()
                 let r = &ci.joints[fr.joint];
                 let p = screws[f].v.dot(&r.force)
                     + screws[f].w.dot(&(r.moment + r.point.cross(&r.force)));
-                let want = if mo.k.inputs[0] == f { d.tau[0] } else { 0.0 };
+                let want = if mo.k.inputs[0].index() == f {
+                    d.tau[0]
+                } else {
+                    0.0
+                };
                 assert!(
                     (p - want).abs() <= BALANCE_TOL * load_scale(&mo.k, d),
                     "sample {i}, {case}: {} works {p} (want {want})",

@@ -246,7 +246,7 @@ impl<'a> MjcfWriter<'a> {
             out: String::new(),
         };
         for &f in &k.inputs {
-            w.driven[f] = Some(w.driven_inertia(f));
+            w.driven[f] = Some(w.driven_inertia(f.index()));
         }
         w
     }

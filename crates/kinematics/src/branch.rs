@@ -32,6 +32,7 @@ use crate::position::{dist, newton};
 use crate::singular::FiniteMobility;
 use crate::solve::Kinematics;
 use faer::Mat;
+use screwkit_graph::FreedomId;
 
 /// Why a branch could not be chosen or left along.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -335,7 +336,9 @@ impl Kinematics {
             .map(|(&f, t)| t - q[f])
             .collect();
         let span = delta.iter().fold(0.0f64, |a, d| a.max(d.abs()));
-        let passive: Vec<usize> = (0..q.len()).filter(|f| !self.inputs.contains(f)).collect();
+        let passive: Vec<usize> = (0..q.len())
+            .filter(|&f| !self.inputs.contains(&FreedomId::new(f)))
+            .collect();
         let mut s = (self.options.max_step / span).min(1.0);
         let smallest = self.options.min_step / span;
         let mut why = String::new();

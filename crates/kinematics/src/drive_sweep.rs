@@ -8,7 +8,7 @@
 use crate::dynamics::{InverseDynamics, MassModel};
 use crate::input_sweep::{Sweep, is_translation};
 use crate::solve::Kinematics;
-use screwkit_graph::{FreedomId, Mechanism, Topology};
+use screwkit_graph::{Mechanism, Topology};
 
 /// One sample: the swept input's value and what the drives need there.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,7 +45,7 @@ impl DriveSweep {
         let k = Kinematics::new(m, &topology).map_err(|e| e.to_string())?;
         let dynamics = InverseDynamics::with_mass(m, mass).map_err(|e| e.to_string())?;
         let rates: Vec<f64> = (k.inputs.iter())
-            .map(|&f| if f == sweep.freedom.index() { 1.0 } else { 0.0 })
+            .map(|&f| if f == sweep.freedom { 1.0 } else { 0.0 })
             .collect();
         let accels = vec![0.0; k.inputs.len()];
         let samples = (sweep.samples.iter())
@@ -67,7 +67,7 @@ impl DriveSweep {
                 .map(|&f| k.model.freedoms[f].label.clone())
                 .collect(),
             linear: (k.inputs.iter())
-                .map(|&f| is_translation(m, &k, FreedomId::new(f)))
+                .map(|&f| is_translation(m, &k, f))
                 .collect(),
             samples,
         })

@@ -92,7 +92,7 @@ pub enum NoSweep {
 /// A sweep of `k`'s first input over ±[`ANGULAR_SPAN`] (rotation) or ±[`LINEAR_FRACTION`] of
 /// the length scale (translation), `steps` steps per side.
 pub fn sweep(m: &Mechanism, k: &Kinematics, steps: usize) -> Result<Sweep, NoSweep> {
-    let Some(freedom) = k.inputs.first().copied().map(FreedomId::new) else {
+    let Some(freedom) = k.inputs.first().copied() else {
         return Err(NoSweep::NoInputs);
     };
     let f = &k.model.freedoms[freedom];

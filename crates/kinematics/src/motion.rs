@@ -20,6 +20,7 @@ use crate::model::{Geometry, KinematicModel, body_poses, world_screws};
 use faer::{Mat, Par};
 use nalgebra::Vector3;
 use num_dual::{Dual2_64, Dual64};
+use screwkit_graph::FreedomId;
 use screwkit_screw::{Transform, Twist};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -47,7 +48,7 @@ pub struct VelocityProblem {
     /// The passive freedoms, in order.
     pub passive: Vec<usize>,
     /// The input freedoms, in order.
-    pub inputs: Vec<usize>,
+    pub inputs: Vec<FreedomId>,
     /// The conditioned constraint matrix's passive columns.
     pub j_passive: Mat<f64>,
     /// Its input columns.
@@ -78,14 +79,14 @@ impl VelocityProblem {
         model: &KinematicModel,
         geo: &Geometry<f64>,
         q: &[f64],
-        inputs: &[usize],
+        inputs: &[FreedomId],
         par: Par,
     ) -> Result<Self, KinematicsError> {
         crate::constraint::check_dense_model(model)?;
         let poses = body_poses(model, geo, q);
         let screws = world_screws(model, geo, &poses, q);
         let passive: Vec<usize> = (0..model.freedom_count())
-            .filter(|f| !inputs.contains(f))
+            .filter(|&f| !inputs.contains(&FreedomId::new(f)))
             .collect();
         let (j_passive, j_inputs) = split_world_jacobian(model, &screws, &passive, inputs);
         let factor = LeastSquares::new(&j_passive, JACOBIAN_TOLERANCE, par)?;
@@ -229,7 +230,7 @@ fn split_world_jacobian(
     model: &KinematicModel,
     screws: &[Twist<f64>],
     passive: &[usize],
-    inputs: &[usize],
+    inputs: &[FreedomId],
 ) -> (Mat<f64>, Mat<f64>) {
     let rows = 6 * model.loops.len();
     let mut where_: Vec<(bool, usize)> = vec![(false, usize::MAX); model.freedom_count()];
@@ -502,18 +503,18 @@ pub fn dual_point_motion(
 /// column c is d/dt log P(q + t e_f) at t = 0 for f = `columns[c]`, conditioned. Forward
 /// differentiation of the closure itself, so neither the world screws of method (a) nor the
 /// dexp⁻¹ formula of `crate::closure::residual_and_jacobian` enter.
-pub fn dual_jacobian(
+pub fn dual_jacobian<C: Copy + Into<usize>>(
     model: &KinematicModel,
     geo: &Geometry<f64>,
     q: &[f64],
-    columns: &[usize],
+    columns: &[C],
 ) -> Mat<f64> {
     let geo1 = Geometry::<Dual64> {
         screws: geo.screws.iter().map(|s| s.map(Dual64::from)).collect(),
         points: geo.points.iter().map(|p| p.map(Dual64::from)).collect(),
     };
     let mut jac = Mat::<f64>::zeros(6 * model.loops.len(), columns.len());
-    for (c, &f) in columns.iter().enumerate() {
+    for (c, f) in columns.iter().map(|&f| f.into()).enumerate() {
         let seeded: Vec<Dual64> = (q.iter().enumerate())
             .map(|(i, &x)| Dual64::new(x, if i == f { 1.0 } else { 0.0 }))
             .collect();
@@ -546,14 +547,14 @@ pub fn dual_motion(
     model: &KinematicModel,
     geo: &Geometry<f64>,
     q: &[f64],
-    inputs: &[usize],
+    inputs: &[FreedomId],
     input_rates: &[f64],
     input_accels: &[f64],
     par: Par,
 ) -> Result<DualMotion, KinematicsError> {
     crate::constraint::check_dense_model(model)?;
     let passive: Vec<usize> = (0..model.freedom_count())
-        .filter(|f| !inputs.contains(f))
+        .filter(|&f| !inputs.contains(&FreedomId::new(f)))
         .collect();
     let jp = dual_jacobian(model, geo, q, &passive);
     let ji = dual_jacobian(model, geo, q, inputs);

@@ -24,6 +24,7 @@ use crate::lsq::LeastSquares;
 use crate::model::{Geometry, KinematicModel};
 use crate::motion::{JACOBIAN_TOLERANCE, VelocityProblem};
 use faer::Par;
+use screwkit_graph::FreedomId;
 
 /// Settings of the position solver.
 #[derive(Debug, Clone, Copy)]
@@ -84,11 +85,11 @@ pub fn passive_conditioning(
     model: &KinematicModel,
     geo: &Geometry<f64>,
     q: &[f64],
-    inputs: &[usize],
+    inputs: &[FreedomId],
     par: Par,
 ) -> Result<Conditioning, KinematicsError> {
     let passive: Vec<usize> = (0..model.freedom_count())
-        .filter(|f| !inputs.contains(f))
+        .filter(|&f| !inputs.contains(&FreedomId::new(f)))
         .collect();
     let (_, jac) = residual_and_jacobian(model, geo, q, &passive);
     let ls = LeastSquares::new(&jac, JACOBIAN_TOLERANCE, par)?;
@@ -216,7 +217,7 @@ pub(crate) type PathEnd = (Vec<f64>, usize, usize);
 pub(crate) fn follow<C: Corrector>(
     c: &mut C,
     start: &[f64],
-    inputs: &[usize],
+    inputs: &[FreedomId],
     targets: &[f64],
     opts: &SolverOptions,
 ) -> Result<PathEnd, Stopped<C::Fail, C::TangentError>> {
@@ -326,7 +327,7 @@ pub(crate) fn follow<C: Corrector>(
 /// targets, and the smallest step (in path parameter).
 #[derive(Clone, Copy)]
 struct Path<'a> {
-    inputs: &'a [usize],
+    inputs: &'a [FreedomId],
     from: &'a [f64],
     delta: &'a [f64],
     targets: &'a [f64],
@@ -405,7 +406,7 @@ fn cross<C: Corrector>(
 struct Dense<'a> {
     model: &'a KinematicModel,
     geo: &'a Geometry<f64>,
-    inputs: &'a [usize],
+    inputs: &'a [FreedomId],
     passive: Vec<usize>,
     delta: Vec<f64>,
     opts: &'a SolverOptions,
@@ -443,13 +444,13 @@ pub fn continue_to(
     model: &KinematicModel,
     geo: &Geometry<f64>,
     start: &[f64],
-    inputs: &[usize],
+    inputs: &[FreedomId],
     targets: &[f64],
     opts: &SolverOptions,
 ) -> Result<Configuration, KinematicsError> {
     crate::constraint::check_dense_model(model)?;
     let passive: Vec<usize> = (0..model.freedom_count())
-        .filter(|f| !inputs.contains(f))
+        .filter(|&f| !inputs.contains(&FreedomId::new(f)))
         .collect();
     let delta: Vec<f64> = targets
         .iter()
@@ -511,12 +512,12 @@ pub(crate) fn describe(
     model: &KinematicModel,
     geo: &Geometry<f64>,
     q: &[f64],
-    inputs: &[usize],
+    inputs: &[FreedomId],
     failure: Failure,
     par: Par,
 ) -> KinematicsError {
     let passive: Vec<usize> = (0..model.freedom_count())
-        .filter(|f| !inputs.contains(f))
+        .filter(|&f| !inputs.contains(&FreedomId::new(f)))
         .collect();
     let at = inputs
         .iter()

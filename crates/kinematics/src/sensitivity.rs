@@ -32,7 +32,7 @@ use crate::solve::Kinematics;
 use faer::{Mat, Par};
 use nalgebra::Vector3;
 use num_dual::Dual64;
-use screwkit_graph::Mechanism;
+use screwkit_graph::{FreedomId, Mechanism};
 use screwkit_screw::{Scalar, Twist};
 
 /// A right-hand side counts as outside the range of J_P when the least-squares residual is
@@ -210,7 +210,7 @@ pub fn sensitivity_with_geometry(
     model: &KinematicModel,
     geo: &Geometry<f64>,
     geo_d: &Geometry<Dual64>,
-    inputs: &[usize],
+    inputs: &[FreedomId],
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
@@ -223,7 +223,9 @@ pub fn sensitivity_with_geometry(
         .iter()
         .any(|s| s.to_vector().iter().any(|x| x.eps != 0.0))
         || geo_d.points.iter().any(|p| p.iter().any(|x| x.eps != 0.0));
-    let passive: Vec<usize> = (0..n).filter(|f| !inputs.contains(f)).collect();
+    let passive: Vec<usize> = (0..n)
+        .filter(|&f| !inputs.contains(&FreedomId::new(f)))
+        .collect();
     let mut worst = 0.0f64;
 
     // Position: loop-local conditioned residual, J_P by the closure's own Jacobian.

@@ -30,8 +30,15 @@ pub enum Engine {
 pub const SPARSE_FROM_FREEDOMS: usize = 64;
 
 /// The sparse structure and the inputs and parallelism it was built for.
-type StructureCache =
-    Arc<Mutex<Option<(Vec<usize>, Par, Arc<Result<SparseStructure, SparseFailure>>)>>>;
+type StructureCache = Arc<
+    Mutex<
+        Option<(
+            Vec<FreedomId>,
+            Par,
+            Arc<Result<SparseStructure, SparseFailure>>,
+        )>,
+    >,
+>;
 
 /// A mechanism ready to be solved: model, geometry at the file's params, and the input freedoms.
 #[derive(Debug, Clone)]
@@ -41,7 +48,7 @@ pub struct Kinematics {
     /// The geometry at the file's params.
     pub geometry: Geometry<f64>,
     /// Input freedoms, in order.
-    pub inputs: Vec<usize>,
+    pub inputs: Vec<FreedomId>,
     /// Tolerances and step sizes of the position solver.
     pub options: SolverOptions,
     /// Which solver (dense, sparse or by size).
@@ -64,6 +71,7 @@ impl Kinematics {
             .inputs
             .iter()
             .flat_map(|&j| model.joint_freedoms(j))
+            .map(FreedomId::new)
             .collect();
         Ok(Self {
             model,
@@ -80,7 +88,7 @@ impl Kinematics {
     pub fn set_inputs(&mut self, labels: &[String]) -> Result<(), KinematicsError> {
         let mut inputs = Vec::with_capacity(labels.len());
         for l in labels {
-            let f = self.freedom(l)?.index();
+            let f = self.freedom(l)?;
             if inputs.contains(&f) {
                 return Err(KinematicsError::BadInput(format!(
                     "input `{l}` is given twice"
@@ -134,7 +142,7 @@ impl Kinematics {
             return s.clone();
         }
         let passive: Vec<usize> = (0..self.model.freedom_count())
-            .filter(|f| !self.inputs.contains(f))
+            .filter(|&f| !self.inputs.contains(&FreedomId::new(f)))
             .collect();
         let par = self.options.par;
         let s = Arc::new(SparseStructure::new(&self.model, &passive).map(|st| st.with_par(par)));
@@ -208,7 +216,7 @@ impl Kinematics {
         at_end: impl FnMut(&Converged<'_>) -> Result<(), KinematicsError>,
     ) -> Result<Configuration, KinematicsError> {
         let delta: Vec<f64> = (self.inputs.iter().zip(targets))
-            .map(|(&f, t)| t - from.get(f).copied().unwrap_or(0.0))
+            .map(|(&f, t)| t - from.get(f.index()).copied().unwrap_or(0.0))
             .collect();
         if from.len() == self.model.freedom_count()
             && let Some(d) = self.departure(from, &delta)?

@@ -404,7 +404,7 @@ impl SimulationError {
 pub struct Trajectory<'k> {
     kinematics: Cow<'k, Kinematics>,
     spec: TrajectorySpec,
-    freedom: usize,
+    freedom: FreedomId,
     /// Reference values of the held inputs, in the order of `kinematics.inputs[1..]`.
     held: Vec<f64>,
 }
@@ -442,7 +442,7 @@ impl<'k> Trajectory<'k> {
                 return Err(InvalidTrajectory::Value { which, value });
             }
         }
-        let freedom = (k.freedom(&spec.input).map_err(InvalidTrajectory::Input)?).index();
+        let freedom = k.freedom(&spec.input).map_err(InvalidTrajectory::Input)?;
         let mut inputs = vec![freedom];
         if hold {
             inputs.extend(k.inputs.iter().copied().filter(|&f| f != freedom));
@@ -485,7 +485,7 @@ impl<'k> Trajectory<'k> {
 
     /// The driven freedom's index.
     pub fn freedom(&self) -> FreedomId {
-        FreedomId::new(self.freedom)
+        self.freedom
     }
 
     /// Number of samples, N + 1.

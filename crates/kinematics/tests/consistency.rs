@@ -173,7 +173,9 @@ fn body_twists_are_the_motion_s_twists() {
 #[test]
 fn newton_returns_from_a_poor_start() {
     let k = kinematics("four-bar.toml", &[]);
-    let passive: Vec<usize> = (0..4).filter(|f| !k.inputs.contains(f)).collect();
+    let passive: Vec<usize> = (0..4)
+        .filter(|&f| !k.inputs.contains(&screwkit_graph::FreedomId::new(f)))
+        .collect();
     let mut most = 0;
     for d in [0.05, 0.2, 0.5] {
         let mut q = k.reference();

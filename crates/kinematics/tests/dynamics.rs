@@ -635,7 +635,11 @@ fn bennett_reactions_balance_every_body_and_are_flagged_indeterminate() {
     for (j, rj) in r.joints.iter().enumerate() {
         let w = screwkit_screw::Wrench::new(rj.force, rj.moment + rj.point.cross(&rj.force));
         let along = screws[j].pairing(&w);
-        let want = if j == k.inputs[0] { d.tau[0] } else { 0.0 };
+        let want = if j == k.inputs[0].index() {
+            d.tau[0]
+        } else {
+            0.0
+        };
         assert_close(
             along,
             want,

@@ -101,7 +101,7 @@ fn an_idle_freedom_falls_back_to_the_dense_solver() {
     // spin still, as its minimum-norm solution does).
     let k = kinematics("rssr.toml", &[]);
     let passive: Vec<usize> = (0..k.model.freedom_count())
-        .filter(|f| !k.inputs.contains(f))
+        .filter(|&f| !k.inputs.contains(&screwkit_graph::FreedomId::new(f)))
         .collect();
     let st = SparseStructure::new(&k.model, &passive).unwrap();
     let state = screwkit_kinematics::engine::evaluate(&k.model, &k.geometry, &k.reference());
@@ -127,7 +127,7 @@ fn the_normal_matrix_grows_linearly() {
     let per_freedom = |file: &str, param: &str| {
         let k = kinematics(file, &[param]);
         let passive: Vec<usize> = (0..k.model.freedom_count())
-            .filter(|f| !k.inputs.contains(f))
+            .filter(|&f| !k.inputs.contains(&screwkit_graph::FreedomId::new(f)))
             .collect();
         let st = SparseStructure::new(&k.model, &passive).unwrap();
         st.normal_entries() as f64 / k.model.freedom_count() as f64
@@ -276,7 +276,7 @@ fn sparse_rank_of_large_mechanisms_matches_their_closed_forms() {
 #[test]
 fn the_four_bar_structure_counted_by_hand() {
     let k = kinematics("four-bar.toml", &[]);
-    let input = k.inputs[0];
+    let input = k.inputs[0].index();
     let passive: Vec<usize> = (0..4).filter(|&f| f != input).collect();
     let st = SparseStructure::new(&k.model, &passive).unwrap();
     assert_eq!(st.blocks(), 1);
@@ -368,7 +368,9 @@ fn sparse_failures_explain_themselves() {
 fn sparse_rates_of_dependent_inputs_are_inconsistent() {
     let mut k = kinematics("four-bar.toml", &[]);
     k.set_inputs(&["O2".to_string(), "O4".to_string()]).unwrap();
-    let unknowns: Vec<usize> = (0..4).filter(|f| !k.inputs.contains(f)).collect();
+    let unknowns: Vec<usize> = (0..4)
+        .filter(|&f| !k.inputs.contains(&screwkit_graph::FreedomId::new(f)))
+        .collect();
     let st = SparseStructure::new(&k.model, &unknowns).unwrap();
     let state = screwkit_kinematics::engine::evaluate(&k.model, &k.geometry, &k.reference());
     let factor = st.factor(&state.columns).unwrap();

@@ -410,10 +410,7 @@ fn an_under_actuated_run_fails_at_the_start_with_the_reason() {
     // The five-bar has mobility 2; driving only O1 leaves the tip free.
     let k = kinematics("five-bar.toml", &[]);
     let traj = Trajectory::new(&k, spec("O1", 0.0, 0.5, 1.0, 10, Profile::Quintic)).unwrap();
-    assert_eq!(
-        traj.kinematics().inputs,
-        vec![k.freedom("O1").unwrap().index()]
-    );
+    assert_eq!(traj.kinematics().inputs, vec![k.freedom("O1").unwrap()]);
     assert_eq!(k.inputs.len(), 2, "the caller's mechanism keeps its inputs");
     let e = traj
         .run(|_| panic!("no sample can be computed"))

@@ -126,7 +126,7 @@ pub fn compliant_reactions_of_cases(
     let mut held: Vec<(usize, usize)> = (k.inputs.iter())
         .map(|&f| {
             let j = k.model.freedoms[f].joint;
-            (j.index(), f - k.model.joint_freedoms(j).start)
+            (j.index(), f.index() - k.model.joint_freedoms(j).start)
         })
         .collect();
     held.sort_unstable_by(|a, b| b.cmp(a));

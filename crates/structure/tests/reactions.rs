@@ -226,7 +226,7 @@ fn check_balance(m: &Mechanism, s: &Solved, tol: f64) {
         let want =
             s.k.inputs
                 .iter()
-                .position(|&i| i == f)
+                .position(|&i| i.index() == f)
                 .map_or(0.0, |i| s.drive.tau[i]);
         assert!(
             (w - want).abs() <= tol * scale,

@@ -66,7 +66,13 @@ fn options(max_step: f64) -> SolverOptions {
 fn a_tangent_that_turns_back_refuses_the_step() {
     for slope in [10.0, 1.0] {
         let mut c = Kinked::new(-slope, slope);
-        match follow(&mut c, &[0.0, 0.0], &[0], &[1.0], &options(10.0)) {
+        match follow(
+            &mut c,
+            &[0.0, 0.0],
+            &[screwkit_graph::FreedomId::new(0)],
+            &[1.0],
+            &options(10.0),
+        ) {
             Err(Stopped::Step(q, None)) => {
                 assert!(
                     q[0] < 0.5 && q[0] > 0.5 - 2e-3,
@@ -89,8 +95,14 @@ fn a_tangent_that_turns_back_refuses_the_step() {
 #[test]
 fn a_tangent_that_turns_less_than_a_right_angle_passes() {
     let mut c = Kinked::new(-10.0, -1.0);
-    let (q, _, _) = follow(&mut c, &[0.0, 0.0], &[0], &[1.0], &options(10.0))
-        .unwrap_or_else(|_| panic!("a turn of 39° is no reversal"));
+    let (q, _, _) = follow(
+        &mut c,
+        &[0.0, 0.0],
+        &[screwkit_graph::FreedomId::new(0)],
+        &[1.0],
+        &options(10.0),
+    )
+    .unwrap_or_else(|_| panic!("a turn of 39° is no reversal"));
     assert_eq!(q[0], 1.0, "the last step lands on the target exactly");
 }
 
@@ -104,8 +116,14 @@ fn the_step_grows_back_only_after_easy_corrections() {
         let mut c = Kinked::new(1.0, 1.0);
         c.iterations = iterations;
         c.fail_first_step = true;
-        let (q, its, steps) = follow(&mut c, &[0.0, 0.0], &[0], &[1.0], &options(0.4))
-            .unwrap_or_else(|_| panic!("a straight path"));
+        let (q, its, steps) = follow(
+            &mut c,
+            &[0.0, 0.0],
+            &[screwkit_graph::FreedomId::new(0)],
+            &[1.0],
+            &options(0.4),
+        )
+        .unwrap_or_else(|_| panic!("a straight path"));
         assert_eq!(q[0], 1.0);
         assert_eq!(its, iterations);
         assert_eq!(

@@ -15,7 +15,9 @@ fn ring() -> (Kinematics, SparseStructure, Vec<[f64; 6]>, usize) {
     let m = load(&Source::new(path, text), &[]).unwrap();
     let k = Kinematics::new(&m, &Topology::new(&m)).unwrap();
     let n = k.model.freedom_count();
-    let unknowns: Vec<usize> = (0..n).filter(|f| !k.inputs.contains(f)).collect();
+    let unknowns: Vec<usize> = (0..n)
+        .filter(|&f| !k.inputs.contains(&screwkit_graph::FreedomId::new(f)))
+        .collect();
     let passive = unknowns.len();
     let st = SparseStructure::new(&k.model, &unknowns).unwrap();
     let state = crate::engine::evaluate(&k.model, &k.geometry, &vec![0.0; n]);

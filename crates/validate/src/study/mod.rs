@@ -210,7 +210,7 @@ pub fn prepare(s: &Study, source: Source, mechanism: Mechanism) -> Result<Prepar
                 let mut out = vec![0.0; k.inputs.len()];
                 for a in given {
                     let f = k.freedom(&a.joint).map_err(|e| bad(e, &a.span, field))?;
-                    let Some(i) = k.inputs.iter().position(|&x| x == f.index()) else {
+                    let Some(i) = k.inputs.iter().position(|&x| x == f) else {
                         let names: Vec<&str> = k
                             .inputs
                             .iter()
