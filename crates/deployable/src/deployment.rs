@@ -17,7 +17,7 @@
 use crate::lattice::{LatticeError, Node, TsdamDimensions};
 use crate::stats::{AdjacentUnits, Frame, NodeStat, Stat};
 use nalgebra::Vector3;
-use screwkit_graph::{Mechanism, ParamOverride, Source, Topology, load};
+use screwkit_graph::{BodyId, Mechanism, ParamOverride, Source, Topology, load};
 use screwkit_kinematics::frames::{Direction, FrameSpec, PathState, Primary, point_index};
 use screwkit_kinematics::trajectory::{Profile, Trajectory, TrajectorySpec};
 use screwkit_kinematics::{Kinematics, KinematicsError, MotionState};
@@ -225,7 +225,7 @@ pub struct NodeId {
     pub point: usize,
     /// Index of the bar the point is attached to (its body).
     #[serde(skip)]
-    pub bar: usize,
+    pub bar: BodyId,
     /// That bar's name (`L2`, `L2#3`).
     pub bar_name: String,
 }
@@ -473,7 +473,7 @@ pub fn deploy_mechanism(
         let s = suffix(ring, u);
         for node in Node::ALL {
             let point = pt(format!("{}{s}", node.name()))?;
-            let bar = model.point_body[point].index();
+            let bar = model.point_body[point];
             nodes.push(NodeId {
                 unit: u,
                 node: node.name().to_string(),

@@ -28,6 +28,7 @@
 use crate::model::{Geometry, KinematicModel, body_poses};
 use nalgebra::{Matrix3, Vector3};
 use num_dual::Dual2_64;
+use screwkit_graph::BodyId;
 use screwkit_screw::{Transform, vee};
 
 type D2 = Dual2_64;
@@ -79,7 +80,7 @@ pub enum Direction {
     /// configuration and turns with the body.
     Body {
         /// The body (index into the mechanism's bodies).
-        body: usize,
+        body: BodyId,
         /// Ground coordinates at the reference.
         direction: Vector3<f64>,
     },
@@ -167,10 +168,10 @@ impl FrameSpec {
                 Direction::Toward(v) => check_points(v)?,
                 Direction::Ground(_) => {}
                 Direction::Body { body, .. } => {
-                    if *body >= bodies {
+                    if body.index() >= bodies {
                         return Err(FrameError::BadIndex {
                             what: "body",
-                            index: *body,
+                            index: body.index(),
                             count: bodies,
                         });
                     }
@@ -286,7 +287,7 @@ impl PathState {
     }
 
     /// Rotation of body `b` relative to the frame (see [`MovingFrame::rotation`]).
-    pub fn relative_body(&self, frame: &MovingFrame, b: usize) -> RelativeRotation {
+    pub fn relative_body(&self, frame: &MovingFrame, b: BodyId) -> RelativeRotation {
         frame.rotation(&self.poses[b].rotation)
     }
 }
@@ -401,7 +402,7 @@ pub fn relative_motion(
     spec: &FrameSpec,
     state: (&[f64], &[f64], &[f64]),
     points: &[usize],
-    bodies: &[usize],
+    bodies: &[BodyId],
 ) -> Result<RelativeMotion, FrameError> {
     let (q, qd, qdd) = state;
     let path = PathState::new(model, geo, q, qd, qdd);
@@ -419,10 +420,10 @@ pub fn relative_motion(
     }
     let mut out_bodies = Vec::with_capacity(bodies.len());
     for &b in bodies {
-        if b >= path.poses.len() {
+        if b.index() >= path.poses.len() {
             return Err(FrameError::BadIndex {
                 what: "body",
-                index: b,
+                index: b.index(),
                 count: path.poses.len(),
             });
         }

@@ -34,6 +34,7 @@ use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, factorize_symboli
 use faer::sparse::linalg::qr::{QrRef, SymbolicQr, factorize_symbolic_qr};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par};
+use screwkit_graph::FreedomId;
 use std::ops::Range;
 use std::sync::Arc;
 use std::sync::OnceLock;
@@ -97,7 +98,7 @@ pub enum SparseFailure {
     /// A passive freedom appears in no loop: nothing determines it.
     Unconstrained {
         /// The freedom.
-        freedom: usize,
+        freedom: FreedomId,
     },
     /// The normal matrix is not positive definite: the passive columns are dependent.
     NotPositiveDefinite,
@@ -292,7 +293,7 @@ impl SparseStructure {
         }
         if let Some(u) = used.iter().position(|&u| !u) {
             return Err(SparseFailure::Unconstrained {
-                freedom: unknown_freedoms[u],
+                freedom: FreedomId::new(unknown_freedoms[u]),
             });
         }
         if unknowns >= NONE as usize {

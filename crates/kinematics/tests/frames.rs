@@ -121,7 +121,7 @@ fn coupler_point_is_fixed_and_rocker_rate_is_the_difference_of_angle_rates() {
             &frame,
             (&s.q, &s.qd, &s.qdd),
             &[pt("P"), pt("O4"), pt("Br")],
-            &[body("rocker"), body("coupler")],
+            &[body("rocker"), body("coupler")].map(screwkit_graph::BodyId::new),
         )
         .unwrap();
         // P is fixed in the coupler: constant coordinates (p cos δ, p sin δ, 0).

@@ -330,7 +330,9 @@ fn the_loop_transpose_is_the_adjoint() {
 fn sparse_failures_explain_themselves() {
     for (failure, words) in [
         (
-            SparseFailure::Unconstrained { freedom: 3 },
+            SparseFailure::Unconstrained {
+                freedom: screwkit_graph::FreedomId::new(3),
+            },
             &["freedom 3 is in no loop"][..],
         ),
         (
