@@ -19,10 +19,7 @@
 //! configuration solve and the process) is timed by `benches/peers/run --structure-only`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use screwkit_graph::structure::SupportSpec;
-use screwkit_graph::{
-    Anchor, JointId, Mechanism, ParamOverride, Source, StructureSpec, Topology, load,
-};
+use screwkit_graph::{Mechanism, ParamOverride, Source, StructureSpec, Topology, load};
 use screwkit_kinematics::Kinematics;
 use screwkit_structure::from_mechanism::{MechanismStructure, build};
 use screwkit_structure::{ModalOptions, analyse, modal, solve_static};
@@ -49,15 +46,7 @@ fn spec(m: &Mechanism, elements: usize, on_hubs: bool) -> StructureSpec {
     let mut s = m.structure.clone().expect("[structure]");
     s.elements = elements;
     if on_hubs {
-        for (i, j) in m.joints.iter().enumerate() {
-            if j.id.starts_with("Q2_L9#") && j.id != "Q2_L9#1" {
-                s.supports.push(SupportSpec {
-                    at: Anchor::Joint(JointId::new(i)),
-                    fix: [true; 6],
-                    span: 0..0,
-                });
-            }
-        }
+        s = screwkit_deployable::structure_study::on_bottom_hubs(m, &s, 1);
     }
     s
 }

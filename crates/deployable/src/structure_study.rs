@@ -395,7 +395,7 @@ pub fn analyse_ring(case: &RingCase, draw: bool) -> Result<RingResult, Structure
 
 /// `spec` with bottom hubs held in all six freedoms (at their joint Q2_L9#k): every one
 /// (`every` = 1) or every `every`-th from hubB#1 on, which the file's `mount` holds already.
-fn on_bottom_hubs(m: &Mechanism, spec: &StructureSpec, every: usize) -> StructureSpec {
+pub fn on_bottom_hubs(m: &Mechanism, spec: &StructureSpec, every: usize) -> StructureSpec {
     let mut held = spec.clone();
     for (i, j) in m.joints.iter().enumerate() {
         let Some(k) =
