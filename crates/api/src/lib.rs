@@ -9,6 +9,7 @@
 
 #![deny(missing_docs)]
 
+pub mod bench;
 pub mod dynamics;
 pub mod error;
 pub mod export;
