@@ -4,6 +4,7 @@
 //! test fails when a file is not listed below: such a file would compile into nothing and never
 //! run.
 
+mod bench_cli;
 mod branch_cli;
 mod cli;
 mod cli_exit;

@@ -355,6 +355,65 @@ pub enum Command {
         screwkit tolerance graphs/four-bar.toml --set O2=90deg --sigma L2=0.1mm --samples 2000 --json"
     )]
     Tolerance(ToleranceArgs),
+    /// Time mobility, position, motion and a trajectory step of your mechanism as it grows.
+    #[command(
+        long_about = "Time mobility, position, motion and a trajectory step of FILE at each value \
+        of one varied param (a module count, a cell count), to see how screwkit scales on your \
+        own mechanism: a table on stdout, a CSV with --csv, an HTML page with a log-log chart \
+        with --report, and the NumPy peer of benches/peers/ on the same configurations beside \
+        it when its environment is installed.\n\n\
+        What is timed (loading the file, the topology and the preparation of each task are \
+        not):\n  \
+        mobility  the rank decision of the loop-closure screw matrix at the reference, as \
+        `screwkit mobility` takes it (dense SVD, or the sparse iteration on large mechanisms)\n  \
+        position  one Newton corrector from the reference with every input moved by 0.01 rad \
+        (a slide: 1 % of the mechanism's length scale), on the sparse solver, whose symbolic \
+        analysis is built once beforehand as every later solve reuses it\n  \
+        motion    velocity and acceleration of every joint at that solved configuration\n  \
+        step      one time step of a driven quintic motion of the first input (--steps steps \
+        of 1 ms, what `screwkit simulate` computes per sample: a Taylor-predicted position, \
+        velocity and acceleration of every joint, body and point); the run's time divided by \
+        its steps\n\
+        These are the tasks of benches/solver.rs, from the same library code.\n\n\
+        How: per configuration and task, one untimed warm-up, then up to --repeats timed runs \
+        (default 5); no new run starts once the runs so far, the warm-up included, have taken \
+        --budget seconds (default 10), so a huge size does not run for hours: it gets one or \
+        two runs. A warm-up that alone takes the budget is the one run, marked cold (it \
+        includes first-run costs). One thread, configurations one after the other.\n\n\
+        Reading the figures: min, median and max of the runs; min/joint is the fastest run \
+        divided by the joints — flat across sizes where a task scales as O(n), growing where it \
+        does worse. The fastest run is the least disturbed by other work: on a shared machine \
+        timings are noisy (compare min with median; run again when the machine is quiet), \
+        and only their ratios across sizes, on one machine in one run, mean much.\n\n\
+        --vary NAME=RANGE takes `screwkit sweep`'s syntax (FROM..TO whole numbers, \
+        FROM..TO:COUNT, FROM..TO/STEP, V1,V2,…); for a log-log chart give sizes spread by \
+        factors: `units=4,8,16,32,64`. Without --vary the file is timed as it is.\n\n\
+        Output: the table has one row per configuration × task × implementation: the varied \
+        param, joints, freedoms, loops, task, by (screwkit or numpy), runs, min, median, max, \
+        min/joint, and the mobility, the peer's agreement or the error. --csv F writes the same \
+        rows as CSV (columns param:NAME, joints, freedoms, loops, task, implementation, runs, \
+        min_s, median_s, mean_s, max_s, min_per_joint_s, mobility, agreement, status, note; \
+        seconds; docs/bench.md); --json prints them as one JSON object instead of the table; \
+        --report DIR writes DIR/index.html with the chart (fastest run against joints, both \
+        log scales, an O(n) reference line of slope 1) and bench.csv. Progress goes to stderr.\n\n\
+        Peers: --peers auto (default) runs benches/peers/numpy_peer.py (screwkit's algorithm \
+        in NumPy/SciPy) with benches/peers/.venv/bin/python when it exists, or with --python \
+        PATH, on each configuration's exported model (`screwkit export --json`): its \
+        mobility, position and trajectory1000 (per step: divided by 1000) beside screwkit's \
+        mobility, position and step, with agreement (the same mobility; points within 1e-6 m \
+        of screwkit's solve). Without the environment one line says how to install it \
+        (benches/peers/run --help) and the run goes on; --peers off never runs it. The peer \
+        is stopped after 60 s + 20 × --budget per configuration.\n\n\
+        Exit status: 0 every row timed; 1 a task failed on some configuration (every row is \
+        still written, the failed ones say why); 2 bad usage or input (a malformed --vary, a \
+        param the file does not have, an unknown task, a task that drives an input on a \
+        mechanism without one) — nothing is timed then.\n\n\
+        Examples:\n  \
+        screwkit bench graphs/tsdam-ring.toml --vary units=4,8,16,32 --csv ring.csv --report bench-ring\n  \
+        screwkit bench graphs/lazy-tongs.toml --vary n=10,100,1000 --task position,step\n  \
+        screwkit bench graphs/bennett.toml --task mobility --repeats 20"
+    )]
+    Bench(BenchArgs),
 }
 
 #[derive(Debug, Args)]
@@ -719,6 +778,57 @@ pub struct ToleranceArgs {
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
     /// Print one JSON object (docs/tolerance.md) instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PeersMode {
+    /// Run the NumPy peer when its environment (or --python) is there; else say how to
+    /// install it and go on.
+    Auto,
+    /// Never run the peers.
+    Off,
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    pub graph: GraphArgs,
+    /// The param to vary, NAME=RANGE as `screwkit sweep --vary` takes it (`units=4,8,16,32`,
+    /// `n=10..100/30`). Without it the file is timed as it is.
+    #[arg(long, value_name = "NAME=RANGE")]
+    pub vary: Option<String>,
+    /// The tasks, comma-separated: mobility, position, motion, step (default: all four).
+    #[arg(long = "task", value_name = "T,U", value_delimiter = ',')]
+    pub task: Vec<String>,
+    /// Timed runs per configuration and task after one untimed warm-up, at most.
+    #[arg(long, value_name = "R", default_value_t = screwkit_api::bench::DEFAULT_REPEATS)]
+    pub repeats: usize,
+    /// Seconds per configuration and task after which no new run starts (a huge size gets
+    /// one or two runs instead of hours).
+    #[arg(long, value_name = "S", default_value_t = screwkit_api::bench::DEFAULT_BUDGET_S)]
+    pub budget: f64,
+    /// Steps of the step task's quintic motion (its time is per step).
+    #[arg(long, value_name = "K", default_value_t = screwkit_api::bench::DEFAULT_STEPS)]
+    pub steps: usize,
+    /// The input joints, comma-separated (default: the file's [input]). position and motion
+    /// move them all, step drives the first and holds the others.
+    #[arg(long = "input", value_name = "J,K", value_delimiter = ',')]
+    pub input: Vec<String>,
+    /// Also write the rows as CSV into this file (columns in `--help` and docs/bench.md).
+    #[arg(long, value_name = "OUT.csv")]
+    pub csv: Option<PathBuf>,
+    /// Also write an HTML page with the log-log chart (and bench.csv) into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
+    /// Whether to run the NumPy peer beside screwkit.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub peers: PeersMode,
+    /// The Python that runs the peer (default: benches/peers/.venv/bin/python).
+    #[arg(long, value_name = "PATH")]
+    pub python: Option<PathBuf>,
+    /// Print the rows as one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
 }

@@ -19,6 +19,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Validate(a)) => crate::validate::validate(a),
         Some(Command::Import(a)) => crate::import::import(a),
         Some(Command::Tolerance(a)) => crate::tolerance::tolerance(a),
+        Some(Command::Bench(a)) => crate::bench::bench(a),
         None => crate::report::tsdam(None),
     }
 }

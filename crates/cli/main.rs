@@ -4,6 +4,7 @@
 //! input, 1: a computation that failed) happen here and nowhere else.
 
 mod args;
+mod bench;
 mod commands;
 mod diagnostics;
 mod export;

@@ -15,11 +15,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// Size of every chart (px) and of its legend column.
 pub const WIDTH: u32 = 760;
 pub const HEIGHT: u32 = 400;
-const LEGEND: u32 = 190;
+pub(crate) const LEGEND: u32 = 190;
 
 /// plotters escapes `& < > " '` in text, but passes control characters through, which XML
 /// forbids: the only ones in a chart come from user text (ids in a legend), and become U+FFFD.
-fn xml_chars(svg: String) -> String {
+pub(crate) fn xml_chars(svg: String) -> String {
     match screwkit_graph::equations::replace_controls(&svg) {
         std::borrow::Cow::Borrowed(_) => svg,
         std::borrow::Cow::Owned(clean) => clean,
@@ -36,9 +36,9 @@ fn hex(s: &str) -> RGBColor {
     RGBColor((v >> 16) as u8, (v >> 8) as u8, v as u8)
 }
 
-const GRID_LIGHT: RGBColor = RGBColor(240, 240, 240);
-const GRID_BOLD: RGBColor = RGBColor(215, 215, 215);
-const GREY: RGBColor = RGBColor(120, 120, 120);
+pub(crate) const GRID_LIGHT: RGBColor = RGBColor(240, 240, 240);
+pub(crate) const GRID_BOLD: RGBColor = RGBColor(215, 215, 215);
+pub(crate) const GREY: RGBColor = RGBColor(120, 120, 120);
 
 /// One line of a [`LineChart`].
 #[derive(Debug, Clone, PartialEq)]
@@ -438,26 +438,26 @@ enum Mark {
     Triangle,
 }
 
-struct LegendEntry {
+pub(crate) struct LegendEntry {
     text: String,
     colour: RGBColor,
     mark: Mark,
 }
 
 impl LegendEntry {
-    fn line(text: &str, colour: RGBColor) -> Self {
+    pub(crate) fn line(text: &str, colour: RGBColor) -> Self {
         Self::new(text, colour, Mark::Line)
     }
-    fn dashed(text: &str, colour: RGBColor) -> Self {
+    pub(crate) fn dashed(text: &str, colour: RGBColor) -> Self {
         Self::new(text, colour, Mark::Dashed)
     }
-    fn dot(text: &str, colour: RGBColor) -> Self {
+    pub(crate) fn dot(text: &str, colour: RGBColor) -> Self {
         Self::new(text, colour, Mark::Dot)
     }
     fn cross(text: &str, colour: RGBColor) -> Self {
         Self::new(text, colour, Mark::Cross)
     }
-    fn triangle(text: &str, colour: RGBColor) -> Self {
+    pub(crate) fn triangle(text: &str, colour: RGBColor) -> Self {
         Self::new(text, colour, Mark::Triangle)
     }
     fn new(text: &str, colour: RGBColor, mark: Mark) -> Self {
@@ -471,7 +471,7 @@ impl LegendEntry {
 
 /// The legend, in its own column: a heading, then one row per entry (long names are cut
 /// with an ellipsis so that they stay inside the column).
-fn draw_legend(
+pub(crate) fn draw_legend(
     area: &DrawingArea<SVGBackend, Shift>,
     entries: &[LegendEntry],
 ) -> Result<(), DrawingAreaErrorKind<std::io::Error>> {

@@ -30,6 +30,7 @@
 
 #![deny(missing_docs)]
 
+mod bench;
 mod branches;
 mod chart;
 mod drive;
@@ -43,6 +44,7 @@ mod tsdam;
 mod validation;
 mod view;
 
+pub use bench::{bench_chart, bench_report};
 pub use generic::generic_report;
 pub use tsdam::{TsdamError, TsdamOptions, TsdamSummary, build_tsdam, tsdam_report};
 pub use validation::validation_report;
