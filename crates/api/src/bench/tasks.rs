@@ -1,8 +1,9 @@
 //! The four timed tasks, one definition shared by `screwkit bench` and `benches/solver.rs`:
 //! what is prepared outside the clock, and what one timed run does.
 //!
-//! - [`Task::Mobility`]: the rank decision at the reference ([`Mobility::at_reference`], one
-//!   thread); loading the file and the topology are outside the clock.
+//! - [`Task::Mobility`]: the rank decision at the reference ([`Mobility::at_reference`], on
+//!   the kinematics' `options.par`: one thread as every command, unless the caller sets more);
+//!   loading the file and the topology are outside the clock.
 //! - [`Task::Position`]: one Newton corrector from the reference with every input moved by
 //!   [`increment`] (0.01 rad, or 1 % of the mechanism's length scale for a slide), on the
 //!   sparse solver, to the solver's conditioned residual; the sparse structure (symbolic
@@ -22,7 +23,7 @@ use crate::load::kinematics_error;
 use screwkit_graph::{FreedomId, Mechanism, Source, Topology};
 use screwkit_kinematics::engine;
 use screwkit_kinematics::{
-    DEFAULT_RANK_TOLERANCE, Kinematics, Mobility, Par, Profile, Trajectory, TrajectorySpec,
+    DEFAULT_RANK_TOLERANCE, Kinematics, Mobility, Profile, Trajectory, TrajectorySpec,
 };
 use std::hint::black_box;
 
@@ -233,7 +234,7 @@ impl Prepared<'_> {
                     case.mechanism,
                     case.topology,
                     DEFAULT_RANK_TOLERANCE,
-                    Par::Seq,
+                    case.kinematics.options.par,
                 )
                 .map_err(|e| kinematics_error(e, case.source))?;
                 let m = black_box(m);
