@@ -30,7 +30,7 @@ struct Page<'a> {
     sections: Vec<SectionLink>,
     figure: Figure,
     method: &'a str,
-    head: Vec<&'static str>,
+    head: Vec<String>,
     rows: Vec<Vec<String>>,
     csv: &'static str,
 }
@@ -150,26 +150,26 @@ pub fn bench_chart(data: &ChartData) -> Result<String, ReportError> {
 pub fn bench_report(data: &ChartData, rows: &[Row], csv: &str) -> Result<ReportFiles, ReportError> {
     let tera = engine(&[TEMPLATE])?;
     let param = data.param.as_deref();
-    let mut head = Vec::new();
-    if param.is_some() {
-        // The param's name is in the subtitle.
-        head.push("value");
-    }
-    head.extend([
-        "joints",
-        "freedoms",
-        "loops",
-        "task",
-        "by",
-        "runs",
-        "min",
-        "median",
-        "max",
-        "min/joint",
-        "mobility",
-        "agreement",
-        "note",
-    ]);
+    // The param's name is user text: tera escapes it as every other cell.
+    let mut head: Vec<String> = param.iter().map(|p| p.to_string()).collect();
+    head.extend(
+        [
+            "joints",
+            "freedoms",
+            "loops",
+            "task",
+            "by",
+            "runs",
+            "min",
+            "median",
+            "max",
+            "min/joint",
+            "mobility",
+            "agreement",
+            "note",
+        ]
+        .map(String::from),
+    );
     let d = |x: Option<f64>| x.map_or_else(String::new, duration);
     let u = |x: Option<usize>| x.map_or_else(String::new, |v| v.to_string());
     let cells = rows

@@ -489,9 +489,10 @@ impl Bench<'_> {
                 "{} of {total} rows failed; the first: {} {}: {}",
                 failed.len(),
                 first.task,
-                first
-                    .value
-                    .map_or_else(String::new, |v| format!("at {}", value_text(v))),
+                match (&self.plan.axis, first.value) {
+                    (Some(a), Some(v)) => format!("at {}={}", a.name, value_text(v)),
+                    _ => String::new(),
+                },
                 first.note
             )),
         }

@@ -111,6 +111,8 @@ pub fn run(
             reps: entry["reps"].as_u64().unwrap_or(1) as usize,
             agreement: agreement(case, task, entry, ours, travel),
             note: match task {
+                // numpy_peer.py's mobility is a dense SVD whatever its linear algebra.
+                Task::Mobility => "dense SVD".to_string(),
                 Task::Step => format!("trajectory1000 / 1000 steps; {algebra}"),
                 _ => algebra.clone(),
             },
