@@ -294,3 +294,23 @@ fn a_failing_peer_is_one_line_and_screwkit_s_rows_stay() {
     );
     assert_eq!(r.stdout.matches("screwkit").count(), 8, "{}", r.describe());
 }
+
+#[test]
+fn a_spent_budget_leaves_the_warm_up_as_the_one_cold_run() {
+    let v = json_of(&[
+        "bench",
+        "graphs/four-bar.toml",
+        "--budget",
+        "0",
+        "--peers",
+        "off",
+        "--json",
+    ]);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    for row in rows {
+        assert_eq!(uint(row, "runs"), 1, "{row}");
+        assert!(row["note"].as_str().unwrap().starts_with("cold"), "{row}");
+        assert!(row["min_s"].as_f64().unwrap() > 0.0, "{row}");
+    }
+}
