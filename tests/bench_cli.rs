@@ -152,6 +152,8 @@ fn bad_requests_exit_2_and_say_what_to_fix() {
     run(&["bench", "graphs/spatial-4r-generic.toml"])
         .input_error(&["drives an input, and the file has no [input]", "--input J"]);
     run(&["bench", ring, "--repeats", "0"]).input_error(&["--repeats 0"]);
+    run(&["bench", ring, "--increment", "0"]).input_error(&["`--increment 0`"]);
+    run(&["bench", ring, "--increment", "x"]).input_error(&["`--increment x`"]);
     // Mobility alone needs no input.
     let mut args = vec![
         "bench",

@@ -366,12 +366,13 @@ pub enum Command {
         not):\n  \
         mobility  the rank decision of the loop-closure screw matrix at the reference, as \
         `screwkit mobility` takes it (dense SVD, or the sparse iteration on large mechanisms)\n  \
-        position  one Newton corrector from the reference with every input moved by 0.01 rad \
-        (a slide: 1 % of the mechanism's length scale), on the sparse solver, whose symbolic \
+        position  one Newton corrector from the reference with every input moved by \
+        --increment (default 0.01 rad, a slide 1 mm), on the sparse solver, whose symbolic \
         analysis is built once beforehand as every later solve reuses it\n  \
         motion    velocity and acceleration of every joint at that solved configuration\n  \
         step      one time step of a driven quintic motion of the first input (--steps steps \
-        of 1 ms, what `screwkit simulate` computes per sample: a Taylor-predicted position, \
+        of 1 ms, 0.03 increments each on average, what `screwkit simulate` computes per \
+        sample: a Taylor-predicted position, \
         velocity and acceleration of every joint, body and point); the run's time divided by \
         its steps\n\
         These are the tasks of benches/solver.rs, from the same library code.\n\n\
@@ -816,6 +817,11 @@ pub struct BenchArgs {
     /// move them all, step drives the first and holds the others.
     #[arg(long = "input", value_name = "J,K", value_delimiter = ',')]
     pub input: Vec<String>,
+    /// The input increment of position and motion, V radians or metres (`0.5deg` allowed);
+    /// the step task's quintic travels 30 of them over 1000 steps [default: 0.01 rad for a
+    /// rotation, 0.001 m for a slide].
+    #[arg(long, value_name = "V", allow_hyphen_values = true)]
+    pub increment: Option<String>,
     /// Also write the rows as CSV into this file (columns in `--help` and docs/bench.md).
     #[arg(long, value_name = "OUT.csv")]
     pub csv: Option<PathBuf>,

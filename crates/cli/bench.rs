@@ -33,6 +33,7 @@ pub fn bench(a: BenchArgs) -> Result<(), CliError> {
         budget_s: a.budget,
         input: a.input.clone(),
         steps: a.steps,
+        increment: a.increment.clone(),
     };
     let plan = request.plan(|| {
         screwkit_api::load::graph_source(&a.graph.file, a.graph.closures.as_deref())

@@ -54,6 +54,9 @@ pub struct Request {
     pub input: Vec<String>,
     /// Steps of the step task's quintic (its time is per step).
     pub steps: usize,
+    /// `--increment V`: the input increment of position and motion (and the step's travel,
+    /// 30 of them over 1000 steps); None: 0.01 rad or 1 mm by the input's kind.
+    pub increment: Option<String>,
 }
 
 /// A checked benchmark: the file, the configurations and how each is timed.
@@ -74,6 +77,8 @@ pub struct Plan {
     pub steps: usize,
     /// The inputs (empty: the file's).
     pub input: Vec<String>,
+    /// The input increment (None: by the input's kind).
+    pub increment: Option<f64>,
 }
 
 impl Request {
@@ -100,6 +105,23 @@ impl Request {
                 "give --steps 1 or more (default 10)",
             ));
         }
+        let increment = match &self.increment {
+            Some(text) => {
+                let v = crate::simulate::value(
+                    text,
+                    "--increment",
+                    "give the input's increment in SI units or with a deg suffix, e.g. --increment 0.5deg",
+                )?;
+                if v == 0.0 {
+                    return Err(Error::input(
+                        "`--increment 0`: the inputs would not move",
+                        "give a small non-zero increment, e.g. --increment 0.01 (rad or m)",
+                    ));
+                }
+                Some(v)
+            }
+            None => None,
+        };
         let fixed = crate::load::param_overrides(&self.params)?;
         let source = source()?;
         let base = resolve(&source, &fixed)?;
@@ -121,6 +143,7 @@ impl Request {
             },
             steps: self.steps,
             input: self.input.clone(),
+            increment,
         };
         // The inputs, checked once on the file as it is (a varied size keeps its joints' names).
         let topology = Topology::new(&base);
@@ -281,6 +304,7 @@ impl Plan {
             topology: &topology,
             kinematics: &k,
             source: &self.source,
+            increment: self.increment,
         };
         for &task in &self.tasks {
             progress(Progress {

@@ -73,10 +73,11 @@ pub fn run(
     if names.is_empty() {
         return Err("the peer has none of these tasks (motion is screwkit's alone)".to_string());
     }
-    let (increment, travel) = match k.inputs.first() {
-        Some(&f) => (tasks::increment(k, f), tasks::travel(k, f)),
-        None => (0.0, 0.0),
+    let increment = match k.inputs.first() {
+        Some(&f) => tasks::increment(k, f, case.increment),
+        None => 0.0,
     };
+    let travel = tasks::travel(increment);
     let call = PeerCall {
         args: vec![
             "-".to_string(),

@@ -5,7 +5,7 @@
 //!   the kinematics' `options.par`: one thread as every command, unless the caller sets more);
 //!   loading the file and the topology are outside the clock.
 //! - [`Task::Position`]: one Newton corrector from the reference with every input moved by
-//!   [`increment`] (0.01 rad, or 1 % of the mechanism's length scale for a slide), on the
+//!   [`increment`] (0.01 rad, or 1 mm for a slide, unless the user gives one), on the
 //!   sparse solver, to the solver's conditioned residual; the sparse structure (symbolic
 //!   analysis) is built once outside the clock, as every solve after the first reuses it.
 //! - [`Task::Motion`]: velocity and acceleration (input rates 1, accelerations 0.5) at the
@@ -81,22 +81,29 @@ impl Task {
     }
 }
 
-/// The average input increment of one step of [`Task::Step`] is `travel`/1000, and
-/// [`Task::Position`] moves the inputs by this: 0.01 rad for a rotation, 1 % of the mechanism's
-/// length scale (the RMS distance of its joints from their centre) for a slide.
-pub fn increment(k: &Kinematics, input: FreedomId) -> f64 {
-    let s = &k.geometry.screws[input];
-    if s.w.norm() > 0.0 {
-        0.01
-    } else {
-        0.01 * k.model.length_scale
-    }
+/// [`Task::Position`]'s input increment for a rotation (rad), as benches/solver.rs's ring.
+pub const ROTATION_INCREMENT: f64 = 0.01;
+/// The same for a slide (m), as benches/solver.rs's lazy tongs: a fixed length, since a
+/// mechanism's overall size (a chain of a thousand cells) says nothing of its input's stroke.
+pub const SLIDE_INCREMENT: f64 = 0.001;
+
+/// The increment [`Task::Position`] moves the inputs by: `given` when the user gave one, else
+/// [`ROTATION_INCREMENT`] for a rotation (a screw with an angular part) and
+/// [`SLIDE_INCREMENT`] for a slide.
+pub fn increment(k: &Kinematics, input: FreedomId, given: Option<f64>) -> f64 {
+    given.unwrap_or_else(|| {
+        if k.geometry.screws[input].w.norm() > 0.0 {
+            ROTATION_INCREMENT
+        } else {
+            SLIDE_INCREMENT
+        }
+    })
 }
 
 /// The quintic's travel over 1000 steps: 30 increments (0.3 rad for a rotation), as the
-/// peers' `trajectory1000`.
-pub fn travel(k: &Kinematics, input: FreedomId) -> f64 {
-    30.0 * increment(k, input)
+/// peers' `trajectory1000`; [`Task::Step`]'s steps move the input by `travel`/1000 on average.
+pub fn travel(increment: f64) -> f64 {
+    30.0 * increment
 }
 
 /// One configuration, ready: the mechanism, its topology and kinematics with the inputs chosen.
@@ -109,6 +116,8 @@ pub struct Case<'a> {
     pub kinematics: &'a Kinematics,
     /// The file, for messages.
     pub source: &'a Source,
+    /// The input increment the user gave (None: by the first input's kind, [`increment`]).
+    pub increment: Option<f64>,
 }
 
 /// A task prepared outside the clock: [`Prepared::run`] is one timed run.
@@ -173,7 +182,7 @@ impl<'a> Case<'a> {
                 "name the driven joint with --input J, or time mobility alone with --task mobility",
             )
         })?;
-        Ok(increment(k, *first))
+        Ok(increment(k, *first, self.increment))
     }
 
     /// The reference with every input moved by the increment.
@@ -205,13 +214,13 @@ impl<'a> Case<'a> {
                 Prepared::Motion { case: self, q }
             }
             Task::Step => {
-                self.increment()?;
+                let d = self.increment()?;
                 let first = k.inputs[0];
                 let steps = steps.max(1);
                 let spec = TrajectorySpec {
                     input: k.model.freedoms[first].label.clone(),
                     from: 0.0,
-                    to: travel(k, first) * steps as f64 / 1000.0,
+                    to: travel(d) * steps as f64 / 1000.0,
                     duration: steps as f64 / 1000.0,
                     steps,
                     profile: Profile::Quintic,

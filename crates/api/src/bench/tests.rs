@@ -11,6 +11,7 @@ fn request(vary: Option<&str>, tasks: &[&str]) -> Request {
         budget_s: 5.0,
         input: Vec::new(),
         steps: 3,
+        increment: None,
     }
 }
 
