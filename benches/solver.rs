@@ -21,7 +21,9 @@
 //!   acceleration of every joint, body and point ([`Trajectory::run`], what `screwkit
 //!   simulate` computes before writing CSV), up to 200 ring units and 1,000 chain cells;
 //! - `trajectory10`: 10 steps with the same average input increment, at every size: the cost
-//!   per step up to 50,000 joints;
+//!   per step up to 50,000 joints (the first steps, from rest, are path following's);
+//! - `step`: 10 interior time steps of the ring's 1,000-step motion at 500, 5,000 and 50,000
+//!   joints ([`Kinematics::time_step_in`] in one workspace): the step's own cost per joint;
 //! - `dynamics`: `trajectory10` on the ring up to 48 units, `kinematics` alone and
 //!   `with-dynamics` (each sample's drive force and energies, [`InverseDynamics::at`], what
 //!   `screwkit simulate --dynamics` adds): the ratio is the cost of the inverse dynamics.
@@ -36,7 +38,7 @@ use screwkit_kinematics::SparseStructure;
 use screwkit_kinematics::engine;
 use screwkit_kinematics::{
     DEFAULT_RANK_TOLERANCE, InverseDynamics, Kinematics, MassModel, MassProperties, Mobility, Par,
-    Profile, Trajectory, TrajectorySpec,
+    Profile, StepFrom, Trajectory, TrajectorySpec,
 };
 use std::hint::black_box;
 use std::time::Duration;
@@ -212,6 +214,67 @@ fn bench_trajectory_steps(c: &mut Criterion) {
     run_trajectory(c, "trajectory10", 10, |f| f.motion_max);
 }
 
+/// Interior samples of the 1,000-step motion at which `step` starts, and how many it takes.
+const STEP_FROM: usize = 100;
+const STEP_COUNT: usize = 10;
+
+/// `step`: 10 consecutive time steps in the middle of the ring's 1,000-step motion
+/// ([`Kinematics::time_step_in`] from sample 100's state, one workspace), without the
+/// approach and the steps from rest that path following takes: the cost per step that
+/// `trajectory1000` is made of, at 500, 5,000 and 50,000 joints (the flat-cost claim of
+/// benches/README.md divides it by the joints).
+fn bench_step(c: &mut Criterion) {
+    let mut g = configure(c, "step");
+    let f = &FAMILIES[0];
+    for &n in [20, 200, 2000]
+        .iter()
+        .filter(|&&n| (f.joints)(n) <= max_joints())
+    {
+        let (_, k) = mechanism(f, n);
+        let spec = TrajectorySpec {
+            input: k.model.freedoms[k.inputs[0]].label.clone(),
+            from: 0.0,
+            to: f.travel,
+            duration: 1.0,
+            steps: 1000,
+            profile: Profile::Quintic,
+        };
+        let traj = Trajectory::new(&k, spec).expect("valid trajectory");
+        let start = traj
+            .samples()
+            .nth(STEP_FROM)
+            .expect("a sample")
+            .expect("the motion runs");
+        let k = traj.kinematics();
+        let mut workspace = k.step_workspace();
+        g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
+            b.iter(|| {
+                let (mut q, mut qd, mut qdd, mut t) = (
+                    start.state.q.clone(),
+                    start.state.qd.clone(),
+                    start.state.qdd.clone(),
+                    start.t,
+                );
+                for i in STEP_FROM + 1..=STEP_FROM + STEP_COUNT {
+                    let (_, input) = traj.input_at(i);
+                    let from = StepFrom {
+                        q: &q,
+                        qd: &qd,
+                        qdd: &qdd,
+                        dt: traj.time(i) - t,
+                    };
+                    let (_, s) = k
+                        .time_step_in(&mut workspace, from, &[input[0]], &[input[1]], &[input[2]])
+                        .expect("steps");
+                    (q, qd, qdd, t) = (s.q, s.qd, s.qdd, traj.time(i));
+                }
+                black_box(q)
+            })
+        });
+    }
+    g.finish();
+}
+
 /// Every body 1 kg at its first anchor with a small spherical inertia, gravity along −z: the
 /// cost of the inverse dynamics does not depend on the numbers.
 fn unit_masses(m: &screwkit_graph::Mechanism) -> InverseDynamics {
@@ -272,6 +335,7 @@ criterion_group!(
     bench_position,
     bench_motion,
     bench_trajectory_steps,
+    bench_step,
     bench_trajectory
 );
 criterion_main!(benches);

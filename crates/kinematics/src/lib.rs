@@ -43,6 +43,7 @@ mod solve;
 mod sparse;
 mod sparse_rank;
 mod step;
+mod step_workspace;
 mod study;
 pub mod trajectory;
 pub mod view_frames;
@@ -69,8 +70,8 @@ pub use self_stress::SelfStress;
 pub use sensitivity::{PointSensitivity, Sensitivity, dual_geometry, param_names};
 pub use singular::{Branch, FiniteMobility, SingularOptions};
 pub use solve::{Engine, Kinematics, SPARSE_FROM_FREEDOMS};
-pub use sparse::{QR_MEMORY, QR_TRIGGER, SparseFailure, SparseStructure};
-pub use step::StepFrom;
+pub use sparse::{NumericFactor, QR_MEMORY, QR_TRIGGER, SparseFailure, SparseStructure};
+pub use step::{StepFrom, StepWorkspace};
 pub use study::{ReferenceStudy, StudyOptions};
 pub use trajectory::{
     InvalidTrajectory, Profile, ProfileValue, Sample, SimulationError, Trajectory, TrajectorySpec,

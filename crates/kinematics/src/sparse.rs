@@ -798,5 +798,8 @@ fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+mod reuse;
+pub use reuse::NumericFactor;
+
 #[cfg(test)]
 mod tests;

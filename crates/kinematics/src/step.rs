@@ -20,10 +20,14 @@
 //! previous sample's while the input keeps its direction. Every number it returns satisfies
 //! the same tolerances as path following's; `tests/step.rs` compares the two on the graphs.
 
-use crate::engine::{self, CONSISTENCY_TOLERANCE};
+use crate::engine::{CONSISTENCY_TOLERANCE, MAX_CHORD_REFINEMENTS};
+use crate::model::KinematicModel;
 use crate::motion::MotionState;
-use crate::position::{Configuration, dist};
+use crate::position::{CONDITIONING_CUTOFF, Configuration, dist};
 use crate::solve::Kinematics;
+use crate::sparse::SparseStructure;
+pub use crate::step_workspace::StepWorkspace;
+use std::sync::Arc;
 
 /// Chord iterations a step may take before it is handed back to path following.
 pub const MAX_CHORD_ITERATIONS: usize = 8;
@@ -43,9 +47,24 @@ pub struct StepFrom<'a> {
 }
 
 impl Kinematics {
+    /// A workspace for time steps with the current inputs, or None off the sparse solver (or
+    /// where its structure cannot be built: path following then says why).
+    pub fn step_workspace(&self) -> Option<StepWorkspace> {
+        if !self.wants_sparse() {
+            return None;
+        }
+        StepWorkspace::new(
+            &self.model,
+            &self.geometry,
+            self.sparse_structure(),
+            self.inputs.clone(),
+        )
+        .ok()
+    }
+
     /// Position, velocity and acceleration at the input `targets`, `rates`, `accels`, one time
-    /// step after the state `from`: a Taylor-predicted chord step on one factorisation where it
-    /// is safe (see `crate::step`), else [`Kinematics::position_and_motion`] from `from.q`.
+    /// step after the state `from`: a Taylor-predicted chord step where it is safe (see
+    /// `crate::step`), else [`Kinematics::position_and_motion`] from `from.q`.
     pub fn time_step(
         &self,
         from: StepFrom<'_>,
@@ -53,16 +72,56 @@ impl Kinematics {
         rates: &[f64],
         accels: &[f64],
     ) -> Result<(Configuration, MotionState), crate::KinematicsError> {
-        if let Some(done) = self.chord_step(from, targets, rates, accels) {
+        self.time_step_in(&mut None, from, targets, rates, accels)
+    }
+
+    /// [`Kinematics::time_step`] in a workspace kept across the steps of a motion (made here
+    /// when `workspace` is None or was made for other inputs). The answer is the same as
+    /// with a fresh workspace, bit for bit: the factorisation it keeps is used only by the
+    /// step that starts from the very configuration it was made at.
+    pub fn time_step_in(
+        &self,
+        workspace: &mut Option<StepWorkspace>,
+        from: StepFrom<'_>,
+        targets: &[f64],
+        rates: &[f64],
+        accels: &[f64],
+    ) -> Result<(Configuration, MotionState), crate::KinematicsError> {
+        if !self.workspace_fits(workspace.as_ref()) {
+            *workspace = self.step_workspace();
+        }
+        if let Some(ws) = workspace.as_mut()
+            && let Some(done) = self.chord_step_in(ws, from, targets, rates, accels)
+        {
             return Ok(done);
         }
         self.position_and_motion(from.q, targets, rates, accels)
     }
 
-    /// The chord step alone: None where it does not apply or is not safe (then
-    /// [`Kinematics::time_step`] follows the path instead).
+    fn workspace_fits(&self, ws: Option<&StepWorkspace>) -> bool {
+        ws.is_some_and(|ws| {
+            ws.inputs == self.inputs && Arc::ptr_eq(&ws.structure, &self.sparse_structure())
+        })
+    }
+
+    /// The chord step alone, in a fresh workspace: None where it does not apply or is not
+    /// safe (then [`Kinematics::time_step`] follows the path instead).
     pub fn chord_step(
         &self,
+        from: StepFrom<'_>,
+        targets: &[f64],
+        rates: &[f64],
+        accels: &[f64],
+    ) -> Option<(Configuration, MotionState)> {
+        let mut ws = self.step_workspace()?;
+        self.chord_step_in(&mut ws, from, targets, rates, accels)
+    }
+
+    /// The chord step in `ws` (which must have been made for these inputs: see
+    /// [`Kinematics::time_step_in`]).
+    pub fn chord_step_in(
+        &self,
+        ws: &mut StepWorkspace,
         from: StepFrom<'_>,
         targets: &[f64],
         rates: &[f64],
@@ -72,7 +131,10 @@ impl Kinematics {
         let sizes_fit = from.q.len() == n
             && from.qd.len() == n
             && from.qdd.len() == n
-            && targets.len() == self.inputs.len();
+            && targets.len() == self.inputs.len()
+            && rates.len() == self.inputs.len()
+            && accels.len() == self.inputs.len()
+            && ws.inputs == self.inputs;
         if !(sizes_fit && from.dt.is_finite() && from.dt > 0.0 && self.wants_sparse()) {
             return None;
         }
@@ -84,80 +146,57 @@ impl Kinematics {
         if span.is_nan() || span > self.options.max_step {
             return None;
         }
-        let structure = self.sparse_structure();
+        let structure = ws.structure.clone();
         let st = structure.as_ref().as_ref().ok()?;
-        let h = from.dt;
-        let mut q: Vec<f64> = (0..n)
-            .map(|f| from.q[f] + h * (from.qd[f] + 0.5 * h * from.qdd[f]))
-            .collect();
-        for (k, &f) in self.inputs.iter().enumerate() {
-            q[f] = targets[k];
+        let (model, geo) = (&self.model, &self.geometry);
+        // The chord matrix: the factorisation at the step's start, which the previous step
+        // made at its own end (or made here when the motion starts or was handed back).
+        if !(ws.factor.is_valid() && ws.factor_at == from.q) {
+            ws.evaluate(model, geo, from.q, true);
+            ws.factor.refactor(st, &mut ws.columns).ok()?;
+            ws.factor_at.clear();
+            ws.factor_at.extend_from_slice(from.q);
         }
-        if !q.iter().all(|x| x.is_finite()) {
+        let h = from.dt;
+        for (f, q) in ws.q.iter_mut().enumerate() {
+            *q = from.q[f] + h * (from.qd[f] + 0.5 * h * from.qdd[f]);
+        }
+        for (k, &f) in self.inputs.iter().enumerate() {
+            ws.q[f] = targets[k];
+        }
+        if !ws.q.iter().all(|x| x.is_finite()) {
             return None;
         }
-        let predicted = q.clone();
-        let mut state = engine::evaluate(&self.model, &self.geometry, &q);
-        let factor = st.factor(&state.columns).ok()?;
-        let zeros = vec![0.0; n];
-        let chord = |q: &mut Vec<f64>, residual: &[[f64; 6]]| {
-            let minus_r: Vec<[f64; 6]> = residual.iter().map(|r| r.map(|x| -x)).collect();
-            let (x, _) = factor.solve(&factor.rhs(Some(&minus_r), &zeros), 1e-300);
-            for (u, &f) in st.unknown_freedoms.iter().enumerate() {
-                q[f] += x[u];
-            }
-        };
-        let mut last = f64::INFINITY;
-        let mut iterations = 0;
-        loop {
-            let norm = state.norm;
-            if !norm.is_finite() || norm > 0.5 * last || iterations > MAX_CHORD_ITERATIONS {
-                return None;
-            }
-            if norm <= self.options.tolerance {
-                // One more correction takes the residual to roundoff, as Newton's polish does.
-                if norm > 1e-15 {
-                    chord(&mut q, &state.residual);
-                    state = engine::evaluate(&self.model, &self.geometry, &q);
-                }
-                break;
-            }
-            last = norm;
-            chord(&mut q, &state.residual);
-            state = engine::evaluate(&self.model, &self.geometry, &q);
-            iterations += 1;
-        }
+        ws.predicted.copy_from_slice(&ws.q);
+        let iterations = self.chord_iterations(ws, st)?;
         // The branch test of path following: a correction much larger than the step itself
         // has left the branch the motion is on.
-        if dist(&q, &predicted) > 0.5 * dist(&predicted, from.q) + 1e-9 {
+        if dist(&ws.q, &ws.predicted) > 0.5 * dist(&ws.predicted, from.q) + 1e-9 {
             return None;
         }
-        let residual = state.raw_norm;
-        // The rates from x = 0 by chord corrections on the prediction's factorisation against
-        // the columns at q: the factorisation's own rows are O(h³) off, which a direct solve
-        // with them would carry into the rates.
-        let known = |values: &[f64]| {
-            let mut v = vec![0.0; n];
-            for (k, &f) in self.inputs.iter().enumerate() {
-                v[f] = values[k];
-            }
-            v
-        };
-        let solve = |per_loop: Option<&[[f64; 6]]>, known: Vec<f64>, floor: f64| {
-            let floor = known.iter().fold(floor, |a, v| a.max(v.abs())).max(1e-300);
-            let mut x = known;
-            let (residual, rhs) =
-                engine::refine(st, &factor, &self.model, &state, per_loop, &mut x);
-            let consistent = residual <= CONSISTENCY_TOLERANCE * rhs.max(floor);
-            (consistent && x.iter().all(|v| v.is_finite())).then_some(x)
-        };
-        let qd = solve(None, known(rates), 0.0)?;
-        let minus_bias: Vec<[f64; 6]> = engine::local_bias(&self.model, &state.local, &qd)
-            .iter()
-            .map(|b| b.map(|x| -x))
-            .collect();
-        let floor = engine::bracket_scale(&self.model, &state, &qd);
-        let qdd = solve(Some(&minus_bias), known(accels), floor)?;
+        let residual = ws.evaluate_iterate(model, geo, true).raw_norm;
+        // The factorisation at the converged configuration: exact for this step's rates, and
+        // the next step's chord matrix. A non-positive pivot is a singular configuration.
+        ws.factor.invalidate();
+        ws.factor.refactor(st, &mut ws.columns).ok()?;
+        ws.factor_at.clear();
+        ws.factor_at.extend_from_slice(&ws.q);
+        // Nearly dependent passive columns (an idle spin, a singular configuration): the rates
+        // are path following's to decide, as the dense solver's conditioning cutoff does.
+        if ws
+            .factor
+            .pivot_ratio(st)
+            .is_some_and(|r| r.is_nan() || r < CONDITIONING_CUTOFF)
+        {
+            return None;
+        }
+        let qd = rate_solve(ws, st, model, &self.inputs, None, rates, 0.0)?;
+        minus_bias(model, &ws.local, &qd, &mut ws.bias);
+        let floor = bracket_scale(model, &ws.factor.columns, &qd);
+        let bias = std::mem::take(&mut ws.bias);
+        let qdd = rate_solve(ws, st, model, &self.inputs, Some(&bias), accels, floor);
+        ws.bias = bias;
+        let qdd = qdd?;
         // Rates that turn back while the input keeps its direction: a fold or a crossing that
         // path following must look at.
         let same_direction = (self.inputs.first().zip(rates.first()))
@@ -165,7 +204,8 @@ impl Kinematics {
         if same_direction && dot(&qd, from.qd) <= 0.0 {
             return None;
         }
-        let motion = self.bodies_and_points(&q, &qd, &qdd);
+        let q = ws.q.clone();
+        let motion = ws.motion(model, geo, q.clone(), qd, qdd);
         let config = Configuration {
             q,
             residual,
@@ -176,6 +216,196 @@ impl Kinematics {
         };
         Some((config, motion))
     }
+
+    /// Chord iterations from the prediction in `ws.q` on the factorisation in `ws` until the
+    /// loops close to the tolerance, then one more to roundoff; the number taken, or None
+    /// when they do not contract (each residual at most half the previous one).
+    fn chord_iterations(&self, ws: &mut StepWorkspace, st: &SparseStructure) -> Option<usize> {
+        let mut last = f64::INFINITY;
+        let mut iterations = 0;
+        loop {
+            let norm = ws.evaluate_iterate(&self.model, &self.geometry, false).norm;
+            if !norm.is_finite() || norm > 0.5 * last || iterations > MAX_CHORD_ITERATIONS {
+                return None;
+            }
+            if norm <= self.options.tolerance {
+                // One more correction takes the residual to roundoff, as Newton's polish does.
+                if norm > 1e-15 {
+                    chord(ws, st);
+                }
+                return Some(iterations);
+            }
+            last = norm;
+            chord(ws, st);
+            iterations += 1;
+        }
+    }
+}
+
+/// One chord correction of `ws.q` against the residuals in `ws.residual`.
+fn chord(ws: &mut StepWorkspace, st: &SparseStructure) {
+    for (b, r) in ws.loop_a.iter_mut().zip(&ws.residual) {
+        *b = r.map(|x| -x);
+    }
+    st.loop_rhs_into(&ws.loop_a, &mut ws.block_rhs);
+    ws.factor.normal_solve(st, &ws.block_rhs, &mut ws.unknowns);
+    for (u, &f) in st.unknown_freedoms.iter().enumerate() {
+        ws.q[f] += ws.unknowns[u];
+    }
+}
+
+/// The rates (or accelerations) with the inputs' `values` and the loop-level right-hand side
+/// `per_loop` (zero when None): from x = 0 on the passive freedoms by corrections on the
+/// factorisation at this configuration (see [`refine`]), if consistent and finite.
+fn rate_solve(
+    ws: &mut StepWorkspace,
+    st: &SparseStructure,
+    model: &KinematicModel,
+    inputs: &[screwkit_graph::FreedomId],
+    per_loop: Option<&[[f64; 6]]>,
+    values: &[f64],
+    floor: f64,
+) -> Option<Vec<f64>> {
+    let mut x = vec![0.0; model.freedom_count()];
+    for (k, &f) in inputs.iter().enumerate() {
+        x[f] = values[k];
+    }
+    let floor = values.iter().fold(floor, |a, v| a.max(v.abs())).max(1e-300);
+    let (residual, rhs) = refine(ws, st, model, per_loop, &mut x);
+    let consistent = residual <= CONSISTENCY_TOLERANCE * rhs.max(floor);
+    (consistent && x.iter().all(|v| v.is_finite())).then_some(x)
+}
+
+/// [`crate::engine::refine`] on the workspace's factorisation: corrections of `x` by the
+/// residual of the rate equations on the exact rows (the factor's own columns), each one pair
+/// of triangular solves, while they lower that residual; the 2-norms of the residual left
+/// and of the right-hand side. From x = 0 the first correction is the normal-equations solve
+/// and each further one a step of the corrected semi-normal equations, so this is
+/// `SparseFactor::solve`'s refinement with the convergence measured on the loop rows.
+fn refine(
+    ws: &mut StepWorkspace,
+    st: &SparseStructure,
+    model: &KinematicModel,
+    per_loop: Option<&[[f64; 6]]>,
+    x: &mut [f64],
+) -> (f64, f64) {
+    let known = Some(st.unknown_of_freedoms());
+    let rhs_norm = rate_residual(
+        model,
+        &ws.factor.columns,
+        per_loop,
+        x,
+        known,
+        &mut ws.loop_a,
+    );
+    let mut r_norm = rate_residual(model, &ws.factor.columns, per_loop, x, None, &mut ws.loop_a);
+    let mut previous = f64::INFINITY;
+    for _ in 0..MAX_RATE_CORRECTIONS {
+        st.loop_rhs_into(&ws.loop_a, &mut ws.block_rhs);
+        ws.factor.normal_solve(st, &ws.block_rhs, &mut ws.unknowns);
+        ws.trial.copy_from_slice(x);
+        let mut size = 0.0f64;
+        let mut scale = 0.0f64;
+        for (u, &f) in st.unknown_freedoms.iter().enumerate() {
+            ws.trial[f] += ws.unknowns[u];
+            size = size.max(ws.unknowns[u].abs());
+            scale = scale.max(ws.trial[f].abs());
+        }
+        let trial_norm = rate_residual(
+            model,
+            &ws.factor.columns,
+            per_loop,
+            &ws.trial,
+            None,
+            &mut ws.loop_b,
+        );
+        // (NaN compares false: not taken either.)
+        if trial_norm.partial_cmp(&r_norm) != Some(std::cmp::Ordering::Less) {
+            break;
+        }
+        x.copy_from_slice(&ws.trial);
+        std::mem::swap(&mut ws.loop_a, &mut ws.loop_b);
+        r_norm = trial_norm;
+        if size <= 1e-15 * scale || size >= 0.5 * previous {
+            break;
+        }
+        previous = size;
+    }
+    (r_norm, rhs_norm)
+}
+
+/// The loop-level residual `per_loop` − Σ_t c_t x_(f_t) of the rate equations into `out`, and
+/// its 2-norm; with `known_only` (the structure's unknown of each freedom) the known
+/// freedoms' terms alone, i.e. the right-hand side. The blocks' auxiliary unknowns telescope
+/// out of the sum over a loop, so no auxiliary values are needed.
+fn rate_residual(
+    model: &KinematicModel,
+    columns: &[[f64; 6]],
+    per_loop: Option<&[[f64; 6]]>,
+    x: &[f64],
+    known_only: Option<&[u32]>,
+    out: &mut [[f64; 6]],
+) -> f64 {
+    let mut t = 0;
+    let mut sum = 0.0;
+    for (l, factors) in model.loops.iter().enumerate() {
+        let mut r = per_loop.map_or([0.0; 6], |v| v[l]);
+        for f in factors {
+            if known_only.is_none_or(|u| u[f.freedom] == SparseStructure::KNOWN) {
+                let xf = x[f.freedom];
+                for (o, c) in r.iter_mut().zip(&columns[t]) {
+                    *o -= c * xf;
+                }
+            }
+            t += 1;
+        }
+        sum += r.iter().map(|v| v * v).sum::<f64>();
+        out[l] = r;
+    }
+    sum.sqrt()
+}
+
+/// Corrections of a rate solve, at most: the first is the solve itself, the rest the
+/// refinement of the corrected semi-normal equations and the chord corrections of
+/// [`crate::engine::refine`] together.
+pub const MAX_RATE_CORRECTIONS: usize = 2 + MAX_CHORD_REFINEMENTS + 2;
+
+/// −(the Lie-bracket bias) of every loop, conditioned, into `out`: [`crate::engine::local_bias`].
+fn minus_bias(
+    model: &KinematicModel,
+    local: &[screwkit_screw::Twist<f64>],
+    qd: &[f64],
+    out: &mut Vec<[f64; 6]>,
+) {
+    out.clear();
+    let mut t = 0;
+    for factors in &model.loops {
+        let mut running = screwkit_screw::Twist::zero();
+        let mut bias = screwkit_screw::Twist::zero();
+        for f in factors {
+            let s = local[t].scale(qd[f.freedom]);
+            bias += running.bracket(&s);
+            running += s;
+            t += 1;
+        }
+        let b = crate::closure::condition(&bias, &model.center, model.length_scale);
+        out.push(b.map(|x| -x));
+    }
+}
+
+/// [`crate::engine::bracket_scale`] from the columns alone.
+fn bracket_scale(model: &KinematicModel, columns: &[[f64; 6]], qd: &[f64]) -> f64 {
+    let mut t = 0;
+    let mut scale = 0.0f64;
+    for factors in &model.loops {
+        let mut s = 0.0;
+        for f in factors {
+            s += columns[t].iter().map(|x| x * x).sum::<f64>().sqrt() * qd[f.freedom].abs();
+            t += 1;
+        }
+        scale = scale.max(s * s);
+    }
+    scale
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

@@ -22,7 +22,7 @@ use crate::error::KinematicsError;
 use crate::motion::MotionState;
 use crate::position::Configuration;
 use crate::solve::Kinematics;
-use crate::step::StepFrom;
+use crate::step::{StepFrom, StepWorkspace};
 use screwkit_graph::FreedomId;
 use std::borrow::Cow;
 use std::f64::consts::PI;
@@ -534,6 +534,7 @@ impl<'k> Trajectory<'k> {
             trajectory: self,
             next: 0,
             previous: None,
+            workspace: None,
             done: false,
         }
     }
@@ -587,14 +588,22 @@ impl<'k> Trajectory<'k> {
         Ok(c.q)
     }
 
-    fn sample(&self, index: usize, from: &Previous) -> Result<Sample, SampleError> {
+    fn sample(
+        &self,
+        index: usize,
+        from: &Previous,
+        workspace: &mut Option<StepWorkspace>,
+    ) -> Result<Sample, SampleError> {
         let (profile, input) = self.input_at(index);
         let t = self.time(index);
-        let step = from.motion.as_ref().map(|(t0, qd, qdd)| StepFrom {
-            q: &from.q,
-            qd,
-            qdd,
-            dt: t - t0,
+        let step = from.motion.as_ref().map(|(t0, qd, qdd)| {
+            let from = StepFrom {
+                q: &from.q,
+                qd,
+                qdd,
+                dt: t - t0,
+            };
+            (from, &mut *workspace)
         });
         self.solve(index, t, profile, input, &from.q, step)
             .map_err(|cause| self.fail(index, input[0], false, cause))
@@ -623,7 +632,7 @@ impl<'k> Trajectory<'k> {
         profile: ProfileValue,
         input: [f64; 3],
         from_q: &[f64],
-        step: Option<StepFrom<'_>>,
+        step: Option<(StepFrom<'_>, &mut Option<StepWorkspace>)>,
     ) -> Result<Sample, StepFailure> {
         let k = self.kinematics();
         let n = k.inputs.len();
@@ -634,7 +643,7 @@ impl<'k> Trajectory<'k> {
         // From a previous sample's full state, a time step (which hands back to path
         // following from `from_q` wherever it does not apply).
         let solved = match step {
-            Some(from) => k.time_step(from, &targets, &rates, &accels),
+            Some((from, workspace)) => k.time_step_in(workspace, from, &targets, &rates, &accels),
             None => k.position_and_motion(from_q, &targets, &rates, &accels),
         };
         let (config, state) = match solved {
@@ -703,6 +712,8 @@ pub struct Samples<'a, 'k> {
     next: usize,
     /// What the next sample continues from (`None` before the approach).
     previous: Option<Previous>,
+    /// The time steps' buffers and factorisation, kept from one sample to the next.
+    workspace: Option<StepWorkspace>,
     done: bool,
 }
 
@@ -730,7 +741,10 @@ impl Iterator for Samples<'_, '_> {
                 }
             },
         };
-        match self.trajectory.sample(self.next, &from) {
+        match self
+            .trajectory
+            .sample(self.next, &from, &mut self.workspace)
+        {
             Ok(s) => {
                 self.previous = Some(Previous {
                     q: s.state.q.clone(),

@@ -384,3 +384,41 @@ fn sparse_rates_of_dependent_inputs_are_inconsistent() {
     }
     assert!(!factor.qr_refused());
 }
+
+/// The reusable factorisation's direct triangular sweeps (its simplicial layout read off
+/// faer's symbolic analysis, with the fill-reducing permutation) solve the normal equations
+/// as faer's own solve does, to roundoff: on the four-bar (one block), the Bennett linkage
+/// (dependent rows) and a ring whose long loop is segmented (auxiliary unknowns).
+#[test]
+fn the_direct_sweeps_solve_as_faer_does() {
+    for (file, params) in [
+        ("four-bar.toml", &[][..]),
+        ("bennett.toml", &[][..]),
+        ("tsdam-ring.toml", &["units=12"][..]),
+    ] {
+        let k = kinematics(file, params);
+        let passive: Vec<usize> = (0..k.model.freedom_count())
+            .filter(|&f| !k.inputs.contains(&screwkit_graph::FreedomId::new(f)))
+            .collect();
+        let st = SparseStructure::new(&k.model, &passive).unwrap();
+        let state = screwkit_kinematics::engine::evaluate(&k.model, &k.geometry, &k.reference());
+        let mut factor = st.numeric_factor().unwrap();
+        let mut columns = state.columns.clone();
+        factor.refactor(&st, &mut columns).unwrap();
+        let mut next = screwkit_test_support::noise(7);
+        let y: Vec<f64> = (0..st.unknowns).map(|_| next()).collect();
+        let (mut direct, mut by_faer) = (y.clone(), y.clone());
+        factor.solve_normal_in_place(&st, &mut direct);
+        factor.solve_normal_in_place_by_faer(&st, &mut by_faer);
+        let scale = by_faer.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let d = direct
+            .iter()
+            .zip(&by_faer)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(d <= 1e-12 * scale, "{file}: {d:e} of {scale:e}");
+        assert!(
+            st.simplicial(),
+            "{file}: the direct sweeps were not exercised"
+        );
+    }
+}

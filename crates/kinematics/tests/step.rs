@@ -6,7 +6,7 @@
 //! 1e-9 relative to each vector's largest entry (or 1, whichever is larger).
 
 use screwkit_kinematics::{Engine, Kinematics, Profile, StepFrom, Trajectory, TrajectorySpec};
-use screwkit_test_support::kinematics;
+use screwkit_test_support::{graph_files, kinematics, load_graph};
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
@@ -57,6 +57,11 @@ fn compare(k: &Kinematics, input: &str, to: f64, steps: usize, profile: Profile)
         };
         taken += 1;
         let at = format!("{name}: sample {}", s.index);
+        // The run keeps one workspace (and the factorisation of each step's end) across its
+        // steps; the answer is the fresh workspace's, bit for bit.
+        assert_eq!(s.state.q, state.q, "{at}: the run's q");
+        assert_eq!(s.state.qd, state.qd, "{at}: the run's qd");
+        assert_eq!(s.state.qdd, state.qdd, "{at}: the run's qdd");
         assert!(config.sparse, "{at}");
         for (what, a, b) in [
             ("q", &state.q, &reference.q),
@@ -160,4 +165,101 @@ fn a_step_longer_than_one_continuation_step_is_handed_back() {
         .position_and_motion(&q, &[beyond], &[0.0], &[0.0])
         .unwrap();
     assert!(rel(&c.q, &r.q) < 1e-12);
+}
+
+/// Every graph in `graphs/` that a motion can drive along its first input (on the sparse
+/// solver, which the step needs): at every sample where the chord step is taken it agrees with
+/// path following from the previous sample to 1e-9 in q, q̇, q̈ and every point's and body's
+/// motion, and the run (one workspace across its steps) returns the fresh step's numbers
+/// exactly. A graph whose motion stops (a singular configuration on the way) is compared on
+/// the samples before it.
+#[test]
+fn every_graph_steps_as_path_following_does() {
+    let mut graphs_stepped = 0;
+    for file in graph_files() {
+        let m = load_graph(&file, &[]);
+        let Ok(mut k) = Kinematics::new(&m, &screwkit_graph::Topology::new(&m)) else {
+            continue;
+        };
+        let Some(&input) = k.inputs.first() else {
+            continue;
+        };
+        k.engine = Engine::Sparse;
+        let spec = TrajectorySpec {
+            input: k.model.freedoms[input].label.clone(),
+            from: 0.0,
+            to: 0.2,
+            duration: 1.0,
+            steps: 40,
+            profile: Profile::Cycloidal,
+        };
+        let Ok(traj) = Trajectory::new(&k, spec) else {
+            continue;
+        };
+        let samples = match traj.run(|_| {}) {
+            Ok(s) => s,
+            Err(e) => e.samples,
+        };
+        let kin = traj.kinematics();
+        let mut taken = 0;
+        for pair in samples.windows(2) {
+            let (prev, s) = (&pair[0], &pair[1]);
+            let from = StepFrom {
+                q: &prev.state.q,
+                qd: &prev.state.qd,
+                qdd: &prev.state.qdd,
+                dt: s.t - prev.t,
+            };
+            let (targets, rates, accels) = ([s.input[0]], [s.input[1]], [s.input[2]]);
+            let Some((_, state)) = kin.chord_step(from, &targets, &rates, &accels) else {
+                continue;
+            };
+            let at = format!("{file}: sample {}", s.index);
+            assert_eq!(s.state.q, state.q, "{at}: the run's q");
+            assert_eq!(s.state.qdd, state.qdd, "{at}: the run's qdd");
+            let Ok((_, reference)) =
+                kin.position_and_motion(&prev.state.q, &targets, &rates, &accels)
+            else {
+                panic!("{at}: the chord step was taken where path following fails");
+            };
+            taken += 1;
+            for (what, a, b) in [
+                ("q", &state.q, &reference.q),
+                ("qd", &state.qd, &reference.qd),
+                ("qdd", &state.qdd, &reference.qdd),
+            ] {
+                let d = rel(a, b);
+                assert!(d < 1e-9, "{at}: {what} differs by {d:e}");
+            }
+            for (p, r) in state.points.iter().zip(&reference.points) {
+                for (what, a, b) in [
+                    ("position", p.position, r.position),
+                    ("velocity", p.velocity, r.velocity),
+                    ("acceleration", p.acceleration, r.acceleration),
+                ] {
+                    let d = (a - b).norm() / b.norm().max(1.0);
+                    assert!(d < 1e-9, "{at}: a point's {what} differs by {d:e}");
+                }
+            }
+            for (p, r) in state.bodies.iter().zip(&reference.bodies) {
+                let pose = (p.pose.rotation - r.pose.rotation).abs().max()
+                    + (p.pose.translation - r.pose.translation).abs().max();
+                let twist = (p.twist - r.twist).to_vector().abs().max()
+                    / r.twist.to_vector().abs().max().max(1.0);
+                let accel = (p.acceleration - r.acceleration).to_vector().abs().max()
+                    / r.acceleration.to_vector().abs().max().max(1.0);
+                assert!(
+                    pose.max(twist).max(accel) < 1e-9,
+                    "{at}: a body's pose, twist or acceleration differs ({pose:e}, {twist:e}, {accel:e})"
+                );
+            }
+        }
+        if taken > 0 {
+            graphs_stepped += 1;
+        }
+    }
+    // 12 of the 24 take chord steps: the others start at a singular configuration, have more
+    // inputs than one drives, no loop (the pendulum), or an idle spin (the RSSR's coupler,
+    // handed back by the pivot test: path following's dense fallback sets its rate to zero).
+    assert!(graphs_stepped >= 12, "{graphs_stepped} graphs stepped");
 }
