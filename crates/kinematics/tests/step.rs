@@ -263,3 +263,71 @@ fn every_graph_steps_as_path_following_does() {
     // handed back by the pivot test: path following's dense fallback sets its rate to zero).
     assert!(graphs_stepped >= 12, "{graphs_stepped} graphs stepped");
 }
+
+/// Counts this thread's allocations (other tests of the binary run on other threads).
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+// SAFETY: every call is forwarded to the system allocator unchanged; the counter is a
+// const-initialised thread-local, which allocates nothing.
+unsafe impl std::alloc::GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { std::alloc::System.realloc(ptr, layout, size) }
+    }
+}
+
+#[global_allocator]
+static COUNTING: Counting = Counting;
+
+/// An interior step in a warm workspace allocates only what it returns: the configuration's
+/// q, and the state's q, q̇, q̈, bodies and points (six vectors); every buffer of the
+/// evaluations, the factorisation and the solves is the workspace's.
+#[test]
+fn an_interior_step_allocates_only_its_output() {
+    let k = kinematics("tsdam-ring.toml", &["units=4"]);
+    let spec = TrajectorySpec {
+        input: "O#1".to_string(),
+        from: 0.0,
+        to: 0.3,
+        duration: 1.0,
+        steps: 100,
+        profile: Profile::Quintic,
+    };
+    let traj = Trajectory::new(&k, spec).unwrap();
+    let samples: Vec<_> = traj.samples().take(52).map(Result::unwrap).collect();
+    let kin = traj.kinematics();
+    let mut ws = kin.step_workspace().expect("the ring is solved sparse");
+    let mut counts = Vec::new();
+    for pair in samples[48..].windows(2) {
+        let (prev, s) = (&pair[0], &pair[1]);
+        let from = StepFrom {
+            q: &prev.state.q,
+            qd: &prev.state.qd,
+            qdd: &prev.state.qdd,
+            dt: s.t - prev.t,
+        };
+        let (targets, rates, accels) = ([s.input[0]], [s.input[1]], [s.input[2]]);
+        let before = ALLOCATIONS.with(|c| c.get());
+        let stepped = kin.chord_step_in(&mut ws, from, &targets, &rates, &accels);
+        counts.push(ALLOCATIONS.with(|c| c.get()) - before);
+        let (_, state) = stepped.expect("an interior step is a chord step");
+        assert_eq!(state.q, s.state.q);
+    }
+    // The first step makes the factorisation at its start (its buffers exist already); the
+    // others reuse the previous step's. None allocates beyond its output.
+    assert!(
+        counts.iter().all(|&c| c <= 6),
+        "allocations per step: {counts:?}"
+    );
+}

@@ -32,17 +32,21 @@ pub struct NumericFactor {
     plan: Option<SimplicialPlan>,
     /// The permuted right-hand side of a solve.
     work: Vec<f64>,
+    /// L's values in the plan's order (diagonal first in each column).
+    ordered: Vec<f64>,
 }
 
-/// Where a simplicial factor's entries are: L's columns (faer's layout), the diagonal entry of
-/// each, and the fill-reducing permutation (P N Pᵀ = L Lᵀ, row i of the permuted system being
-/// row `forward[i]` of the original).
+/// Where a simplicial factor's entries are: L's columns in faer's layout, reordered so that
+/// each column's diagonal entry comes first (`order` maps the reordered entries to faer's),
+/// and the fill-reducing permutation (P N Pᵀ = L Lᵀ, row i of the permuted system being row
+/// `forward[i]` of the original).
 #[derive(Debug)]
 struct SimplicialPlan {
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
-    diagonal: Vec<usize>,
-    forward: Option<Vec<usize>>,
+    col_ptr: Vec<u32>,
+    row_idx: Vec<u32>,
+    /// For each entry of the reordered layout, its index in faer's values.
+    order: Vec<u32>,
+    forward: Option<Vec<u32>>,
 }
 
 impl SimplicialPlan {
@@ -51,52 +55,53 @@ impl SimplicialPlan {
         else {
             return None;
         };
-        let col_ptr: Vec<usize> = sym.col_ptr().iter().map(|&p| p as usize).collect();
-        let row_idx: Vec<usize> = sym.row_idx().iter().map(|&r| r as usize).collect();
-        let mut diagonal = Vec::with_capacity(s.unknowns);
+        let (col_ptr, rows) = (sym.col_ptr(), sym.row_idx());
+        let mut row_idx = Vec::with_capacity(rows.len());
+        let mut order = Vec::with_capacity(rows.len());
         for j in 0..s.unknowns {
-            let column = col_ptr[j]..col_ptr[j + 1];
+            let column = col_ptr[j] as usize..col_ptr[j + 1] as usize;
             // Lower triangular: the diagonal is stored and every other row is below it.
-            let at = column.clone().find(|&k| row_idx[k] == j)?;
-            if column.clone().any(|k| row_idx[k] < j) {
+            let at = column.clone().find(|&k| rows[k] as usize == j)?;
+            if column.clone().any(|k| (rows[k] as usize) < j) {
                 return None;
             }
-            diagonal.push(at);
+            order.push(at as u32);
+            row_idx.push(j as u32);
+            for k in column.filter(|&k| k != at) {
+                order.push(k as u32);
+                row_idx.push(rows[k]);
+            }
         }
-        let forward = s
-            .symbolic
-            .perm()
-            .map(|p| p.arrays().0.iter().map(|&i| i as usize).collect());
+        let forward = s.symbolic.perm().map(|p| p.arrays().0.to_vec());
         Some(Self {
-            col_ptr,
+            col_ptr: col_ptr.to_vec(),
             row_idx,
-            diagonal,
+            order,
             forward,
         })
     }
 
-    /// Solve L Lᵀ z = y in place (the permuted system).
+    /// Solve L Lᵀ z = y in place (the permuted system), with `l` the reordered values.
     fn solve_in_place(&self, l: &[f64], z: &mut [f64]) {
         let n = z.len();
+        let column = |j: usize| self.col_ptr[j] as usize..self.col_ptr[j + 1] as usize;
         for j in 0..n {
-            let d = self.diagonal[j];
-            let zj = z[j] / l[d];
+            let c = column(j);
+            let zj = z[j] / l[c.start];
             z[j] = zj;
-            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
-                if k != d {
-                    z[self.row_idx[k]] -= l[k] * zj;
-                }
+            let below = c.start + 1..c.end;
+            for (&r, &v) in self.row_idx[below.clone()].iter().zip(&l[below]) {
+                z[r as usize] -= v * zj;
             }
         }
         for j in (0..n).rev() {
-            let d = self.diagonal[j];
+            let c = column(j);
+            let below = c.start + 1..c.end;
             let mut zj = z[j];
-            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
-                if k != d {
-                    zj -= l[k] * z[self.row_idx[k]];
-                }
+            for (&r, &v) in self.row_idx[below.clone()].iter().zip(&l[below]) {
+                zj -= v * z[r as usize];
             }
-            z[j] = zj / l[d];
+            z[j] = zj / l[c.start];
         }
     }
 }
@@ -129,6 +134,7 @@ impl SparseStructure {
             valid: false,
             plan: SimplicialPlan::of(self),
             work: vec![0.0; self.unknowns],
+            ordered: vec![0.0; self.symbolic.len_val()],
         })
     }
 
@@ -235,6 +241,11 @@ impl NumericFactor {
                 Default::default(),
             )
             .map_err(|_| SparseFailure::NotPositiveDefinite)?;
+        if let Some(plan) = &self.plan {
+            for (o, &k) in self.ordered.iter_mut().zip(&plan.order) {
+                *o = self.l_values[k as usize];
+            }
+        }
         self.valid = true;
         Ok(())
     }
@@ -290,14 +301,14 @@ impl NumericFactor {
             match &plan.forward {
                 Some(forward) => {
                     for (w, &f) in self.work.iter_mut().zip(forward) {
-                        *w = y[f];
+                        *w = y[f as usize];
                     }
-                    plan.solve_in_place(&self.l_values, &mut self.work);
+                    plan.solve_in_place(&self.ordered, &mut self.work);
                     for (&w, &f) in self.work.iter().zip(forward) {
-                        y[f] = w;
+                        y[f as usize] = w;
                     }
                 }
-                None => plan.solve_in_place(&self.l_values, y),
+                None => plan.solve_in_place(&self.ordered, y),
             }
             return;
         }
