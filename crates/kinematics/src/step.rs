@@ -5,20 +5,57 @@
 //! per iteration). A time step knows more — the previous sample's exact rates q̇ and
 //! accelerations q̈ — so its predictor is the second-order Taylor expansion
 //! q(t + h) ≈ q + h q̇ + h²/2 q̈ (inputs set to their targets exactly), whose error is O(h³):
-//! a few 1e-9 rad at a millisecond step. From so close, one factorisation at the prediction
-//! serves everything: chord iterations (each a re-evaluation of the loop products and two
-//! triangular solves) close the loops to the tolerance and polish to roundoff, and the
-//! velocity and acceleration solves use it with chord corrections against the columns at the
-//! converged configuration ([`crate::engine::refine`]). One factorisation per step instead of
-//! three, and three evaluations of the loops instead of six.
+//! a few 1e-9 rad at a millisecond step. From so close, chord iterations on a factorisation
+//! O(h) away converge at once, and the step is:
+//! 1. chord iterations from the prediction on the factorisation at the step's start — the one
+//!    the previous step made at its own end, so a step inside a motion makes no factorisation
+//!    for them — each a residual-only evaluation of the loops (products and logarithms) and a
+//!    pair of triangular solves, to the closure tolerance and one more to roundoff;
+//! 2. one full evaluation at the converged configuration (columns, local screws) and one
+//!    factorisation there, exact for this step's velocity and acceleration solves (corrected
+//!    semi-normal equations measured on the exact rows) and the next step's chord matrix;
+//! 3. body and point motion from the same joint exponentials.
+//!
+//! Everything lives in a [`StepWorkspace`] made once per motion (`crate::step_workspace`): an
+//! interior step allocates only the vectors it returns (`tests/step.rs` counts them).
+//! Keeping one factorisation across many steps (modified Newton) was weighed and not taken:
+//! the rate solves would then need refinement against the stale factor, each correction
+//! contracting only by the distance travelled since, and two extra correction pairs for q̇ and
+//! q̈ cost more than the factorisation they save (see the bound below).
+//!
+//! **The bound** (the TSDAM ring at 20 units, `graphs/tsdam-ring.toml`: 500 freedoms, 181
+//! loops of 920 terms in all, 553 unknowns with the long loop's running sums, nnz(L) = 4,037
+//! with fill, simplicial; counted as multiplications plus additions):
+//! - joint exponentials, 500 × ≈ 90 (one sin/cos, Rodrigues) ≈ 45k; loop products,
+//!   920 × 66 ≈ 61k; logarithms and conditioning ≈ 10k: a residual evaluation ≈ 115k;
+//! - a full evaluation adds the local screws and columns, 920 × ≈ 100 ≈ 90k: ≈ 205k;
+//! - the factorisation: assembly ≈ 3,161 entries × 11 ≈ 35k, numeric Cholesky Σ c_j² ≈ 35k;
+//! - a solve pair 4 nnz(L) ≈ 16k plus Aᵀb ≈ 12k; a rate residual on the exact rows ≈ 11k;
+//!   the Lie-bracket bias ≈ 41k;
+//! - body and point motion: 320 poses, 500 world screws, twists and accelerations, 340
+//!   points ≈ 95k.
+//!
+//! An interior step of the 1,000-step motion takes (counted over its 997 interior samples) two
+//! residual evaluations and one full (≈ 435k), one factorisation (≈ 70k), 8–10 solve pairs
+//! (two chord corrections, the rest the rates') with 10–12 rate residuals (≈ 9 × 28k +
+//! 11 × 11k ≈ 370k), the bias (≈ 41k) and the motion (≈ 95k): about 10⁶ flops,
+//! not the 3×10⁵ of the issue's estimate, which counted the factorisation and solves but not
+//! the products of exponentials and the motion of every body and point. At a sustained
+//! 3–5 GFlop/s on one core (3×3 and 6-vector arithmetic, no wide SIMD) that is 0.2–0.33 ms a
+//! step, 200–330 ms for 1,000 steps; benches/README.md ("The trajectory step: bound and
+//! measurement") puts the measurement beside it.
 //!
 //! The step is taken only where it is safe, and otherwise handed back to path following
 //! (which then decides and explains): on the sparse solver only, an input increment within one
 //! continuation step (`max_step`), chord iterations that contract (each residual at most half
 //! the previous one), a correction small against the step (the branch test of path following,
-//! `|q − q_pred| ≤ ½|q_pred − q_prev|`), and velocities that do not turn back against the
-//! previous sample's while the input keeps its direction. Every number it returns satisfies
-//! the same tolerances as path following's; `tests/step.rs` compares the two on the graphs.
+//! `|q − q_pred| ≤ ½|q_pred − q_prev|`), a factorisation at the converged configuration whose
+//! pivot ratio min L_jj / max L_jj is at least [`CONDITIONING_CUTOFF`] (σ_min/σ_max is at most
+//! that ratio: an idle spin or a singular configuration is path following's to handle), and
+//! velocities that do not turn back against the previous sample's while the input keeps its
+//! direction. Every number it returns satisfies the same tolerances as path following's;
+//! `tests/step.rs` compares the two at every sample on every graph of `graphs/` a motion
+//! drives, to 1e-9.
 
 use crate::engine::{CONSISTENCY_TOLERANCE, MAX_CHORD_REFINEMENTS};
 use crate::model::KinematicModel;
