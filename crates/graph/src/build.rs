@@ -3,7 +3,7 @@
 //! a span to point at.
 
 use crate::error::{ErrorKind, GraphError, Result, Span};
-use crate::expr::{self, Expr, Func};
+use crate::expr::{self, Expr};
 use crate::ids::{BodyId, JointId};
 use crate::model::{Joint, JointKind, Mechanism, Param, Point, Vec3Expr};
 use crate::raw::{self, RawFile, RawJoint, RawModule, RawNumber, RawPoint, SNum, SStr, SVec};
@@ -12,8 +12,13 @@ use crate::topology;
 use serde_spanned::Spanned;
 use std::collections::{HashMap, HashSet};
 
+mod cyclic;
 mod dynamics;
+mod placement;
 mod structure;
+
+pub use cyclic::{CyclicLoad, CyclicRing, SYMMETRY_TOLERANCE, load_cyclic};
+use placement::{Placement, PlacementExprs, zero3};
 
 /// The most copies a module may have: far beyond any real structure, small enough that a typo
 /// (`count = "1e9"`) is an error rather than an out-of-memory.
@@ -94,94 +99,6 @@ fn toml_error(e: toml::de::Error) -> GraphError {
         err = err.at(span, label);
     }
     err
-}
-
-/// Where one copy of a module sits: p ↦ R (p − c) + c + t, all symbolic.
-#[derive(Clone)]
-struct Placement {
-    rotation: Option<[[Expr; 3]; 3]>,
-    center: Vec3Expr,
-    translation: Option<Vec3Expr>,
-}
-
-impl Placement {
-    fn identity() -> Self {
-        Self {
-            rotation: None,
-            center: zero3(),
-            translation: None,
-        }
-    }
-
-    fn vector(&self, v: Vec3Expr) -> Vec3Expr {
-        match &self.rotation {
-            None => v,
-            Some(r) => mat_vec(r, &v),
-        }
-    }
-
-    fn point(&self, p: Vec3Expr) -> Vec3Expr {
-        let rotated = match &self.rotation {
-            None => p,
-            Some(r) => {
-                let rel = sub3(&p, &self.center);
-                add3(&mat_vec(r, &rel), &self.center)
-            }
-        };
-        match &self.translation {
-            None => rotated,
-            Some(t) => add3(&rotated, t),
-        }
-    }
-}
-
-fn zero3() -> Vec3Expr {
-    [Expr::number(0.0), Expr::number(0.0), Expr::number(0.0)]
-}
-
-fn add3(a: &Vec3Expr, b: &Vec3Expr) -> Vec3Expr {
-    std::array::from_fn(|i| Expr::add(a[i].clone(), b[i].clone()))
-}
-
-fn sub3(a: &Vec3Expr, b: &Vec3Expr) -> Vec3Expr {
-    std::array::from_fn(|i| Expr::sub(a[i].clone(), b[i].clone()))
-}
-
-fn mat_vec(r: &[[Expr; 3]; 3], v: &Vec3Expr) -> Vec3Expr {
-    std::array::from_fn(|i| {
-        let mut acc = Expr::number(0.0);
-        for (rij, vj) in r[i].iter().zip(v) {
-            acc = Expr::add(acc, Expr::mul(rij.clone(), vj.clone()));
-        }
-        acc
-    })
-}
-
-/// Rodrigues' formula, symbolically: R = cos θ I + sin θ [u]× + (1 − cos θ) u uᵀ for unit u.
-fn rotation_matrix(axis: &Vec3Expr, angle: &Expr) -> [[Expr; 3]; 3] {
-    let u = crate::equations::normalize(axis);
-    let c = Expr::call(Func::Cos, vec![angle.clone()]);
-    let s = Expr::call(Func::Sin, vec![angle.clone()]);
-    let one_minus_c = Expr::sub(Expr::number(1.0), c.clone());
-    // [u]× rows: (0, −u3, u2), (u3, 0, −u1), (−u2, u1, 0)
-    let cross = |i: usize, j: usize| -> Expr {
-        match (i, j) {
-            (0, 1) => Expr::neg(u[2].clone()),
-            (0, 2) => u[1].clone(),
-            (1, 0) => u[2].clone(),
-            (1, 2) => Expr::neg(u[0].clone()),
-            (2, 0) => Expr::neg(u[1].clone()),
-            (2, 1) => u[0].clone(),
-            _ => Expr::number(0.0),
-        }
-    };
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            let diag = if i == j { c.clone() } else { Expr::number(0.0) };
-            let outer = Expr::mul(one_minus_c.clone(), Expr::mul(u[i].clone(), u[j].clone()));
-            Expr::add(Expr::add(diag, Expr::mul(s.clone(), cross(i, j))), outer)
-        })
-    })
 }
 
 /// Module-local variables: the copy number `k` (1-based, as in qualified ids) and the count `N`.
@@ -587,7 +504,9 @@ impl<'a> Builder<'a> {
 
     // ---------------------------------------------------------------- modules
 
-    fn expand_module(&mut self, m: &Spanned<RawModule>) -> Result<()> {
+    /// A module's id (for messages) and its number of copies, checked against
+    /// [`MAX_MODULE_COPIES`].
+    fn module_count<'m>(&self, m: &'m Spanned<RawModule>) -> Result<(&'m str, usize, Span)> {
         let span = m.span();
         let raw = m.get_ref();
         let module_id = raw.id.as_ref().map_or("module", |s| s.get_ref().as_str());
@@ -609,7 +528,13 @@ impl<'a> Builder<'a> {
             .at(count_raw.span(), "not a valid count")
             .help("use a positive whole number (or a param holding one)"));
         }
-        let n = count as usize;
+        Ok((module_id, count as usize, count_raw.span()))
+    }
+
+    fn expand_module(&mut self, m: &Spanned<RawModule>) -> Result<()> {
+        let span = m.span();
+        let raw = m.get_ref();
+        let (module_id, n, count_span) = self.module_count(m)?;
         // Checked before anything is expanded, so a file over the limit costs nothing.
         let per_copy = 1 + raw.joint.len() + raw.point.len() + raw.link.len();
         let total = self.joints.len() + self.points.len() + self.copies;
@@ -622,86 +547,17 @@ impl<'a> Builder<'a> {
                     n.saturating_mul(per_copy).saturating_add(total)
                 ),
             )
-            .at(count_raw.span(), "too many copies")
-            .help("analyse fewer copies (a smaller `count`, e.g. `--param n=…`); see \"Limits\" in docs/graph-format.md"));
+            .at(count_span, "too many copies")
+            .help("analyse fewer copies (a smaller `count`, e.g. `--param n=…`); `screwkit mobility` of a cyclically symmetric ring needs no expansion (\"Cyclic symmetry\" in docs/graph-format.md); see \"Limits\" there"));
         }
         self.copies += n;
         let cyclic = raw.cyclic.as_ref().is_some_and(|c| *c.get_ref());
         let shared: HashSet<String> = raw.shared.iter().map(|s| s.get_ref().clone()).collect();
 
-        let rotate_axis = raw
-            .rotate_axis
-            .as_ref()
-            .map(|v| self.expr3(v, "rotate_axis"))
-            .transpose()?;
-        let rotate_angle = raw
-            .rotate_angle
-            .as_ref()
-            .map(|a| self.expr(a))
-            .transpose()?;
-        let rotate_at = raw
-            .rotate_at
-            .as_ref()
-            .map(|v| self.expr3(v, "rotate_at"))
-            .transpose()?;
-        let translate = raw
-            .translate
-            .as_ref()
-            .map(|v| self.expr3(v, "translate"))
-            .transpose()?;
-        if rotate_angle.is_some() != rotate_axis.is_some() {
-            return Err(GraphError::new(
-                ErrorKind::BadModule,
-                format!("module `{module_id}`: `rotate_angle` and `rotate_axis` go together"),
-            )
-            .at(span, "this module")
-            .help("give both (e.g. rotate_axis = [0, 0, 1], rotate_angle = \"(k-1)*360deg/N\") or neither"));
-        }
-
-        let placement_of = |b: &Self, k: usize| -> Result<Placement> {
-            let locals = Locals { k, n };
-            let rotation = match (&rotate_axis, &rotate_angle) {
-                (Some(axis), Some(angle)) => {
-                    let a = b.eval3(axis, Some(locals))?;
-                    b.eval(angle, Some(locals))?;
-                    if !nonzero(&a) {
-                        let span = raw.rotate_axis.as_ref().map(|v| v.span()).unwrap_or(0..0);
-                        return Err(GraphError::new(
-                            ErrorKind::BadAxis,
-                            format!("module `{module_id}`: rotate_axis is zero"),
-                        )
-                        .at(span, "zero axis")
-                        .help("give a nonzero direction, e.g. [0, 0, 1]"));
-                    }
-                    let axis = axis.clone().map(|e| locals.substitute(&e));
-                    Some(rotation_matrix(&axis, &locals.substitute(angle)))
-                }
-                _ => None,
-            };
-            let center = match &rotate_at {
-                Some(c) => {
-                    b.eval3(c, Some(locals))?;
-                    c.clone().map(|e| locals.substitute(&e))
-                }
-                None => zero3(),
-            };
-            let translation = match &translate {
-                Some(t) => {
-                    b.eval3(t, Some(locals))?;
-                    Some(t.clone().map(|e| locals.substitute(&e)))
-                }
-                None => None,
-            };
-            Ok(Placement {
-                rotation,
-                center,
-                translation,
-            })
-        };
-
+        let placement = PlacementExprs::parse(self, raw, module_id, span)?;
         let mut placements = Vec::with_capacity(n);
         for k in 1..=n {
-            placements.push(placement_of(self, k)?);
+            placements.push(placement.of(self, module_id, k, n)?);
         }
         // Copy k's ids: its own (`link: false`) or the link joints' between k and k + 1.
         let copy_naming = |k: usize, link: bool| Naming {

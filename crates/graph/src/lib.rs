@@ -24,7 +24,7 @@ mod source;
 pub mod structure;
 mod topology;
 
-pub use build::{ParamOverride, load};
+pub use build::{CyclicLoad, CyclicRing, ParamOverride, load, load_cyclic};
 pub use dynamics::{BodyMass, DynamicsSpec, MassValues, inertia_tensor};
 pub use equations::LoopClosure;
 pub use error::{ErrorKind, GraphError, Span};

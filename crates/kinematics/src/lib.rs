@@ -24,6 +24,7 @@ mod branch;
 mod branch_study;
 mod closure;
 mod constraint;
+pub mod cyclic;
 pub mod dense;
 mod drive_sweep;
 pub mod dynamics;
@@ -51,6 +52,7 @@ pub use branch::{BranchDirection, BranchError, Departure};
 pub use branch_study::{BranchStudy, CountRow, LARGEST_COUNT, NamedBranch, module_count_param};
 pub use closure::residual_norm;
 pub use constraint::ConstraintMatrix;
+pub use cyclic::{CyclicSummary, FourierBlocks, cyclic_mobility};
 pub use drive_sweep::{DriveSample, DriveSweep};
 pub use dynamics::{
     DriveState, DynamicsError, InverseDynamics, MassModel, MassProperties, Reactions,

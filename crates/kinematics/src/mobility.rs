@@ -33,6 +33,10 @@ pub enum RankMethod {
     /// `crate::sparse_rank`).
     #[serde(rename = "sparse shift-invert")]
     SparseShiftInvert,
+    /// The singular values of the Fourier blocks of a cyclically symmetric ring (see
+    /// `crate::cyclic`): every block's, so the decision keeps its gap at any number of copies.
+    #[serde(rename = "cyclic Fourier blocks")]
+    CyclicFourier,
 }
 
 impl RankMethod {
@@ -41,6 +45,7 @@ impl RankMethod {
         match self {
             RankMethod::DenseSvd => "dense SVD",
             RankMethod::SparseShiftInvert => "sparse shift-invert",
+            RankMethod::CyclicFourier => "cyclic Fourier blocks",
         }
     }
 }

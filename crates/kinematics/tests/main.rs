@@ -8,6 +8,7 @@ mod branch_follow;
 mod branches;
 mod closed_forms;
 mod consistency;
+mod cyclic;
 mod dynamics;
 mod examples;
 mod four_bar;
