@@ -8,6 +8,7 @@ mod branch_cli;
 mod cli;
 mod cli_exit;
 mod common;
+mod cyclic_cli;
 mod dynamics_cli;
 mod escaping_cli;
 mod export_cli;

@@ -392,6 +392,18 @@ pub struct MobilityArgs {
     /// Relative singular-value threshold for the rank decision (σ/σ_max).
     #[arg(long, allow_hyphen_values = true, default_value_t = screwkit_kinematics::DEFAULT_RANK_TOLERANCE)]
     pub tolerance: f64,
+    /// Use a ring's cyclic symmetry: `auto` decides the rank of a symmetric ring whose matrix is
+    /// above the dense limit by its Fourier blocks (without expanding the copies); `off`
+    /// always expands and takes the general path.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub symmetry: SymmetryArg,
+}
+
+/// `--symmetry`.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum SymmetryArg {
+    Auto,
+    Off,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

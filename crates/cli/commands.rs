@@ -1,8 +1,8 @@
 //! The commands: read the graph, call the library crates, print.
 
-use crate::args::{Cli, Command, GraphArgs, LoopFormat, LoopsArgs, MobilityArgs};
+use crate::args::{Cli, Command, GraphArgs, LoopFormat, LoopsArgs, MobilityArgs, SymmetryArg};
 use crate::diagnostics::CliError;
-use screwkit_api::MobilityAnalysis;
+use screwkit_api::symmetry::{Symmetry, file_mobility};
 use screwkit_graph::{LoopClosure, Mechanism, ParamOverride, Source, Topology};
 use screwkit_kinematics::KinematicsError;
 
@@ -62,8 +62,16 @@ pub fn check_tolerance(tolerance: f64) -> Result<(), CliError> {
 
 fn mobility(a: MobilityArgs) -> Result<(), CliError> {
     check_tolerance(a.tolerance)?;
-    let (source, m) = load(&a.graph)?;
-    let analysis = MobilityAnalysis::at_reference(&m, a.tolerance, &source)?;
+    let source = read_source(&a.graph)?;
+    let overrides = param_overrides(&a.graph.params)?;
+    let symmetry = match a.symmetry {
+        SymmetryArg::Auto => Symmetry::Auto,
+        SymmetryArg::Off => Symmetry::Off,
+    };
+    let analysis = file_mobility(&source, &overrides, a.tolerance, symmetry)?;
+    if let Some(note) = &analysis.note {
+        eprintln!("note: {note}");
+    }
     if a.json {
         println!("{}", analysis.to_json());
     } else {

@@ -20,6 +20,7 @@ pub mod solve;
 pub mod structure;
 pub mod study;
 pub mod sweep;
+pub mod symmetry;
 pub mod tolerance;
 
 pub use error::Error;

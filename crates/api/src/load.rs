@@ -176,3 +176,18 @@ pub fn check_out_dir(out: &Path, example: &str) -> Result<(), Error> {
     }
     Ok(())
 }
+
+/// A graph file as a cyclically symmetric ring's template, without expanding its copies
+/// (see [`screwkit_graph::load_cyclic`]): memory O(module + N numbers) at any count.
+pub fn resolve_cyclic(
+    source: &Source,
+    overrides: &[ParamOverride],
+) -> Result<screwkit_graph::CyclicLoad, Error> {
+    screwkit_graph::load_cyclic(source, overrides).map_err(|e| {
+        if e.span.is_none() && e.kind == screwkit_graph::ErrorKind::BadOverride {
+            Error::graph(e, None)
+        } else {
+            Error::graph(e, Some(source))
+        }
+    })
+}
