@@ -27,9 +27,11 @@ pub const MAX_MODULE_COPIES: usize = 1_000_000;
 /// The most joints, points and module copies a file may expand to, in all. A per-module count
 /// alone does not bound the work: a few lines with several joints per copy, or several modules,
 /// multiply it (a 400-byte file of three-joint copies timed out the fuzzer, and took 33 s and
-/// 3.4 GB for `screwkit loops`). At this size
-/// loading takes about a second; nothing in screwkit analyses mechanisms nearly this large
-/// (see the dense-solver limit in docs/graph-format.md).
+/// 3.4 GB for `screwkit loops`). Checked before anything is expanded. At this size the general
+/// path's `mobility` takes about 1 GB (the TSDAM ring at 4 000 units, 172 000 elements: 0.97 GB);
+/// twice it does not fit in 4 GiB (9 300 units: past 4.2 GB and 10 minutes, measured), so it
+/// stays. `screwkit mobility` of a cyclically symmetric ring expands only copy 1
+/// (`load_cyclic`) and is bounded by [`MAX_MODULE_COPIES`] alone.
 pub const MAX_GRAPH_ELEMENTS: usize = 200_000;
 
 /// A `--param NAME=VALUE` given on the command line: VALUE is an expression (`18`, `90deg`).
