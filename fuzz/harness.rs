@@ -199,10 +199,9 @@ pub fn mobility(data: &[u8]) {
         assert!(x.is_finite(), "non-finite number in the mobility: {mob:?}");
     }
     let _ = (mob.gap(), mob.rank_warning());
-    // The CLI runs the finite-mobility step only after a dense rank decision (within the
-    // bounds above it always is); the harness also bounds its cost.
-    if mob.method != screwkit_kinematics::RankMethod::DenseSvd || mob.mobility > MAX_FINITE_MOBILITY
-    {
+    // The CLI runs the finite-mobility step only within the dense limit (within the bounds
+    // above it always is); the harness also bounds its cost.
+    if !mob.within_dense_limit() || mob.mobility > MAX_FINITE_MOBILITY {
         return;
     }
 

@@ -17,6 +17,7 @@ mod graph_errors_cli;
 #[path = "../fuzz/harness.rs"]
 mod harness;
 mod import_cli;
+mod mobility_rank_cli;
 mod numeric_diff;
 mod report_cli;
 mod report_diff;

@@ -34,10 +34,14 @@ pub enum Command {
         long_about = "Mobility from the rank of the loop-closure screw matrix at the \
         reference configuration.\n\n\
         Stacks, for every independent loop, the signed unit screws of its joints (6 rows per loop, \
-        one column per joint freedom) and decides the rank by SVD: a singular value counts when it \
-        exceeds --tolerance times the largest. mobility = freedoms − rank (first order); \
+        one column per joint freedom) and decides the rank by its singular values: one counts when \
+        it exceeds --tolerance times the largest. mobility = freedoms − rank (first order); \
         redundant constraints = 6·loops − rank; the Grübler–Kutzbach count is printed beside it to \
         show where counting fails.\n\n\
+        Small matrices are decided by dense SVD; from 20 000 entries the smallest singular values \
+        are found by a sparse shift-invert iteration, kept where it is sure and otherwise decided \
+        again by dense SVD (docs/mobility-json.md). --spectrum decides by dense SVD at any size it \
+        takes and lists every singular value.\n\n\
         Example: screwkit mobility graphs/bennett.toml --json"
     )]
     Mobility(MobilityArgs),
@@ -392,6 +396,10 @@ pub struct MobilityArgs {
     /// Relative singular-value threshold for the rank decision (σ/σ_max).
     #[arg(long, allow_hyphen_values = true, default_value_t = screwkit_kinematics::DEFAULT_RANK_TOLERANCE)]
     pub tolerance: f64,
+    /// Decide the rank by dense SVD whatever the size and print every singular value
+    /// (`singular_values` in the JSON); refused above the dense limit.
+    #[arg(long)]
+    pub spectrum: bool,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

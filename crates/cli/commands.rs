@@ -63,7 +63,7 @@ pub fn check_tolerance(tolerance: f64) -> Result<(), CliError> {
 fn mobility(a: MobilityArgs) -> Result<(), CliError> {
     check_tolerance(a.tolerance)?;
     let (source, m) = load(&a.graph)?;
-    let analysis = MobilityAnalysis::at_reference(&m, a.tolerance, &source)?;
+    let analysis = MobilityAnalysis::at_reference_with(&m, a.tolerance, &source, a.spectrum)?;
     if a.json {
         println!("{}", analysis.to_json());
     } else {

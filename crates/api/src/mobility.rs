@@ -1,14 +1,15 @@
 //! `mobility`: the analysis at the reference configuration and its JSON (`mobility --json`).
 //!
 //! Owns which analyses run at which size (the finite mobility and the self-stress basis only
-//! where the rank is decided by dense SVD) and the JSON object of the CLI contract. Not: the
+//! where the loop-closure matrix is within the dense limit, whichever method decided the rank)
+//! and the JSON object of the CLI contract. Not: the
 //! text the CLI prints (crates/cli), the analyses themselves (crates/kinematics).
 
 use crate::Error;
 use crate::load::kinematics_error;
 use screwkit_graph::{Mechanism, Source, Topology};
 use screwkit_kinematics::ConstraintMatrix;
-use screwkit_kinematics::{FiniteMobility, Mobility, RankMethod, SelfStress};
+use screwkit_kinematics::{FiniteMobility, Mobility, SelfStress};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -17,22 +18,42 @@ use serde_json::Value;
 pub struct MobilityAnalysis {
     /// The rank decision at the reference and its counts.
     pub mobility: Mobility,
-    /// None where the rank was decided sparse (see [`finite_not_analysed`]).
+    /// None above the dense limit (see [`finite_not_analysed`]).
     pub finite: Option<FiniteMobility>,
-    /// Which joints carry the redundant constraints; None where the rank was decided sparse.
+    /// Which joints carry the redundant constraints; None above the dense limit.
     pub stress: Option<SelfStress>,
+    /// Whether the rank was decided by dense SVD on request (`--spectrum`): the text then lists
+    /// every singular value, as the JSON's `singular_values` does.
+    pub spectrum: bool,
 }
 
 impl MobilityAnalysis {
     /// The mobility of `m` at its reference configuration, with `tolerance` relative to the
     /// largest singular value.
     pub fn at_reference(m: &Mechanism, tolerance: f64, source: &Source) -> Result<Self, Error> {
+        Self::at_reference_with(m, tolerance, source, false)
+    }
+
+    /// As [`MobilityAnalysis::at_reference`]; with `spectrum`, the rank is decided by dense
+    /// SVD whatever the size, so that `singular_values` holds every singular value
+    /// (`mobility --spectrum`; above the dense limit that is an error).
+    pub fn at_reference_with(
+        m: &Mechanism,
+        tolerance: f64,
+        source: &Source,
+        spectrum: bool,
+    ) -> Result<Self, Error> {
         let topology = Topology::new(m);
-        let mob = Mobility::at_reference(m, &topology, tolerance, screwkit_kinematics::Par::Seq)
-            .map_err(|e| kinematics_error(e, source))?;
-        let dense = mob.method == RankMethod::DenseSvd;
-        // The finite-mobility analysis steps the dense solver; above the size where the rank
-        // itself is decided sparse it would take minutes, so it is reported as not analysed.
+        let par = screwkit_kinematics::Par::Seq;
+        let mob = if spectrum {
+            Mobility::dense_at_reference(m, &topology, tolerance, par)
+        } else {
+            Mobility::at_reference(m, &topology, tolerance, par)
+        }
+        .map_err(|e| kinematics_error(e, source))?;
+        let dense = mob.within_dense_limit();
+        // The finite-mobility analysis steps the dense solver; above the dense limit it would
+        // take minutes, so it is reported as not analysed.
         let finite = if dense {
             Some(
                 screwkit_kinematics::singular::at_reference(m, &topology, tolerance)
@@ -42,7 +63,7 @@ impl MobilityAnalysis {
             None
         };
         // Which joints carry the redundant constraints: a full SVD of the same matrix, so only
-        // where the rank itself was decided dense.
+        // within the dense limit (its rank is the decision's, fast or dense: the same one).
         let stress = if dense {
             let c = ConstraintMatrix::reference(m, &topology)
                 .map_err(|e| kinematics_error(e, source))?;
@@ -57,6 +78,7 @@ impl MobilityAnalysis {
             mobility: mob,
             finite,
             stress,
+            spectrum,
         })
     }
 
@@ -65,9 +87,14 @@ impl MobilityAnalysis {
         MobilityDocument::new(&self.mobility, self.finite.as_ref(), self.stress.as_ref())
     }
 
-    /// The text `screwkit mobility` prints ([`mobility_text`]).
+    /// The text `screwkit mobility` prints ([`mobility_text`]), with every singular value
+    /// after it when they were asked for ([`spectrum_text`]).
     pub fn to_text(&self) -> String {
-        mobility_text(&self.mobility, self.finite.as_ref(), self.stress.as_ref())
+        let mut out = mobility_text(&self.mobility, self.finite.as_ref(), self.stress.as_ref());
+        if self.spectrum {
+            out.push_str(&spectrum_text(&self.mobility));
+        }
+        out
     }
 
     /// The object `screwkit mobility --json` prints.
@@ -79,7 +106,7 @@ impl MobilityAnalysis {
 /// Why the finite mobility was not analysed.
 pub fn finite_not_analysed(m: &Mobility) -> String {
     format!(
-        "not analysed: the {}×{} loop-closure matrix is above the {:.0e} entries up to which the rank is decided by dense SVD, and the finite-mobility test steps the dense solver",
+        "not analysed: the {}×{} loop-closure matrix is above the {:.0e} entries up to which the dense analyses run, and the finite-mobility test steps the dense solver",
         6 * m.loops,
         m.freedoms,
         screwkit_kinematics::mobility::DENSE_RANK_ENTRIES as f64
@@ -177,7 +204,7 @@ impl Serialize for TangentDocument<'_> {
     }
 }
 
-const SELF_STRESS_NOT_ANALYSED: &str = "not analysed: the rank was decided by the sparse iteration, which finds no basis of the states";
+const SELF_STRESS_NOT_ANALYSED: &str = "not analysed: the loop-closure matrix is above the dense limit, and the sparse iteration that decided the rank finds no basis of the states";
 
 impl<'a> MobilityDocument<'a> {
     /// The document of a mobility, its finite-mobility analysis and its states of self-stress.
@@ -327,6 +354,23 @@ fn self_stress_text(s: &SelfStress) -> String {
     }
     out.push('\n');
     out
+}
+
+/// "  singular values / largest (dense SVD, 4): 1.000e0, 6.1e-1, … (kept: the first 3)", every
+/// value the decision computed, largest first.
+pub fn spectrum_text(m: &Mobility) -> String {
+    let values: Vec<String> = m
+        .singular_values
+        .iter()
+        .map(|s| format!("{s:.3e}"))
+        .collect();
+    format!(
+        "  singular values / largest ({}, {}): {} (kept: the first {})\n",
+        m.method,
+        values.len(),
+        values.join(", "),
+        m.rank
+    )
 }
 
 fn sci(x: Option<f64>) -> String {

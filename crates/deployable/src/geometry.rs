@@ -775,7 +775,8 @@ pub fn mobility_row(
         overrides.push(format!("units={n}"));
     }
     let m = load_graph(&graphs_dir.join(file), &overrides)?;
-    let mob = Mobility::at_reference(
+    // The paper's table prints the dense SVD's margins (the 24-unit ring is within its limit).
+    let mob = Mobility::spectrum_at_reference(
         &m,
         &Topology::new(&m),
         DEFAULT_RANK_TOLERANCE,

@@ -50,7 +50,7 @@ pub mod view_frames;
 pub use branch::{BranchDirection, BranchError, Departure};
 pub use branch_study::{BranchStudy, CountRow, LARGEST_COUNT, NamedBranch, module_count_param};
 pub use closure::residual_norm;
-pub use constraint::ConstraintMatrix;
+pub use constraint::{ConstraintMatrix, MAX_DENSE_ENTRIES};
 pub use drive_sweep::{DriveSample, DriveSweep};
 pub use dynamics::{
     DriveState, DynamicsError, InverseDynamics, MassModel, MassProperties, Reactions,

@@ -89,8 +89,19 @@ pub struct Mobility {
 }
 
 /// `Mobility::at_reference` decides by dense SVD up to this many matrix entries (about a
-/// second of SVD) and by the sparse shift-invert iteration above it.
+/// second of SVD) and by the sparse shift-invert iteration above it. It is also the size up to
+/// which the analyses that need the dense matrix (finite mobility, self-stress) run
+/// ([`Mobility::within_dense_limit`]).
 pub const DENSE_RANK_ENTRIES: usize = 1_000_000;
+
+/// From this many matrix entries up to [`DENSE_RANK_ENTRIES`], `Mobility::at_reference` tries
+/// the sparse shift-invert iteration first and keeps its answer when it is sure (settled, with a
+/// trusted gap and margin), falling back to the dense SVD otherwise. Below it the dense SVD is
+/// about as fast (CPU time measured on the lazy tongs: at 20 cells, 7 300 entries, 0.5 ms
+/// sparse against 0.7 ms dense; at 40 cells, 29 000 entries, 0.85 against 2.6 ms) and gives
+/// every singular value: every file in `graphs/` at its own size but the TSDAM rings stays on
+/// it.
+pub const FAST_RANK_ENTRIES: usize = 20_000;
 
 impl Mobility {
     /// Ratio of the smallest kept to the largest dropped singular value: the margin of the
@@ -134,18 +145,79 @@ impl Mobility {
 
     /// Mobility of a mechanism at its reference configuration, factorising on `par`'s threads
     /// ([`crate::SolverOptions::par`] says why one thread is the default).
+    ///
+    /// Small matrices (below [`FAST_RANK_ENTRIES`]) by dense SVD; medium ones by the sparse
+    /// iteration when it is sure ([`Mobility::is_trusted`]), else by dense SVD, so that within
+    /// the dense limit the answer is never less sure than the dense SVD's; large ones (above
+    /// [`DENSE_RANK_ENTRIES`]) by the sparse iteration alone. [`Mobility::dense_at_reference`]
+    /// gives every singular value at any size the dense SVD takes.
     pub fn at_reference(
         m: &Mechanism,
         topology: &Topology,
         tolerance: f64,
         par: Par,
     ) -> Result<Self, KinematicsError> {
-        let entries = (6 * topology.loops.len()).saturating_mul(m.freedoms());
+        let entries = Self::entries(m, topology);
         if entries > DENSE_RANK_ENTRIES {
             return Self::sparse_at_reference(m, topology, tolerance, par);
         }
+        if entries >= FAST_RANK_ENTRIES {
+            // A sparse failure (a freedom in no loop, a factorisation faer refuses) is not the
+            // user's error here: the dense SVD decides, and reports what is wrong if anything.
+            if let Ok(fast) = Self::sparse_at_reference(m, topology, tolerance, par)
+                && fast.is_trusted()
+            {
+                return Ok(fast);
+            }
+        }
+        Self::dense_at_reference(m, topology, tolerance, par)
+    }
+
+    /// Mobility at the reference by dense SVD, whatever the size up to the dense limit
+    /// ([`crate::constraint`]'s `MAX_DENSE_ENTRIES`): every singular value (`--spectrum`).
+    pub fn dense_at_reference(
+        m: &Mechanism,
+        topology: &Topology,
+        tolerance: f64,
+        par: Par,
+    ) -> Result<Self, KinematicsError> {
         let c = ConstraintMatrix::reference(m, topology)?;
         Self::from_matrix(m, topology, &c, tolerance, par)
+    }
+
+    /// Every singular value where the matrix is within [`DENSE_RANK_ENTRIES`] (the dense SVD,
+    /// as [`Mobility::at_reference`] decided before the sparse iteration took the medium
+    /// sizes), else [`Mobility::at_reference`]: for reports that plot the spectrum or print the
+    /// dense SVD's margins.
+    pub fn spectrum_at_reference(
+        m: &Mechanism,
+        topology: &Topology,
+        tolerance: f64,
+        par: Par,
+    ) -> Result<Self, KinematicsError> {
+        if Self::entries(m, topology) > DENSE_RANK_ENTRIES {
+            Self::sparse_at_reference(m, topology, tolerance, par)
+        } else {
+            Self::dense_at_reference(m, topology, tolerance, par)
+        }
+    }
+
+    /// Entries of the 6·loops × freedoms loop-closure matrix.
+    fn entries(m: &Mechanism, topology: &Topology) -> usize {
+        (6 * topology.loops.len()).saturating_mul(m.freedoms())
+    }
+
+    /// Whether the loop-closure matrix is within [`DENSE_RANK_ENTRIES`]: the size up to which
+    /// the analyses built on the dense matrix (finite mobility, self-stress) run, whichever
+    /// method decided the rank.
+    pub fn within_dense_limit(&self) -> bool {
+        (6 * self.loops).saturating_mul(self.freedoms) <= DENSE_RANK_ENTRIES
+    }
+
+    /// Whether the rank decision is sure: settled, and its gap and margin trusted
+    /// ([`Mobility::rank_warning`] has nothing to say).
+    pub fn is_trusted(&self) -> bool {
+        self.rank_warning().is_none()
     }
 
     /// Mobility at the reference by the sparse shift-invert iteration, whatever the size.
@@ -156,7 +228,16 @@ impl Mobility {
         par: Par,
     ) -> Result<Self, KinematicsError> {
         let model = KinematicModel::new(m, topology)?;
-        let geo = Geometry::new(m, &m.param_values_f64())?;
+        // The rank needs the joints' screws only, not the named points the solvers follow
+        // (evaluating those took as long as the iteration itself on the TSDAM ring).
+        let geo = Geometry {
+            screws: m
+                .joint_twists::<f64>(&m.param_values_f64())?
+                .into_iter()
+                .flatten()
+                .collect(),
+            points: Vec::new(),
+        };
         for (j, joint) in geo.screws.iter().enumerate() {
             if !joint.to_vector().iter().all(|x| x.is_finite()) {
                 return Err(KinematicsError::NonFinite {
@@ -182,14 +263,17 @@ impl Mobility {
             gruebler_kutzbach: m.gruebler_kutzbach(),
             tolerance,
             smallest_kept_sigma: r.smallest_kept,
-            largest_dropped_sigma: r.largest_dropped,
+            // As the dense SVD lists them: min(rows, columns) values, so nothing is dropped when
+            // the rank is that; the columns of freedoms in no loop are zero.
+            largest_dropped_sigma: if r.rank == (6 * loops).min(freedoms) {
+                None
+            } else {
+                r.largest_dropped.or(Some(0.0))
+            },
             singular_values: r.smallest.iter().rev().copied().collect(),
             length_scale: model.length_scale,
             method: RankMethod::SparseShiftInvert,
-            unsettled: (!r.settled).then(|| format!(
-                "the sparse iteration did not settle in {} iterations: the smallest kept singular value is at or below ~1e-6, where the normal equations cannot separate it from the null space",
-                r.iterations
-            )),
+            unsettled: unsettled(&r),
         })
     }
 
@@ -235,5 +319,22 @@ impl Mobility {
             method: RankMethod::DenseSvd,
             unsettled: None,
         })
+    }
+}
+
+/// Why a sparse rank decision is unsure, if it is.
+fn unsettled(r: &crate::sparse_rank::SparseRank) -> Option<String> {
+    if !r.settled {
+        return Some(format!(
+            "the sparse iteration did not settle in {} iterations: the smallest kept singular value is too close to the null space or to its neighbours for the normal equations to separate",
+            r.iterations
+        ));
+    }
+    match r.smallest_kept {
+        Some(kept) if kept < r.resolution => Some(format!(
+            "the smallest kept singular value ({kept:.2e}) is below the {:.0e} the sparse iteration's shift resolves from the null space",
+            r.resolution
+        )),
+        _ => None,
     }
 }

@@ -63,7 +63,8 @@ impl ReferenceStudy {
     /// the solver cannot move is a study without a sweep.
     pub fn compute(m: &Mechanism, opts: &StudyOptions) -> Result<Self, KinematicsError> {
         let topology = Topology::new(m);
-        let mobility = Mobility::at_reference(m, &topology, opts.tolerance, opts.par)?;
+        // The report plots the spectrum: every singular value where the dense SVD takes it.
+        let mobility = Mobility::spectrum_at_reference(m, &topology, opts.tolerance, opts.par)?;
         let kinematics = Kinematics::new(m, &topology).map(|mut k| {
             k.options.par = opts.par;
             k

@@ -15,6 +15,7 @@ mod frames;
 mod near_singular;
 mod parallelism;
 mod properties;
+mod rank_paths;
 mod self_stress;
 mod sensitivity;
 mod singular;

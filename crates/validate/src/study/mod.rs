@@ -429,19 +429,18 @@ pub fn run(s: &Study, p: &Prepared) -> Result<Node, RunError> {
             .map_err(|e| kin(e, &p.source))?;
             // As `screwkit mobility`: the finite analysis steps the dense solver, so above the
             // dense size it is not analysed and its fields are null.
-            let finite =
-                if *finite && mob.method == screwkit_kinematics::mobility::RankMethod::DenseSvd {
-                    Some(
-                        screwkit_kinematics::singular::at_reference(
-                            &p.mechanism,
-                            &p.topology,
-                            *rank_tolerance,
-                        )
-                        .map_err(|e| kin(e, &p.source))?,
+            let finite = if *finite && mob.within_dense_limit() {
+                Some(
+                    screwkit_kinematics::singular::at_reference(
+                        &p.mechanism,
+                        &p.topology,
+                        *rank_tolerance,
                     )
-                } else {
-                    None
-                };
+                    .map_err(|e| kin(e, &p.source))?,
+                )
+            } else {
+                None
+            };
             Ok(mobility_tree(&mob, finite.as_ref()))
         }
         Task::Solve { .. } => {
