@@ -69,7 +69,7 @@ fn mobility(a: MobilityArgs) -> Result<(), CliError> {
         SymmetryArg::Auto => Symmetry::Auto,
         SymmetryArg::Off => Symmetry::Off,
     };
-    let analysis = file_mobility(&source, &overrides, a.tolerance, symmetry)?;
+    let analysis = file_mobility(&source, &overrides, a.tolerance, symmetry, a.spectrum)?;
     if let Some(note) = &analysis.note {
         eprintln!("note: {note}");
     }

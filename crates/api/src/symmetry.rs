@@ -76,15 +76,17 @@ impl FileMobility {
 /// The mobility of the graph file `source` at its reference configuration: by the cyclic
 /// Fourier blocks when it is a symmetric ring whose loop-closure matrix is above the dense
 /// limit (and `symmetry` allows), else by [`MobilityAnalysis::at_reference`] on the full
-/// expansion.
+/// expansion. `spectrum` asks the general path for every singular value (a dense SVD, see
+/// [`MobilityAnalysis::at_reference_with`]); the cyclic decision is then not taken.
 pub fn file_mobility(
     source: &Source,
     overrides: &[ParamOverride],
     tolerance: f64,
     symmetry: Symmetry,
+    spectrum: bool,
 ) -> Result<FileMobility, Error> {
     let mut note = None;
-    if symmetry == Symmetry::Auto {
+    if symmetry == Symmetry::Auto && !spectrum {
         // A file the cyclic loader cannot read is left to the general load's messages.
         match resolve_cyclic(source, overrides) {
             Ok(CyclicLoad::Symmetric(ring)) => {
@@ -97,6 +99,7 @@ pub fn file_mobility(
                             mobility,
                             finite: None,
                             stress: None,
+                            spectrum: false,
                         },
                         cyclic: Some(summary),
                         note: None,
@@ -108,7 +111,7 @@ pub fn file_mobility(
         }
     }
     let m = resolve(source, overrides).map_err(|e| with_symmetry_help(e, note.as_deref()))?;
-    let analysis = MobilityAnalysis::at_reference(&m, tolerance, source)?;
+    let analysis = MobilityAnalysis::at_reference_with(&m, tolerance, source, spectrum)?;
     // The note matters where the cyclic decision would have decided: above the dense limit.
     let entries = (6 * m.loop_count()).saturating_mul(m.freedoms());
     let note = note
