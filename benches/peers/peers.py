@@ -535,6 +535,12 @@ Threads: {a.threads or 'default (all cores)'}.
     md = md.rstrip() + "\n\n" + inverse_section(a, peer_env)
     if not a.no_structure:
         md = md.rstrip() + "\n\n" + structure_md()
+    else:
+        # Keep the frame models' section of the last run, and the sections after it, as they were.
+        out = Path(a.out)
+        previous = out.read_text() if out.exists() else ""
+        if STRUCTURE_HEADING in previous:
+            md = md.rstrip() + "\n\n" + previous[previous.index(STRUCTURE_HEADING):]
     Path(a.out).write_text(md)
     print(table)
     print(f"\n(written to {Path(a.out).relative_to(ROOT) if Path(a.out).is_relative_to(ROOT) else a.out}; "
