@@ -18,7 +18,7 @@
 //!
 //! Run: `cargo bench --bench rank` (about two minutes), or one group, e.g.
 //! `cargo bench --bench rank -- 'rank/fast/tsdam-ring/20$'`. Results:
-//! `benches/rank-README-section.md`.
+//! `benches/README.md`, "Small and medium ranks".
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use screwkit_graph::{Mechanism, ParamOverride, Source, Topology, load};
