@@ -170,7 +170,6 @@ pub fn bench_report(data: &ChartData, rows: &[Row], csv: &str) -> Result<ReportF
         ]
         .map(String::from),
     );
-    let d = |x: Option<f64>| x.map_or_else(String::new, duration);
     let u = |x: Option<usize>| x.map_or_else(String::new, |v| v.to_string());
     let cells = rows
         .iter()
@@ -179,17 +178,8 @@ pub fn bench_report(data: &ChartData, rows: &[Row], csv: &str) -> Result<ReportF
             if param.is_some() {
                 c.push(r.value.map_or_else(String::new, sci_or_whole));
             }
+            c.extend(r.timing_cells(""));
             c.extend([
-                u(r.joints),
-                u(r.freedoms),
-                u(r.loops),
-                r.task.to_string(),
-                r.implementation.to_string(),
-                u(r.runs),
-                d(r.min_s),
-                d(r.median_s),
-                d(r.max_s),
-                d(r.min_per_joint_s()),
                 u(r.mobility),
                 r.agreement.clone().unwrap_or_default(),
                 if r.status == "ok" {

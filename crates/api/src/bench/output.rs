@@ -62,6 +62,25 @@ impl Row {
     pub fn min_per_joint_s(&self) -> Option<f64> {
         Some(self.min_s? / self.joints?.max(1) as f64)
     }
+
+    /// The cells the printed table and the report's table share, from `joints` to `min/joint`
+    /// (times as [`duration`]), with `missing` where a row has no value.
+    pub fn timing_cells(&self, missing: &str) -> [String; 10] {
+        let d = |x: Option<f64>| x.map_or_else(|| missing.to_string(), duration);
+        let u = |x: Option<usize>| x.map_or_else(|| missing.to_string(), |v| v.to_string());
+        [
+            u(self.joints),
+            u(self.freedoms),
+            u(self.loops),
+            self.task.to_string(),
+            self.implementation.to_string(),
+            u(self.runs),
+            d(self.min_s),
+            d(self.median_s),
+            d(self.max_s),
+            d(self.min_per_joint_s()),
+        ]
+    }
 }
 
 /// `12.3 µs`, `4.56 ms`, `1.23 s`: three significant digits.
@@ -297,8 +316,6 @@ impl Bench<'_> {
             ]
             .map(String::from),
         );
-        let d = |x: Option<f64>| x.map_or_else(|| "-".to_string(), duration);
-        let u = |x: Option<usize>| x.map_or_else(|| "-".to_string(), |v| v.to_string());
         let body: Vec<(Vec<String>, String)> = self
             .rows()
             .into_iter()
@@ -307,18 +324,7 @@ impl Bench<'_> {
                 if p.axis.is_some() {
                     cells.push(r.value.map_or_else(String::new, value_text));
                 }
-                cells.extend([
-                    u(r.joints),
-                    u(r.freedoms),
-                    u(r.loops),
-                    r.task.to_string(),
-                    r.implementation.to_string(),
-                    u(r.runs),
-                    d(r.min_s),
-                    d(r.median_s),
-                    d(r.max_s),
-                    d(r.min_per_joint_s()),
-                ]);
+                cells.extend(r.timing_cells("-"));
                 let mut note = Vec::new();
                 if let Some(m) = r.mobility {
                     note.push(format!("mobility {m}"));
