@@ -7,8 +7,9 @@
 
 use crate::args::{BenchArgs, PeersMode};
 use crate::diagnostics::CliError;
+use crate::progress::{print_stdout, progress_bar};
 use screwkit_api::bench::{Bench, PeerCall, Progress, Request};
-use std::io::{IsTerminal, Read as _, Write as _};
+use std::io::{Read as _, Write as _};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -44,7 +45,13 @@ pub fn bench(a: BenchArgs) -> Result<(), CliError> {
 
     let start = Instant::now();
     let total = plan.values().len() * (plan.tasks.len() + usize::from(peer.is_some()));
-    let bar = progress_bar(total);
+    let bar = progress_bar(
+        total,
+        "bench [{bar:30}] {pos}/{len} {msg}, {elapsed} (eta {eta})",
+    );
+    if let Some(b) = &bar {
+        b.tick();
+    }
     let name = plan.axis.as_ref().map(|x| x.name.clone());
     let mut last_config = usize::MAX;
     let mut started = 0u64;
@@ -245,33 +252,4 @@ fn run_peer(
         return Err(format!("the peer exited with {status}: {last}"));
     }
     Ok(out)
-}
-
-fn print_stdout(text: &str) -> Result<(), CliError> {
-    let mut stdout = std::io::stdout().lock();
-    match stdout
-        .write_all(text.as_bytes())
-        .and_then(|_| stdout.flush())
-    {
-        Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(CliError::compute(format!("cannot write the output: {e}"))),
-    }
-}
-
-fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
-    if !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(len as u64),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "bench [{bar:30}] {pos}/{len} {msg}, {elapsed} (eta {eta})",
-    ) {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar.tick();
-    Some(bar)
 }

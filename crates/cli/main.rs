@@ -9,6 +9,7 @@ mod commands;
 mod diagnostics;
 mod export;
 mod import;
+mod progress;
 mod report;
 mod simulate;
 mod solve;

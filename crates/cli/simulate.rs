@@ -8,11 +8,12 @@
 use crate::args::SimulateArgs;
 use crate::commands::load;
 use crate::diagnostics::CliError;
+use crate::progress::progress_bar;
 use screwkit_api::simulate::{self, DURATION_HELP, TableFormat, VALUE_HELP, value};
 use screwkit_graph::Topology;
 use screwkit_kinematics::trajectory::short;
 use screwkit_kinematics::{Kinematics, Trajectory, TrajectorySpec};
-use std::io::{IsTerminal, Write as _};
+use std::io::Write as _;
 
 pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     let from = value(&a.from, "--from", VALUE_HELP)?;
@@ -48,7 +49,13 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
         Some(p) => format!("nothing was written to `{}`", p.display()),
         None => "no CSV was written".to_string(),
     };
-    let bar = progress_bar(traj.len());
+    let bar = progress_bar(
+        traj.len(),
+        "simulate [{bar:40}] {pos}/{len} samples, {msg} (eta {eta})",
+    );
+    if let Some(b) = &bar {
+        b.set_message("t = 0 s");
+    }
     let table = simulate::run_table(&traj, inverse.as_ref(), &source, &nothing, |s| {
         if let Some(b) = &bar {
             b.set_position(s.index as u64 + 1);
@@ -95,21 +102,4 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
         }
     }
     Ok(())
-}
-
-fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
-    if !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(len as u64),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "simulate [{bar:40}] {pos}/{len} samples, {msg} (eta {eta})",
-    ) {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar.set_message("t = 0 s");
-    Some(bar)
 }

@@ -7,8 +7,8 @@
 
 use crate::args::{SweepArgs, SweepFormat, SweepTask};
 use crate::diagnostics::CliError;
+use crate::progress::{print_stdout, progress_bar};
 use screwkit_api::sweep::{Request, Task};
-use std::io::{IsTerminal, Write as _};
 use std::time::Instant;
 
 // the command
@@ -36,7 +36,13 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     })?;
     let jobs = plan.workers(a.jobs.map(|j| j as usize));
     let start = Instant::now();
-    let bar = progress_bar(plan.configs.len());
+    let bar = progress_bar(
+        plan.configs.len(),
+        "sweep [{bar:40}] {pos}/{len} configurations, {elapsed} (eta {eta})",
+    );
+    if let Some(b) = &bar {
+        b.tick();
+    }
     let rows = plan.run(jobs, |_| {
         if let Some(b) = &bar {
             b.inc(1);
@@ -73,34 +79,7 @@ fn write_output(text: &str, out: Option<&std::path::Path>) -> Result<(), CliErro
                 "give a writable file path for --out",
             )
         }),
-        None => {
-            let mut stdout = std::io::stdout().lock();
-            match stdout
-                .write_all(text.as_bytes())
-                .and_then(|_| stdout.flush())
-            {
-                // `screwkit sweep … | head` is not an error.
-                Ok(()) => Ok(()),
-                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-                Err(e) => Err(CliError::compute(format!("cannot write the output: {e}"))),
-            }
-        }
+        // `screwkit sweep … | head` is not an error.
+        None => print_stdout(text),
     }
-}
-
-fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
-    if !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(len as u64),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "sweep [{bar:40}] {pos}/{len} configurations, {elapsed} (eta {eta})",
-    ) {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar.tick();
-    Some(bar)
 }
