@@ -491,27 +491,7 @@ impl SparseStructure {
         for col in 0..self.unknowns {
             values[self.col_ptr[col] as usize] = shift;
         }
-        let column = |k: u32| self.columns[k as usize];
-        for &(slot, p, q) in &self.pairs {
-            values[slot as usize] += match (column(p), column(q)) {
-                (Column::Term { term: a, .. }, Column::Term { term: b, .. }) => {
-                    dot(&c[a as usize], &c[b as usize])
-                }
-                (
-                    Column::Term { term, .. },
-                    Column::Aux {
-                        component, sign, ..
-                    },
-                )
-                | (
-                    Column::Aux {
-                        component, sign, ..
-                    },
-                    Column::Term { term, .. },
-                ) => sign * c[term as usize][component as usize],
-                (Column::Aux { sign: s, .. }, Column::Aux { sign: t, .. }) => s * t,
-            };
-        }
+        self.add_pair_products(c, &mut values);
         let pattern = SymbolicSparseColMatRef::new_checked(
             self.unknowns,
             self.unknowns,
@@ -803,3 +783,33 @@ pub use reuse::NumericFactor;
 
 #[cfg(test)]
 mod tests;
+
+impl SparseStructure {
+    /// Adds to `values` (the normal matrix's lower triangle, in the pattern's slots) the
+    /// products of every pair of columns that share a slot, from the loop-term columns `c`
+    /// (a running sum's columns are its ±1 unit entries). The one assembly of JᵀJ, for the
+    /// factorisation here and the time step's reusable one (`sparse/reuse.rs`).
+    pub(crate) fn add_pair_products(&self, c: &[[f64; 6]], values: &mut [f64]) {
+        let column = |k: u32| self.columns[k as usize];
+        for &(slot, p, q) in &self.pairs {
+            values[slot as usize] += match (column(p), column(q)) {
+                (Column::Term { term: a, .. }, Column::Term { term: b, .. }) => {
+                    dot(&c[a as usize], &c[b as usize])
+                }
+                (
+                    Column::Term { term, .. },
+                    Column::Aux {
+                        component, sign, ..
+                    },
+                )
+                | (
+                    Column::Aux {
+                        component, sign, ..
+                    },
+                    Column::Term { term, .. },
+                ) => sign * c[term as usize][component as usize],
+                (Column::Aux { sign: s, .. }, Column::Aux { sign: t, .. }) => s * t,
+            };
+        }
+    }
+}

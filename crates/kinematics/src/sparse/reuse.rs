@@ -206,27 +206,7 @@ impl NumericFactor {
         self.valid = false;
         let c = &self.columns;
         self.values.fill(0.0);
-        let column = |k: u32| s.columns[k as usize];
-        for &(slot, p, q) in &s.pairs {
-            self.values[slot as usize] += match (column(p), column(q)) {
-                (Column::Term { term: a, .. }, Column::Term { term: b, .. }) => {
-                    dot(&c[a as usize], &c[b as usize])
-                }
-                (
-                    Column::Term { term, .. },
-                    Column::Aux {
-                        component, sign, ..
-                    },
-                )
-                | (
-                    Column::Aux {
-                        component, sign, ..
-                    },
-                    Column::Term { term, .. },
-                ) => sign * c[term as usize][component as usize],
-                (Column::Aux { sign: a, .. }, Column::Aux { sign: b, .. }) => a * b,
-            };
-        }
+        s.add_pair_products(c, &mut self.values);
         let pattern = SymbolicSparseColMatRef::new_checked(
             s.unknowns, s.unknowns, &s.col_ptr, None, &s.row_idx,
         );
