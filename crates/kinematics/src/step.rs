@@ -10,7 +10,8 @@
 //! 1. chord iterations from the prediction on the factorisation at the step's start — the one
 //!    the previous step made at its own end, so a step inside a motion makes no factorisation
 //!    for them — each a residual-only evaluation of the loops (products and logarithms) and a
-//!    pair of triangular solves, to the closure tolerance and one more to roundoff;
+//!    pair of triangular solves, to the closure tolerance and on towards roundoff while each
+//!    correction halves the residual;
 //! 2. one full evaluation at the converged configuration (columns, local screws) and one
 //!    factorisation there, exact for this step's velocity and acceleration solves (corrected
 //!    semi-normal equations measured on the exact rows) and the next step's chord matrix;
@@ -68,6 +69,10 @@ use std::sync::Arc;
 
 /// Chord iterations a step may take before it is handed back to path following.
 pub const MAX_CHORD_ITERATIONS: usize = 8;
+
+/// Chord corrections after the loops close to the tolerance, while each halves the residual:
+/// the polish to roundoff.
+pub const MAX_POLISH_CHORDS: usize = 4;
 
 /// The state a time step starts from: the previous sample's joint values, rates and
 /// accelerations (every freedom), and the time since it.
@@ -255,7 +260,7 @@ impl Kinematics {
     }
 
     /// Chord iterations from the prediction in `ws.q` on the factorisation in `ws` until the
-    /// loops close to the tolerance, then one more to roundoff; the number taken, or None
+    /// loops close to the tolerance, then polishing towards roundoff; the number taken, or None
     /// when they do not contract (each residual at most half the previous one).
     fn chord_iterations(&self, ws: &mut StepWorkspace, st: &SparseStructure) -> Option<usize> {
         let mut last = f64::INFINITY;
@@ -266,9 +271,20 @@ impl Kinematics {
                 return None;
             }
             if norm <= self.options.tolerance {
-                // One more correction takes the residual to roundoff, as Newton's polish does.
-                if norm > 1e-15 {
+                // Polish towards roundoff, as Newton's polish does. A chord on the previous
+                // step's factor contracts by a factor, not to roundoff at once (near the TSDAM
+                // lock one correction left 1.5e-12), so correct while the residual halves.
+                let mut previous = norm;
+                for _ in 0..MAX_POLISH_CHORDS {
+                    if previous <= 1e-15 {
+                        break;
+                    }
                     chord(ws, st);
+                    let next = ws.evaluate_iterate(&self.model, &self.geometry, false).norm;
+                    if next.is_nan() || next >= 0.5 * previous {
+                        break;
+                    }
+                    previous = next;
                 }
                 return Some(iterations);
             }
