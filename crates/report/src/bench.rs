@@ -152,24 +152,8 @@ pub fn bench_report(data: &ChartData, rows: &[Row], csv: &str) -> Result<ReportF
     let param = data.param.as_deref();
     // The param's name is user text: tera escapes it as every other cell.
     let mut head: Vec<String> = param.iter().map(|p| p.to_string()).collect();
-    head.extend(
-        [
-            "joints",
-            "freedoms",
-            "loops",
-            "task",
-            "by",
-            "runs",
-            "min",
-            "median",
-            "max",
-            "min/joint",
-            "mobility",
-            "agreement",
-            "note",
-        ]
-        .map(String::from),
-    );
+    head.extend(Row::TIMING_HEADS.map(String::from));
+    head.extend(["mobility", "agreement", "note"].map(String::from));
     let u = |x: Option<usize>| x.map_or_else(String::new, |v| v.to_string());
     let cells = rows
         .iter()

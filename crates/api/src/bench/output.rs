@@ -63,6 +63,20 @@ impl Row {
         Some(self.min_s? / self.joints?.max(1) as f64)
     }
 
+    /// The heads of [`Row::timing_cells`], in order.
+    pub const TIMING_HEADS: [&'static str; 10] = [
+        "joints",
+        "freedoms",
+        "loops",
+        "task",
+        "by",
+        "runs",
+        "min",
+        "median",
+        "max",
+        "min/joint",
+    ];
+
     /// The cells the printed table and the report's table share, from `joints` to `min/joint`
     /// (times as [`duration`]), with `missing` where a row has no value.
     pub fn timing_cells(&self, missing: &str) -> [String; 10] {
@@ -301,21 +315,7 @@ impl Bench<'_> {
             number(p.policy.budget_s),
         );
         let mut heads: Vec<String> = p.axis.iter().map(|a| a.name.clone()).collect();
-        heads.extend(
-            [
-                "joints",
-                "freedoms",
-                "loops",
-                "task",
-                "by",
-                "runs",
-                "min",
-                "median",
-                "max",
-                "min/joint",
-            ]
-            .map(String::from),
-        );
+        heads.extend(Row::TIMING_HEADS.map(String::from));
         let body: Vec<(Vec<String>, String)> = self
             .rows()
             .into_iter()
