@@ -14,8 +14,9 @@
 //! - `position`: one Newton corrector from the reference with the input moved by 0.01 (rad or
 //!   m; `Family::step`), to a conditioned residual of 1e-12; the sparse structure (symbolic
 //!   analysis) is built once outside the loop, as every solve after the first reuses it;
+//!   on one thread, as `screwkit solve` (the other groups use every thread of the pool);
 //! - `motion`: velocity and acceleration at a solved configuration (evaluate the loops, factor,
-//!   two solves);
+//!   two solves), on one thread as `screwkit motion`;
 //! - `trajectory1000`: the input follows the quintic profile from 0 to `TRAVEL` over 1 s, 1,001
 //!   samples, each with position (continuation from the previous sample), velocity and
 //!   acceleration of every joint, body and point ([`Trajectory::run`], what `screwkit
@@ -105,6 +106,15 @@ fn mechanism(f: &Family, size: usize) -> (screwkit_graph::Mechanism, Kinematics)
     (m, k)
 }
 
+/// The options `screwkit solve` and `screwkit motion` solve with: one thread
+/// ([`SolverOptions::par`](screwkit_kinematics::SolverOptions::par)'s default). At 500 and
+/// 5,000 joints `Par::rayon(0)` takes the same CPU time for one solve within the noise
+/// (benches/README.md has the figures).
+fn as_the_cli(mut k: Kinematics) -> Kinematics {
+    k.options.par = Par::Seq;
+    k
+}
+
 /// Sample counts and times that keep the whole run in minutes: big sizes get 10 samples.
 fn configure<'a>(
     c: &'a mut Criterion,
@@ -140,11 +150,13 @@ fn bench_position(c: &mut Criterion) {
     let mut g = configure(c, "position");
     for f in FAMILIES {
         for &n in f.sizes.iter().filter(|&&n| (f.joints)(n) <= max_joints()) {
-            let (_, k) = mechanism(f, n);
+            let k = as_the_cli(mechanism(f, n).1);
             let passive: Vec<usize> = (0..k.model.freedom_count())
                 .filter(|&x| !k.inputs.contains(&screwkit_graph::FreedomId::new(x)))
                 .collect();
-            let st = SparseStructure::new(&k.model, &passive).expect("sparse structure");
+            let st = SparseStructure::new(&k.model, &passive)
+                .expect("sparse structure")
+                .with_par(k.options.par);
             let mut q = k.reference();
             q[k.inputs[0]] = f.step;
             g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
@@ -168,7 +180,7 @@ fn bench_motion(c: &mut Criterion) {
             .iter()
             .filter(|&&n| (f.joints)(n) <= max_joints() && n <= f.motion_max)
         {
-            let (_, k) = mechanism(f, n);
+            let k = as_the_cli(mechanism(f, n).1);
             let q = k.position(&k.reference(), &[f.step]).expect("solves").q;
             g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
                 b.iter(|| black_box(k.motion(&q, &[1.0], &[0.5]).expect("motion")))
