@@ -10,7 +10,9 @@
 //!
 //! Tasks (the same as the peers'):
 //! - `mobility`: the rank decision at the reference ([`Mobility::at_reference`]) — load and
-//!   topology excluded;
+//!   topology excluded — on one thread (`Par::Seq`) as `screwkit mobility` runs it (on 2 cores
+//!   the pool's threads cost more than they give at these sizes: 8.1 ms on `Par::rayon(0)`
+//!   against 4.8 ms on one thread at 500 joints, before issue 15's second round);
 //! - `position`: one Newton corrector from the reference with the input moved by 0.01 (rad or
 //!   m; `Family::step`), to a conditioned residual of 1e-12; the sparse structure (symbolic
 //!   analysis) is built once outside the loop, as every solve after the first reuses it;
@@ -126,8 +128,7 @@ fn bench_mobility(c: &mut Criterion) {
             g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
                 b.iter(|| {
                     black_box(
-                        Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE, Par::rayon(0))
-                            .unwrap(),
+                        Mobility::at_reference(&m, &t, DEFAULT_RANK_TOLERANCE, Par::Seq).unwrap(),
                     )
                 })
             });

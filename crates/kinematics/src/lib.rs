@@ -37,6 +37,7 @@ pub mod mobility;
 pub mod model;
 pub mod motion;
 mod position;
+mod reference_joints;
 mod self_stress;
 mod sensitivity;
 pub mod singular;

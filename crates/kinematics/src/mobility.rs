@@ -6,10 +6,11 @@
 //! exceeds `tolerance` times the largest; the smallest kept and the largest dropped singular
 //! values are reported so that every rank decision shows its margin.
 
-use crate::constraint::ConstraintMatrix;
+use crate::constraint::{ConstraintMatrix, conditioning};
 use crate::error::KinematicsError;
-use crate::model::{Geometry, KinematicModel};
-use crate::sparse_rank::sparse_rank;
+use crate::model::loop_factors;
+use crate::reference_joints::ReferenceJoints;
+use crate::sparse_rank::{ReferenceLoops, reference_columns, sparse_rank};
 use faer::Par;
 use screwkit_graph::{Mechanism, Topology};
 
@@ -186,7 +187,8 @@ impl Mobility {
         tolerance: f64,
         par: Par,
     ) -> Result<Self, KinematicsError> {
-        let c = ConstraintMatrix::reference(m, topology)?;
+        let joints = ReferenceJoints::evaluate(m)?;
+        let c = ConstraintMatrix::assemble(m, topology, &joints.twists, &joints.points)?;
         Self::from_matrix(m, topology, &c, tolerance, par)
     }
 
@@ -232,26 +234,31 @@ impl Mobility {
         tolerance: f64,
         par: Par,
     ) -> Result<Self, KinematicsError> {
-        let model = KinematicModel::new(m, topology)?;
-        // The rank needs the joints' screws only, not the named points the solvers follow
-        // (evaluating those took as long as the iteration itself on the TSDAM ring).
-        let geo = Geometry {
-            screws: m
-                .joint_twists::<f64>(&m.param_values_f64())?
-                .into_iter()
-                .flatten()
-                .collect(),
-            points: Vec::new(),
-        };
-        for (j, joint) in geo.screws.iter().enumerate() {
-            if !joint.to_vector().iter().all(|x| x.is_finite()) {
+        // The rank needs the joints' screws and points (the conditioning), each evaluated
+        // once, and the loops' factors: not the named points the solvers follow nor the rest
+        // of the kinematic model (its names and labels, and evaluating the points, took as
+        // long as the iteration itself on the TSDAM ring).
+        let joints = ReferenceJoints::evaluate(m)?;
+        for (j, twists) in joints.twists.iter().enumerate() {
+            if !twists
+                .iter()
+                .all(|t| t.to_vector().iter().all(|x| x.is_finite()))
+            {
                 return Err(KinematicsError::NonFinite {
-                    joint: model.joint_ids[model.freedoms[j].joint].clone(),
+                    joint: m.joints[j].id.clone(),
                 });
             }
         }
-        let q = vec![0.0; model.freedom_count()];
-        let r = sparse_rank(&model, &geo, &q, tolerance, par).map_err(|e| {
+        let (center, length_scale) = conditioning(&joints.points);
+        let screws: Vec<_> = joints.twists.into_iter().flatten().collect();
+        let loops = loop_factors(m, topology);
+        let columns = reference_columns(&loops, &screws, &center, length_scale);
+        let reference = ReferenceLoops {
+            loops: &loops,
+            columns: &columns,
+            freedoms: m.freedoms(),
+        };
+        let r = sparse_rank(&reference, tolerance, par).map_err(|e| {
             KinematicsError::BadInput(format!("the sparse rank decision failed: {e}"))
         })?;
         let freedoms = m.freedoms();
@@ -276,7 +283,7 @@ impl Mobility {
                 r.largest_dropped.or(Some(0.0))
             },
             singular_values: r.smallest.iter().rev().copied().collect(),
-            length_scale: model.length_scale,
+            length_scale,
             method: RankMethod::SparseShiftInvert,
             unsettled: unsettled(&r),
         })

@@ -90,16 +90,7 @@ impl KinematicModel {
                 });
             }
         }
-        let model_loops = topology
-            .loops
-            .iter()
-            .map(|l| {
-                l.terms
-                    .iter()
-                    .flat_map(|t| joint_factors(m, &offsets, t.joint, f64::from(t.sign)))
-                    .collect()
-            })
-            .collect();
+        let model_loops = loop_factors(m, topology);
         let mut tree_order = vec![m.ground];
         let mut children: Vec<Vec<BodyId>> = vec![Vec::new(); m.bodies.len()];
         for (b, p) in m.body_ids().zip(&topology.parent) {
@@ -177,6 +168,22 @@ impl KinematicModel {
     pub fn joint_ids(&self) -> impl ExactSizeIterator<Item = JointId> + use<> {
         (0..self.joint_ids.len()).map(JointId::new)
     }
+}
+
+/// Every loop's factors, in loop order: [`KinematicModel::loops`] without the rest of the
+/// model (the rank decision needs only these).
+pub(crate) fn loop_factors(m: &Mechanism, topology: &Topology) -> Vec<Vec<Factor>> {
+    let offsets = m.freedom_offsets();
+    topology
+        .loops
+        .iter()
+        .map(|l| {
+            l.terms
+                .iter()
+                .flat_map(|t| joint_factors(m, &offsets, t.joint, f64::from(t.sign)))
+                .collect()
+        })
+        .collect()
 }
 
 fn joint_factors(m: &Mechanism, offsets: &[usize], joint: JointId, sign: f64) -> Vec<Factor> {

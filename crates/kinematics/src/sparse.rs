@@ -27,7 +27,7 @@
 //! configuration, inputs that do not determine the motion, or an idle freedom): that is an
 //! `Err`, never a panic, and the caller falls back to the dense SVD, which names the cause.
 
-use crate::model::KinematicModel;
+use crate::model::{Factor, KinematicModel};
 use faer::Side;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
@@ -172,15 +172,64 @@ pub struct SparseStructure {
     symbolic: Arc<SymbolicCholesky<u32>>,
     /// The threads of the numeric factorisations and solves (see [`SparseStructure::with_par`]).
     par: Par,
-    /// The system matrix A itself (6 rows per block), column-major, for the QR fallback: where
-    /// each entry's value comes from.
-    a_col_ptr: Vec<u32>,
-    a_row_idx: Vec<u32>,
-    a_source: Vec<Entry>,
+    /// The system matrix A itself (6 rows per block) for the QR fallback, laid out the first
+    /// time a solve needs it (the rank decision and most solves never do).
+    qr_layout: OnceLock<QrLayout>,
     /// Its symbolic QR analysis, made the first time a solve needs it.
     symbolic_qr: OnceLock<Result<Arc<SymbolicQr<u32>>, String>>,
     /// The most memory that QR may take, bytes.
     qr_memory: usize,
+}
+
+/// A's pattern, column-major, and where each entry's value comes from.
+#[derive(Debug, Clone)]
+struct QrLayout {
+    col_ptr: Vec<u32>,
+    row_idx: Vec<u32>,
+    source: Vec<Entry>,
+}
+
+impl QrLayout {
+    /// Six rows per block; a term fills its six, a running sum one.
+    fn new(blocks: &[Block], columns: &[Column], unknowns: usize) -> Self {
+        let mut a_entries: Vec<(u32, u32, Entry)> = Vec::new();
+        for (b, block) in blocks.iter().enumerate() {
+            let row = 6 * b as u32;
+            for col in &columns[block.columns.clone()] {
+                match *col {
+                    Column::Term { term, unknown } => {
+                        for r in 0..6u8 {
+                            a_entries.push((
+                                unknown,
+                                row + u32::from(r),
+                                Entry::Term { term, component: r },
+                            ));
+                        }
+                    }
+                    Column::Aux {
+                        unknown,
+                        component,
+                        sign,
+                    } => {
+                        a_entries.push((unknown, row + u32::from(component), Entry::Constant(sign)))
+                    }
+                }
+            }
+        }
+        a_entries.sort_unstable_by_key(|&(c, r, _)| (c, r));
+        let mut col_ptr = vec![0u32; unknowns + 1];
+        for &(c, _, _) in &a_entries {
+            col_ptr[c as usize + 1] += 1;
+        }
+        for c in 0..unknowns {
+            col_ptr[c + 1] += col_ptr[c];
+        }
+        Self {
+            col_ptr,
+            row_idx: a_entries.iter().map(|&(_, r, _)| r).collect(),
+            source: a_entries.iter().map(|&(_, _, e)| e).collect(),
+        }
+    }
 }
 
 /// The value of an entry of A: a component of a term's column, or ±1 of a running sum.
@@ -193,23 +242,28 @@ enum Entry {
 impl SparseStructure {
     /// The structure for `model` with the freedoms in `unknown_freedoms` as unknowns.
     pub fn new(model: &KinematicModel, unknown_freedoms: &[usize]) -> Result<Self, SparseFailure> {
-        let mut unknown_of = vec![NONE; model.freedom_count()];
+        Self::from_loops(&model.loops, model.freedom_count(), unknown_freedoms)
+    }
+
+    /// The structure for loops `loops` (each loop's factors, as [`KinematicModel::loops`]) over
+    /// `freedoms` freedoms: what [`SparseStructure::new`] reads of the model.
+    pub(crate) fn from_loops(
+        loops: &[Vec<Factor>],
+        freedoms: usize,
+        unknown_freedoms: &[usize],
+    ) -> Result<Self, SparseFailure> {
+        let mut unknown_of = vec![NONE; freedoms];
         for (u, &f) in unknown_freedoms.iter().enumerate() {
             unknown_of[f] = u as u32;
         }
-        let mut term_offset = Vec::with_capacity(model.loops.len() + 1);
+        let mut term_offset = Vec::with_capacity(loops.len() + 1);
         let mut total = 0usize;
-        for factors in &model.loops {
+        for factors in loops {
             term_offset.push(total);
             total += factors.len();
         }
         term_offset.push(total);
-        let term_freedoms: Vec<u32> = model
-            .loops
-            .iter()
-            .flatten()
-            .map(|f| f.freedom as u32)
-            .collect();
+        let term_freedoms: Vec<u32> = loops.iter().flatten().map(|f| f.freedom as u32).collect();
         if total >= NONE as usize {
             return Err(SparseFailure::Factorization(
                 "more loop terms than 32-bit indices hold".into(),
@@ -221,7 +275,7 @@ impl SparseStructure {
         let mut pairs = Vec::new();
         let mut entries: Vec<(u32, u32)> = Vec::new();
         let mut used = vec![false; unknown_freedoms.len()];
-        for (l, factors) in model.loops.iter().enumerate() {
+        for (l, factors) in loops.iter().enumerate() {
             let len = factors.len();
             let segments: Vec<Range<usize>> = if len <= DIRECT_TERMS {
                 std::iter::once(0..len).collect()
@@ -333,45 +387,8 @@ impl SparseStructure {
             Default::default(),
         )
         .map_err(|e| SparseFailure::Factorization(format!("{e:?}")))?;
-        // A's pattern: six rows per block; a term fills its six, a running sum one.
-        let mut a_entries: Vec<(u32, u32, Entry)> = Vec::new();
-        for (b, block) in blocks.iter().enumerate() {
-            let row = 6 * b as u32;
-            for col in &columns[block.columns.clone()] {
-                match *col {
-                    Column::Term { term, unknown } => {
-                        for r in 0..6u8 {
-                            a_entries.push((
-                                unknown,
-                                row + u32::from(r),
-                                Entry::Term { term, component: r },
-                            ));
-                        }
-                    }
-                    Column::Aux {
-                        unknown,
-                        component,
-                        sign,
-                    } => {
-                        a_entries.push((unknown, row + u32::from(component), Entry::Constant(sign)))
-                    }
-                }
-            }
-        }
-        a_entries.sort_unstable_by_key(|&(c, r, _)| (c, r));
-        let mut a_col_ptr = vec![0u32; unknowns + 1];
-        for &(c, _, _) in &a_entries {
-            a_col_ptr[c as usize + 1] += 1;
-        }
-        for c in 0..unknowns {
-            a_col_ptr[c + 1] += a_col_ptr[c];
-        }
-        let a_row_idx = a_entries.iter().map(|&(_, r, _)| r).collect();
-        let a_source = a_entries.iter().map(|&(_, _, e)| e).collect();
         Ok(Self {
-            a_col_ptr,
-            a_row_idx,
-            a_source,
+            qr_layout: OnceLock::new(),
             symbolic_qr: OnceLock::new(),
             qr_memory: QR_MEMORY,
             unknown_freedoms: unknown_freedoms.to_vec(),
@@ -436,13 +453,19 @@ impl SparseStructure {
 
     /// The pattern of A itself (six rows per block).
     fn a_pattern(&self) -> SymbolicSparseColMatRef<'_, u32> {
+        let layout = self.qr_layout();
         SymbolicSparseColMatRef::new_checked(
             6 * self.blocks.len(),
             self.unknowns,
-            &self.a_col_ptr,
+            &layout.col_ptr,
             None,
-            &self.a_row_idx,
+            &layout.row_idx,
         )
+    }
+
+    fn qr_layout(&self) -> &QrLayout {
+        self.qr_layout
+            .get_or_init(|| QrLayout::new(&self.blocks, &self.columns, self.unknowns))
     }
 
     /// Number of stored entries of the normal matrix's lower triangle.
@@ -702,7 +725,8 @@ impl SparseFactor<'_> {
                     .as_ref()
                     .ok()?;
                 let values: Vec<f64> = s
-                    .a_source
+                    .qr_layout()
+                    .source
                     .iter()
                     .map(|e| match *e {
                         Entry::Term { term, component } => {

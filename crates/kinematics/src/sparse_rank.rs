@@ -33,10 +33,12 @@
 //! 1e-5), the null vectors keep a part of its direction and the decision is reported as unsure
 //! ([`SparseRank::resolution`]); `Mobility::at_reference` then asks the dense SVD.
 
-use crate::engine;
-use crate::model::{Geometry, KinematicModel};
+use crate::closure::condition;
+use crate::model::Factor;
 use crate::sparse::{DIRECT_TERMS, SEGMENT_TERMS, SparseFailure, SparseStructure};
 use faer::{Mat, Par};
+use nalgebra::Vector3;
+use screwkit_screw::Twist;
 
 /// What the sparse rank decision found.
 #[derive(Debug, Clone)]
@@ -138,17 +140,26 @@ impl Watch {
     }
 }
 
-/// Rank of the loop-closure matrix of `model` at `q`, relative tolerance `tolerance`.
+/// The loop-closure matrix at the reference configuration (every joint variable zero), for
+/// the sparse rank decision: its loops and term columns, with the freedoms' count.
+pub struct ReferenceLoops<'a> {
+    /// Every loop's factors ([`crate::model::KinematicModel::loops`]).
+    pub loops: &'a [Vec<Factor>],
+    /// The conditioned term columns, one per flat loop term ([`reference_columns`]).
+    pub columns: &'a [[f64; 6]],
+    /// All freedoms, those in no loop included.
+    pub freedoms: usize,
+}
+
+/// Rank of the loop-closure matrix `j`, relative tolerance `tolerance`.
 pub fn sparse_rank(
-    model: &KinematicModel,
-    geo: &Geometry<f64>,
-    q: &[f64],
+    j: &ReferenceLoops<'_>,
     tolerance: f64,
     par: Par,
 ) -> Result<SparseRank, SparseFailure> {
-    let n = model.freedom_count();
+    let n = j.freedoms;
     let mut in_loop = vec![false; n];
-    for f in model.loops.iter().flatten() {
+    for f in j.loops.iter().flatten() {
         in_loop[f.freedom] = true;
     }
     let unknowns: Vec<usize> = (0..n).filter(|&f| in_loop[f]).collect();
@@ -163,9 +174,8 @@ pub fn sparse_rank(
             resolution: 0.0,
         });
     }
-    let st = SparseStructure::new(model, &unknowns)?.with_par(par);
-    let state = engine::evaluate(model, geo, q);
-    let c = &state.columns;
+    let st = SparseStructure::from_loops(j.loops, n, &unknowns)?.with_par(par);
+    let c = j.columns;
     let op = LoopOperator {
         st: &st,
         c,
@@ -243,6 +253,24 @@ pub fn sparse_rank(
         settled: settled && sigma_max_settled,
         resolution: (RESOLVED * shift).sqrt(),
     })
+}
+
+/// The conditioned term columns at the reference, one per flat loop term, from every
+/// freedom's screw (`screws`) and the conditioning (`center`, `length_scale`): there every
+/// factor's exponential is the identity, so [`crate::engine::evaluate`]'s products, logs and
+/// dexp⁻¹ reduce to the signed screw itself, conditioned as [`crate::ConstraintMatrix`]
+/// conditions it.
+pub fn reference_columns(
+    loops: &[Vec<Factor>],
+    screws: &[Twist<f64>],
+    center: &Vector3<f64>,
+    length_scale: f64,
+) -> Vec<[f64; 6]> {
+    loops
+        .iter()
+        .flatten()
+        .map(|f| condition(&screws[f.freedom], center, length_scale).map(|x| f.sign * x))
+        .collect()
 }
 
 /// α: every term column is multiplied by it, so that the shift on the running sums is α² of
@@ -338,14 +366,20 @@ impl LoopOperator<'_> {
             let a = dot(&w, &v);
             basis.push(v);
             alpha.push(a);
-            // Full reorthogonalisation, twice (Kahan: twice is enough).
+            // Full reorthogonalisation; a second pass only where the first cancelled more than
+            // 1/√2 of the norm (Daniel–Gragg–Kaufman–Stewart: then twice is enough).
+            let mut bnorm = dot(&w, &w).sqrt();
             for _ in 0..2 {
+                let before = bnorm;
                 for q in &basis {
                     let h = dot(&w, q);
                     w.iter_mut().zip(q).for_each(|(x, y)| *x -= h * y);
                 }
+                bnorm = dot(&w, &w).sqrt();
+                if bnorm > std::f64::consts::FRAC_1_SQRT_2 * before {
+                    break;
+                }
             }
-            let bnorm = dot(&w, &w).sqrt();
             theta = largest_tridiagonal_eigenvalue(&alpha, &beta);
             // The Ritz pair's residual |JᵀJ y − θ y| is β times the last component of T's
             // eigenvector: an eigenvalue lies within it of θ.
