@@ -37,8 +37,8 @@ use screwkit_graph::{ParamOverride, Source, Topology, load};
 use screwkit_kinematics::SparseStructure;
 use screwkit_kinematics::engine;
 use screwkit_kinematics::{
-    DEFAULT_RANK_TOLERANCE, InverseDynamics, Kinematics, MassModel, MassProperties, Mobility, Par,
-    Profile, StepFrom, Trajectory, TrajectorySpec,
+    DEFAULT_RANK_TOLERANCE, Earlier, InverseDynamics, Kinematics, MassModel, MassProperties,
+    Mobility, Par, Profile, StepFrom, Trajectory, TrajectorySpec,
 };
 use std::hint::black_box;
 use std::time::Duration;
@@ -240,11 +240,9 @@ fn bench_step(c: &mut Criterion) {
             profile: Profile::Quintic,
         };
         let traj = Trajectory::new(&k, spec).expect("valid trajectory");
-        let start = traj
-            .samples()
-            .nth(STEP_FROM)
-            .expect("a sample")
-            .expect("the motion runs");
+        let mut samples = traj.samples().skip(STEP_FROM - 1);
+        let before = samples.next().expect("a sample").expect("the motion runs");
+        let start = samples.next().expect("a sample").expect("the motion runs");
         let k = traj.kinematics();
         let mut workspace = k.step_workspace();
         g.bench_with_input(BenchmarkId::new(f.name, n), &n, |b, _| {
@@ -255,6 +253,7 @@ fn bench_step(c: &mut Criterion) {
                     start.state.qdd.clone(),
                     start.t,
                 );
+                let mut earlier = (before.state.qdd.clone(), before.t);
                 for i in STEP_FROM + 1..=STEP_FROM + STEP_COUNT {
                     let (_, input) = traj.input_at(i);
                     let from = StepFrom {
@@ -262,11 +261,16 @@ fn bench_step(c: &mut Criterion) {
                         qd: &qd,
                         qdd: &qdd,
                         dt: traj.time(i) - t,
+                        earlier: Some(Earlier {
+                            qdd: &earlier.0,
+                            dt: t - earlier.1,
+                        }),
                     };
                     let (_, s) = k
                         .time_step_in(&mut workspace, from, &[input[0]], &[input[1]], &[input[2]])
                         .expect("steps");
-                    (q, qd, qdd, t) = (s.q, s.qd, s.qdd, traj.time(i));
+                    earlier = (std::mem::replace(&mut qdd, s.qdd), t);
+                    (q, qd, t) = (s.q, s.qd, traj.time(i));
                 }
                 black_box(q)
             })

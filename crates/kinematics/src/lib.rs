@@ -73,7 +73,7 @@ pub use sensitivity::{PointSensitivity, Sensitivity, dual_geometry, param_names}
 pub use singular::{Branch, FiniteMobility, SingularOptions};
 pub use solve::{Engine, Kinematics, SPARSE_FROM_FREEDOMS};
 pub use sparse::{NumericFactor, QR_MEMORY, QR_TRIGGER, SparseFailure, SparseStructure};
-pub use step::{StepFrom, StepWorkspace};
+pub use step::{Earlier, StepCounts, StepFrom, StepWorkspace};
 pub use study::{ReferenceStudy, StudyOptions};
 pub use trajectory::{
     InvalidTrajectory, Profile, ProfileValue, Sample, SimulationError, Trajectory, TrajectorySpec,

@@ -424,11 +424,7 @@ pub fn motion_from(
         let mut v = twist[parent];
         let mut a = accel[parent];
         for f in model.crossing(joint, parent) {
-            let s = screws[f.freedom].scale(f.sign);
-            let sv = s.scale(qd[f.freedom]);
-            // d/dt (S q̇) = S q̈ + [V_before, S q̇]
-            a = a + s.scale(qdd[f.freedom]) + v.bracket(&sv);
-            v += sv;
+            cross_freedom(&mut v, &mut a, &screws[f.freedom], &f, qd, qdd);
         }
         twist[b] = v;
         accel[b] = a;
@@ -444,18 +440,7 @@ pub fn motion_from(
         .point_body
         .iter()
         .zip(&geo.points)
-        .map(|(&b, p_ref)| {
-            let p = poses[b].transform_point(p_ref);
-            let (w, v) = (twist[b].w, twist[b].v);
-            let (alpha, a) = (accel[b].w, accel[b].v);
-            let pd = v + w.cross(&p);
-            let pdd = a + alpha.cross(&p) + w.cross(&pd);
-            PointMotion {
-                position: p,
-                velocity: pd,
-                acceleration: pdd,
-            }
-        })
+        .map(|(&b, p_ref)| point_motion(&poses[b], &twist[b], &accel[b], p_ref))
         .collect();
     MotionState {
         q: q.to_vec(),
@@ -464,6 +449,43 @@ pub fn motion_from(
         bodies,
         points,
         info,
+    }
+}
+
+/// A body's twist `v` and spatial acceleration `a` carried across one freedom `f` of a tree
+/// crossing, with `screw` that freedom's world screw (before the crossing's sign) and the joint
+/// rates `qd` and accelerations `qdd`: V += S q̇, A += S q̈ + [V_before, S q̇] (the time
+/// derivative of S q̇). Shared by [`motion_from`] and the time step's workspace.
+pub(crate) fn cross_freedom(
+    v: &mut Twist<f64>,
+    a: &mut Twist<f64>,
+    screw: &Twist<f64>,
+    f: &crate::model::Factor,
+    qd: &[f64],
+    qdd: &[f64],
+) {
+    let s = screw.scale(f.sign);
+    let sv = s.scale(qd[f.freedom]);
+    *a = *a + s.scale(qdd[f.freedom]) + v.bracket(&sv);
+    *v += sv;
+}
+
+/// The motion of a point fixed at `p_ref` (reference coordinates) on a body with displacement
+/// `pose`, spatial twist `twist` and spatial acceleration `accel`: p = g p_ref, ṗ = v + ω × p,
+/// p̈ = a + α × p + ω × ṗ. Shared by [`motion_from`] and the time step's workspace.
+pub(crate) fn point_motion(
+    pose: &Transform<f64>,
+    twist: &Twist<f64>,
+    accel: &Twist<f64>,
+    p_ref: &Vector3<f64>,
+) -> PointMotion {
+    let p = pose.transform_point(p_ref);
+    let velocity = twist.v + twist.w.cross(&p);
+    let acceleration = accel.v + accel.w.cross(&p) + twist.w.cross(&velocity);
+    PointMotion {
+        position: p,
+        velocity,
+        acceleration,
     }
 }
 

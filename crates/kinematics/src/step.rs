@@ -3,22 +3,28 @@
 //! Path following ([`crate::position`]) knows only the previous configuration: it closes it
 //! again, takes the tangent, predicts linearly and corrects with full Newton (a factorisation
 //! per iteration). A time step knows more — the previous sample's exact rates q̇ and
-//! accelerations q̈ — so its predictor is the second-order Taylor expansion
-//! q(t + h) ≈ q + h q̇ + h²/2 q̈ (inputs set to their targets exactly), whose error is O(h³):
-//! a few 1e-9 rad at a millisecond step. From so close, chord iterations on a factorisation
-//! O(h) away converge at once, and the step is:
+//! accelerations q̈, and from the third sample on the q̈ of the sample before ([`Earlier`]) —
+//! so its predictor is the Taylor expansion q(t + h) ≈ q + h q̇ + h²/2 q̈ + h³/6 q⃛ with
+//! q⃛ ≈ (q̈ − q̈_earlier)/h_earlier (inputs set to their targets exactly), whose error is
+//! O(h⁴) (O(h³) without the earlier sample): about 1e-11 rad at a millisecond step against a
+//! few 1e-9. From so close, chord iterations on a factorisation O(h) away converge at once,
+//! and the step is:
 //! 1. chord iterations from the prediction on the factorisation at the step's start — the one
 //!    the previous step made at its own end, so a step inside a motion makes no factorisation
 //!    for them — each a residual-only evaluation of the loops (products and logarithms) and a
 //!    pair of triangular solves, to the closure tolerance and on towards roundoff while each
-//!    correction halves the residual;
-//! 2. one full evaluation at the converged configuration (columns, local screws) and one
-//!    factorisation there, exact for this step's velocity and acceleration solves (corrected
-//!    semi-normal equations measured on the exact rows) and the next step's chord matrix;
+//!    correction halves the residual; every evaluation after a correction is a full one, so
+//!    the last is also the converged configuration's (columns, local screws), not repeated;
+//! 2. one factorisation there, exact for this step's velocity and acceleration solves and the
+//!    next step's chord matrix; each rate is the normal-equations solve and one correction of
+//!    the corrected semi-normal equations measured on the exact rows, and a further correction
+//!    only when the contraction of the two predicts one above roundoff
+//!    ([`next_is_roundoff`]);
 //! 3. body and point motion from the same joint exponentials.
 //!
 //! Everything lives in a [`StepWorkspace`] made once per motion (`crate::step_workspace`): an
-//! interior step allocates only the vectors it returns (`tests/step.rs` counts them).
+//! interior step allocates only the vectors it returns (`tests/step.rs` counts them), and
+//! records what it did ([`StepCounts`]).
 //! Keeping one factorisation across many steps (modified Newton) was weighed and not taken:
 //! the rate solves would then need refinement against the stale factor, each correction
 //! contracting only by the distance travelled since, and two extra correction pairs for q̇ and
@@ -36,15 +42,20 @@
 //! - body and point motion: 320 poses, 500 world screws, twists and accelerations, 340
 //!   points ≈ 95k.
 //!
-//! An interior step of the 1,000-step motion takes (counted over its 997 interior samples) two
-//! residual evaluations and one full (≈ 435k), one factorisation (≈ 70k), 8–10 solve pairs
-//! (two chord corrections, the rest the rates') with 10–12 rate residuals (≈ 9 × 28k +
-//! 11 × 11k ≈ 370k), the bias (≈ 41k) and the motion (≈ 95k): about 10⁶ flops,
-//! not the 3×10⁵ of the issue's estimate, which counted the factorisation and solves but not
-//! the products of exponentials and the motion of every body and point. At a sustained
-//! 3–5 GFlop/s on one core (3×3 and 6-vector arithmetic, no wide SIMD) that is 0.2–0.33 ms a
-//! step, 200–330 ms for 1,000 steps; benches/README.md ("The trajectory step: bound and
-//! measurement") puts the measurement beside it.
+//! Before this round (issue 15, first pass) an interior step of the 1,000-step motion took two
+//! residual evaluations and one full one at the same configuration as the last (≈ 435k), one
+//! factorisation (≈ 70k), 8–10 solve pairs with 10–12 rate residuals (≈ 370k), the bias and
+//! the motion: about 10⁶ flops. This code path removes, per step: the residual evaluation
+//! repeated by the full one (−115k), about one chord iteration through the third-order
+//! predictor (−115k − 28k where it applies), the rate residual computed twice at x = 0
+//! (−2 × 11k), and the rate corrections past the first that [`next_is_roundoff`] predicts
+//! below roundoff. Where one chord and one correction per rate suffice, a step is one
+//! residual evaluation, one chord pair, one full evaluation (≈ 348k), one factorisation
+//! (≈ 70k), 4 solve pairs with 6 rate residuals (≈ 178k), the bias (≈ 41k) and the motion
+//! (≈ 95k): **≈ 7.3 × 10⁵ flops**, 0.15–0.25 ms a step at 3–5 GFlop/s. What each step did is in
+//! [`StepWorkspace::last_step_counts`]; benches/README.md ("The trajectory step: bound and
+//! measurement") puts the measurement beside it. The issue's 3 × 10⁵ counts the factorisation
+//! and solves only: the evaluations and the motion alone are ≈ 4.4 × 10⁵.
 //!
 //! The step is taken only where it is safe, and otherwise handed back to path following
 //! (which then decides and explains): on the sparse solver only, an input increment within one
@@ -64,7 +75,8 @@ use crate::motion::MotionState;
 use crate::position::{CONDITIONING_CUTOFF, Configuration, dist};
 use crate::solve::Kinematics;
 use crate::sparse::SparseStructure;
-pub use crate::step_workspace::StepWorkspace;
+use crate::step_workspace::Norms;
+pub use crate::step_workspace::{StepCounts, StepWorkspace};
 use std::sync::Arc;
 
 /// Chord iterations a step may take before it is handed back to path following.
@@ -85,6 +97,19 @@ pub struct StepFrom<'a> {
     /// Joint accelerations.
     pub qdd: &'a [f64],
     /// Seconds from the previous sample to this one (> 0).
+    pub dt: f64,
+    /// The sample before the previous one, when there is one: the third-order term of the
+    /// predictor (see `crate::step`).
+    pub earlier: Option<Earlier<'a>>,
+}
+
+/// The accelerations of the sample before a step's start, and the seconds from it to the
+/// start: q⃛ ≈ (q̈ − q̈_earlier)/dt, the predictor's third-order term.
+#[derive(Debug, Clone, Copy)]
+pub struct Earlier<'a> {
+    /// Joint accelerations (every freedom).
+    pub qdd: &'a [f64],
+    /// Seconds from that sample to the step's start (> 0).
     pub dt: f64,
 }
 
@@ -188,6 +213,7 @@ impl Kinematics {
         if span.is_nan() || span > self.options.max_step {
             return None;
         }
+        ws.counts = StepCounts::default();
         let structure = ws.structure.clone();
         let st = structure.as_ref().as_ref().ok()?;
         let (model, geo) = (&self.model, &self.geometry);
@@ -196,12 +222,18 @@ impl Kinematics {
         if !(ws.factor.is_valid() && ws.factor_at == from.q) {
             ws.evaluate(model, geo, from.q, true);
             ws.factor.refactor(st, &mut ws.columns).ok()?;
+            ws.counts.factorisations += 1;
             ws.factor_at.clear();
             ws.factor_at.extend_from_slice(from.q);
         }
         let h = from.dt;
+        let earlier = from
+            .earlier
+            .filter(|e| e.qdd.len() == n && e.dt.is_finite() && e.dt > 0.0);
         for (f, q) in ws.q.iter_mut().enumerate() {
-            *q = from.q[f] + h * (from.qd[f] + 0.5 * h * from.qdd[f]);
+            // q + h q̇ + h²/2 q̈ + h³/6 q⃛, q⃛ from the last two samples' q̈.
+            let jerk = earlier.map_or(0.0, |e| (from.qdd[f] - e.qdd[f]) / e.dt);
+            *q = from.q[f] + h * (from.qd[f] + 0.5 * h * (from.qdd[f] + h / 3.0 * jerk));
         }
         for (k, &f) in self.inputs.iter().enumerate() {
             ws.q[f] = targets[k];
@@ -210,17 +242,22 @@ impl Kinematics {
             return None;
         }
         ws.predicted.copy_from_slice(&ws.q);
-        let iterations = self.chord_iterations(ws, st)?;
+        let (iterations, last) = self.chord_iterations(ws, st)?;
         // The branch test of path following: a correction much larger than the step itself
         // has left the branch the motion is on.
         if dist(&ws.q, &ws.predicted) > 0.5 * dist(&ws.predicted, from.q) + 1e-9 {
             return None;
         }
-        let residual = ws.evaluate_iterate(model, geo, true).raw_norm;
+        // The full evaluation at the converged configuration: the last polish's, else made here.
+        let residual = match last {
+            Some(norms) => norms.raw_norm,
+            None => ws.evaluate_iterate(model, geo, true).raw_norm,
+        };
         // The factorisation at the converged configuration: exact for this step's rates, and
         // the next step's chord matrix. A non-positive pivot is a singular configuration.
         ws.factor.invalidate();
         ws.factor.refactor(st, &mut ws.columns).ok()?;
+        ws.counts.factorisations += 1;
         ws.factor_at.clear();
         ws.factor_at.extend_from_slice(&ws.q);
         // Nearly dependent passive columns (an idle spin, a singular configuration): the rates
@@ -260,13 +297,26 @@ impl Kinematics {
     }
 
     /// Chord iterations from the prediction in `ws.q` on the factorisation in `ws` until the
-    /// loops close to the tolerance, then polishing towards roundoff; the number taken, or None
+    /// loops close to the tolerance, then polishing towards roundoff; the number taken and,
+    /// when the last evaluation (at the iterate left in `ws.q`) was a full one, its norms; None
     /// when they do not contract (each residual at most half the previous one).
-    fn chord_iterations(&self, ws: &mut StepWorkspace, st: &SparseStructure) -> Option<usize> {
+    fn chord_iterations(
+        &self,
+        ws: &mut StepWorkspace,
+        st: &SparseStructure,
+    ) -> Option<(usize, Option<Norms>)> {
         let mut last = f64::INFINITY;
         let mut iterations = 0;
+        let mut full = None;
         loop {
-            let norm = ws.evaluate_iterate(&self.model, &self.geometry, false).norm;
+            // The prediction's evaluation is the residual's alone; after a correction each
+            // one is full, so that the last (at the configuration the step converges to, whose
+            // columns the rates need) is not repeated. Most steps take one chord.
+            let norms = ws.evaluate_iterate(&self.model, &self.geometry, iterations > 0);
+            if iterations > 0 {
+                full = Some(norms);
+            }
+            let norm = norms.norm;
             if !norm.is_finite() || norm > 0.5 * last || iterations > MAX_CHORD_ITERATIONS {
                 return None;
             }
@@ -280,13 +330,14 @@ impl Kinematics {
                         break;
                     }
                     chord(ws, st);
-                    let next = ws.evaluate_iterate(&self.model, &self.geometry, false).norm;
-                    if next.is_nan() || next >= 0.5 * previous {
+                    let norms = ws.evaluate_iterate(&self.model, &self.geometry, true);
+                    full = Some(norms);
+                    if norms.norm.is_nan() || norms.norm >= 0.5 * previous {
                         break;
                     }
-                    previous = next;
+                    previous = norms.norm;
                 }
-                return Some(iterations);
+                return Some((iterations, full));
             }
             last = norm;
             chord(ws, st);
@@ -302,6 +353,7 @@ fn chord(ws: &mut StepWorkspace, st: &SparseStructure) {
     }
     st.loop_rhs_into(&ws.loop_a, &mut ws.block_rhs);
     ws.factor.normal_solve(st, &ws.block_rhs, &mut ws.unknowns);
+    ws.counts.chord_solves += 1;
     for (u, &f) in st.unknown_freedoms.iter().enumerate() {
         ws.q[f] += ws.unknowns[u];
     }
@@ -342,20 +394,17 @@ fn refine(
     per_loop: Option<&[[f64; 6]]>,
     x: &mut [f64],
 ) -> (f64, f64) {
-    let known = Some(st.unknown_of_freedoms());
-    let rhs_norm = rate_residual(
-        model,
-        &ws.factor.columns,
-        per_loop,
-        x,
-        known,
-        &mut ws.loop_a,
-    );
-    let mut r_norm = rate_residual(model, &ws.factor.columns, per_loop, x, None, &mut ws.loop_a);
+    // x is zero on the unknowns: its residual is the right-hand side itself.
+    let mut r_norm = rate_residual(model, &ws.factor.columns, per_loop, x, &mut ws.loop_a);
+    let which = usize::from(per_loop.is_some());
+    ws.counts.rate_residuals += 1;
+    let rhs_norm = r_norm;
     let mut previous = f64::INFINITY;
     for _ in 0..MAX_RATE_CORRECTIONS {
         st.loop_rhs_into(&ws.loop_a, &mut ws.block_rhs);
         ws.factor.normal_solve(st, &ws.block_rhs, &mut ws.unknowns);
+        ws.counts.rate_solves[which] += 1;
+        ws.counts.rate_residuals += 1;
         ws.trial.copy_from_slice(x);
         let mut size = 0.0f64;
         let mut scale = 0.0f64;
@@ -369,7 +418,6 @@ fn refine(
             &ws.factor.columns,
             per_loop,
             &ws.trial,
-            None,
             &mut ws.loop_b,
         );
         // (NaN compares false: not taken either.)
@@ -379,7 +427,10 @@ fn refine(
         x.copy_from_slice(&ws.trial);
         std::mem::swap(&mut ws.loop_a, &mut ws.loop_b);
         r_norm = trial_norm;
-        if size <= 1e-15 * scale || size >= 0.5 * previous {
+        if size <= 1e-15 * scale
+            || size >= 0.5 * previous
+            || next_is_roundoff(size, previous, scale)
+        {
             break;
         }
         previous = size;
@@ -387,16 +438,24 @@ fn refine(
     (r_norm, rhs_norm)
 }
 
+/// Whether a rate correction after one of `size` (the one before it `previous`, the iterate's
+/// largest entry `scale`) would be below the iterate's roundoff, so not worth its pair of
+/// solves. The corrected semi-normal equations contract the error by about the same factor
+/// each time (≈ κ²(A) ε), so the next correction is about `size` · (`size` / `previous`);
+/// after the solve alone (`previous` infinite) there is no such estimate, and the first
+/// correction is always made. A factor of 10 below ε covers the estimate's own spread.
+pub fn next_is_roundoff(size: f64, previous: f64, scale: f64) -> bool {
+    previous.is_finite() && size * (size / previous) <= 1e-17 * scale
+}
+
 /// The loop-level residual `per_loop` − Σ_t c_t x_(f_t) of the rate equations into `out`, and
-/// its 2-norm; with `known_only` (the structure's unknown of each freedom) the known
-/// freedoms' terms alone, i.e. the right-hand side. The blocks' auxiliary unknowns telescope
-/// out of the sum over a loop, so no auxiliary values are needed.
+/// its 2-norm. The blocks' auxiliary unknowns telescope out of the sum over a loop, so no
+/// auxiliary values are needed.
 fn rate_residual(
     model: &KinematicModel,
     columns: &[[f64; 6]],
     per_loop: Option<&[[f64; 6]]>,
     x: &[f64],
-    known_only: Option<&[u32]>,
     out: &mut [[f64; 6]],
 ) -> f64 {
     let mut t = 0;
@@ -404,11 +463,9 @@ fn rate_residual(
     for (l, factors) in model.loops.iter().enumerate() {
         let mut r = per_loop.map_or([0.0; 6], |v| v[l]);
         for f in factors {
-            if known_only.is_none_or(|u| u[f.freedom] == SparseStructure::KNOWN) {
-                let xf = x[f.freedom];
-                for (o, c) in r.iter_mut().zip(&columns[t]) {
-                    *o -= c * xf;
-                }
+            let xf = x[f.freedom];
+            for (o, c) in r.iter_mut().zip(&columns[t]) {
+                *o -= c * xf;
             }
             t += 1;
         }
@@ -463,4 +520,24 @@ fn bracket_scale(model: &KinematicModel, columns: &[[f64; 6]], qd: &[f64]) -> f6
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::next_is_roundoff;
+
+    #[test]
+    fn a_rate_correction_is_skipped_only_when_it_would_be_roundoff() {
+        // After the solve alone there is no contraction to estimate: always correct once.
+        assert!(!next_is_roundoff(1e-30, f64::INFINITY, 1.0));
+        // A well-conditioned solve (relative error 1e-12): the next correction would be
+        // 1e-24 of the iterate.
+        assert!(next_is_roundoff(1e-12, 1.0, 1.0));
+        // An ill-conditioned one (κ² ε ≈ 1e-6): the next correction, 1e-12, is needed.
+        assert!(!next_is_roundoff(1e-6, 1.0, 1.0));
+        // At the threshold: size²/previous against 1e-17 of the iterate's scale.
+        assert!(next_is_roundoff(5e-10, 1e-1, 1.0));
+        assert!(!next_is_roundoff(1e-8, 1e-1, 1.0));
+        assert!(!next_is_roundoff(1e-9, 1e-1, 1e-3));
+    }
 }

@@ -19,7 +19,7 @@
 
 use crate::closure::condition;
 use crate::model::{Factor, Geometry, KinematicModel};
-use crate::motion::{BodyMotion, MotionState, PointMotion, VelocityInfo};
+use crate::motion::{BodyMotion, MotionState, VelocityInfo, cross_freedom, point_motion};
 use crate::sparse::{NumericFactor, SparseFailure, SparseStructure};
 use nalgebra::{Matrix3, Vector3};
 use screwkit_screw::{Transform, Twist, dexp_inv, exp_se3};
@@ -115,6 +115,26 @@ pub struct StepWorkspace {
     screws: Vec<Twist<f64>>,
     twists: Vec<Twist<f64>>,
     accels: Vec<Twist<f64>>,
+    /// What the last step did.
+    pub(crate) counts: StepCounts,
+}
+
+/// The work of the last time step in a workspace, for the flop bound and for tests of the
+/// decisions it takes (`crate::step`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct StepCounts {
+    /// Evaluations of the loops' residuals alone (exponentials, products, logarithms).
+    pub residual_evaluations: usize,
+    /// Evaluations with the columns and local screws too.
+    pub full_evaluations: usize,
+    /// Numeric factorisations of the normal matrix.
+    pub factorisations: usize,
+    /// Pairs of triangular solves of the chord iterations.
+    pub chord_solves: usize,
+    /// Pairs of triangular solves of the velocity and of the acceleration.
+    pub rate_solves: [usize; 2],
+    /// Residuals of the rate equations on the exact rows.
+    pub rate_residuals: usize,
 }
 
 /// Largest components of an evaluation: conditioned (the solver's) and raw (what is reported).
@@ -169,6 +189,7 @@ impl StepWorkspace {
             screws: vec![Twist::zero(); n],
             twists: vec![Twist::zero(); bodies],
             accels: vec![Twist::zero(); bodies],
+            counts: StepCounts::default(),
             structure,
             inputs,
         })
@@ -201,7 +222,17 @@ impl StepWorkspace {
         self.evaluate_loops(model, geo, full)
     }
 
+    /// What the last time step in this workspace did (see [`StepCounts`]).
+    pub fn last_step_counts(&self) -> StepCounts {
+        self.counts
+    }
+
     fn evaluate_loops(&mut self, model: &KinematicModel, geo: &Geometry<f64>, full: bool) -> Norms {
+        if full {
+            self.counts.full_evaluations += 1;
+        } else {
+            self.counts.residual_evaluations += 1;
+        }
         let (mut norm, mut raw_norm) = (0.0f64, 0.0f64);
         let mut t = 0;
         for (l, factors) in model.loops.iter().enumerate() {
@@ -280,11 +311,7 @@ impl StepWorkspace {
             let mut v = self.twists[*parent];
             let mut a = self.accels[*parent];
             for f in &self.tree_factors[range.clone()] {
-                let s = self.screws[f.freedom].scale(f.sign);
-                let sv = s.scale(qd[f.freedom]);
-                // d/dt (S q̇) = S q̈ + [V_before, S q̇]
-                a = a + s.scale(qdd[f.freedom]) + v.bracket(&sv);
-                v += sv;
+                cross_freedom(&mut v, &mut a, &self.screws[f.freedom], f, &qd, &qdd);
             }
             self.twists[*b] = v;
             self.accels[*b] = a;
@@ -302,16 +329,7 @@ impl StepWorkspace {
             .zip(&geo.points)
             .map(|(&b, p_ref)| {
                 let b = b.index();
-                let p = self.poses[b].transform_point(p_ref);
-                let (w, v) = (self.twists[b].w, self.twists[b].v);
-                let (alpha, a) = (self.accels[b].w, self.accels[b].v);
-                let pd = v + w.cross(&p);
-                let pdd = a + alpha.cross(&p) + w.cross(&pd);
-                PointMotion {
-                    position: p,
-                    velocity: pd,
-                    acceleration: pdd,
-                }
+                point_motion(&self.poses[b], &self.twists[b], &self.accels[b], p_ref)
             })
             .collect();
         MotionState {

@@ -22,7 +22,7 @@ use crate::error::KinematicsError;
 use crate::motion::MotionState;
 use crate::position::Configuration;
 use crate::solve::Kinematics;
-use crate::step::{StepFrom, StepWorkspace};
+use crate::step::{Earlier, StepFrom, StepWorkspace};
 use screwkit_graph::FreedomId;
 use std::borrow::Cow;
 use std::f64::consts::PI;
@@ -602,6 +602,10 @@ impl<'k> Trajectory<'k> {
                 qd,
                 qdd,
                 dt: t - t0,
+                earlier: from
+                    .earlier
+                    .as_ref()
+                    .map(|(t1, qdd)| Earlier { qdd, dt: t0 - t1 }),
             };
             (from, &mut *workspace)
         });
@@ -718,10 +722,12 @@ pub struct Samples<'a, 'k> {
 }
 
 /// What a sample continues from: a configuration, and after the first sample that sample's
-/// time, rates and accelerations (the time step's predictor).
+/// time, rates and accelerations (the time step's predictor), and after the second the time
+/// and accelerations of the sample before (its third-order term).
 struct Previous {
     q: Vec<f64>,
     motion: Option<(f64, Vec<f64>, Vec<f64>)>,
+    earlier: Option<(f64, Vec<f64>)>,
 }
 
 impl Iterator for Samples<'_, '_> {
@@ -734,7 +740,11 @@ impl Iterator for Samples<'_, '_> {
         let from = match self.previous.take() {
             Some(p) => p,
             None => match self.trajectory.approach() {
-                Ok(q) => Previous { q, motion: None },
+                Ok(q) => Previous {
+                    q,
+                    motion: None,
+                    earlier: None,
+                },
                 Err(e) => {
                     self.done = true;
                     return Some(Err(e));
@@ -749,6 +759,7 @@ impl Iterator for Samples<'_, '_> {
                 self.previous = Some(Previous {
                     q: s.state.q.clone(),
                     motion: Some((s.t, s.state.qd.clone(), s.state.qdd.clone())),
+                    earlier: from.motion.map(|(t, _, qdd)| (t, qdd)),
                 });
                 self.next += 1;
                 Some(Ok(s))

@@ -5,7 +5,9 @@
 //! equations, so configuration, rates and accelerations agree to the solver's accuracy:
 //! 1e-9 relative to each vector's largest entry (or 1, whichever is larger).
 
-use screwkit_kinematics::{Engine, Kinematics, Profile, StepFrom, Trajectory, TrajectorySpec};
+use screwkit_kinematics::{
+    Earlier, Engine, Kinematics, Profile, Sample, StepFrom, Trajectory, TrajectorySpec,
+};
 use screwkit_test_support::{graph_files, kinematics, load_graph};
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {
@@ -32,13 +34,14 @@ fn compare(k: &Kinematics, input: &str, to: f64, steps: usize, profile: Profile)
     let kin = traj.kinematics();
     let name = &kin.model.name;
     let mut taken = 0;
-    for pair in samples.windows(2) {
+    for (i, pair) in samples.windows(2).enumerate() {
         let (prev, s) = (&pair[0], &pair[1]);
         let from = StepFrom {
             q: &prev.state.q,
             qd: &prev.state.qd,
             qdd: &prev.state.qdd,
             dt: s.t - prev.t,
+            earlier: earlier(&samples, i),
         };
         let (targets, rates, accels) = ([s.input[0]], [s.input[1]], [s.input[2]]);
         let (reference_config, reference) = kin
@@ -83,12 +86,38 @@ fn compare(k: &Kinematics, input: &str, to: f64, steps: usize, profile: Profile)
             config.residual
         );
         assert!(reference_config.residual < 1e-12);
+        // The second-order predictor alone (no earlier sample) converges to the same state.
+        let second_order = StepFrom {
+            earlier: None,
+            ..from
+        };
+        if let Some((config, state)) = kin.chord_step(second_order, &targets, &rates, &accels) {
+            for (what, a, b) in [
+                ("q", &state.q, &reference.q),
+                ("qd", &state.qd, &reference.qd),
+                ("qdd", &state.qdd, &reference.qdd),
+            ] {
+                let d = rel(a, b);
+                assert!(d < 1e-9, "{at}, second order: {what} differs by {d:e}");
+            }
+            assert!(config.residual < 1e-12, "{at}, second order");
+        }
     }
     // The comparison exercised the fast path: all but the two steps from and to rest.
     assert!(
         taken + 3 >= samples.len(),
         "{name}: {taken} chord steps taken"
     );
+}
+
+/// The sample before `samples[i]` (the previous one of step i → i + 1), as the predictor's
+/// third-order term: what the run passes from its third sample on.
+fn earlier(samples: &[Sample], i: usize) -> Option<Earlier<'_>> {
+    let j = i.checked_sub(1)?;
+    Some(Earlier {
+        qdd: &samples[j].state.qdd,
+        dt: samples[i].t - samples[j].t,
+    })
 }
 
 fn sparse(file: &str, params: &[&str]) -> Kinematics {
@@ -156,6 +185,7 @@ fn a_step_longer_than_one_continuation_step_is_handed_back() {
         qd: &zeros,
         qdd: &zeros,
         dt: 0.01,
+        earlier: None,
     };
     let beyond = 2.0 * k.options.max_step;
     assert!(k.chord_step(from, &[beyond], &[0.0], &[0.0]).is_none());
@@ -202,13 +232,14 @@ fn every_graph_steps_as_path_following_does() {
         };
         let kin = traj.kinematics();
         let mut taken = 0;
-        for pair in samples.windows(2) {
+        for (i, pair) in samples.windows(2).enumerate() {
             let (prev, s) = (&pair[0], &pair[1]);
             let from = StepFrom {
                 q: &prev.state.q,
                 qd: &prev.state.qd,
                 qdd: &prev.state.qdd,
                 dt: s.t - prev.t,
+                earlier: earlier(&samples, i),
             };
             let (targets, rates, accels) = ([s.input[0]], [s.input[1]], [s.input[2]]);
             let Some((_, state)) = kin.chord_step(from, &targets, &rates, &accels) else {
@@ -309,13 +340,14 @@ fn an_interior_step_allocates_only_its_output() {
     let kin = traj.kinematics();
     let mut ws = kin.step_workspace().expect("the ring is solved sparse");
     let mut counts = Vec::new();
-    for pair in samples[48..].windows(2) {
-        let (prev, s) = (&pair[0], &pair[1]);
+    for i in 48..51 {
+        let (prev, s) = (&samples[i], &samples[i + 1]);
         let from = StepFrom {
             q: &prev.state.q,
             qd: &prev.state.qd,
             qdd: &prev.state.qdd,
             dt: s.t - prev.t,
+            earlier: earlier(&samples, i),
         };
         let (targets, rates, accels) = ([s.input[0]], [s.input[1]], [s.input[2]]);
         let before = ALLOCATIONS.with(|c| c.get());
