@@ -5,6 +5,7 @@
 
 mod encoding;
 mod errors;
+mod expansion;
 mod length_units;
 mod mass;
 mod module_mass;
