@@ -413,14 +413,16 @@ fn agree<E>(a: &Result<f64, E>, b: &Result<f64, E>) -> bool {
 /// parser reads their printed text.
 fn normal(e: &Expr) -> Expr {
     let kind = match &e.kind {
-        ExprKind::Number(x) if x.is_sign_negative() => ExprKind::Neg(Box::new(Expr::number(-x))),
+        ExprKind::Number(x) if x.is_sign_negative() => {
+            ExprKind::Neg(std::sync::Arc::new(Expr::number(-x)))
+        }
         ExprKind::Number(_) | ExprKind::Pi | ExprKind::Var(_) => e.kind.clone(),
-        ExprKind::Deg(x) => ExprKind::Deg(Box::new(normal(x))),
-        ExprKind::Neg(x) => ExprKind::Neg(Box::new(normal(x))),
+        ExprKind::Deg(x) => ExprKind::Deg(std::sync::Arc::new(normal(x))),
+        ExprKind::Neg(x) => ExprKind::Neg(std::sync::Arc::new(normal(x))),
         ExprKind::Binary { op, lhs, rhs } => ExprKind::Binary {
             op: *op,
-            lhs: Box::new(normal(lhs)),
-            rhs: Box::new(normal(rhs)),
+            lhs: std::sync::Arc::new(normal(lhs)),
+            rhs: std::sync::Arc::new(normal(rhs)),
         },
         ExprKind::Call { func, args } => ExprKind::Call {
             func: *func,

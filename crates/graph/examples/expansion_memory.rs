@@ -96,7 +96,31 @@ fn peek(m: &screwkit_graph::Mechanism) {
         println!("axis {} | {} | {}", a[0], a[1], a[2]);
     }
     println!(
-        "Expr {} bytes",
-        std::mem::size_of::<screwkit_graph::expr::Expr>()
+        "Expr {} B, Joint {} B, Point {} B",
+        std::mem::size_of::<screwkit_graph::expr::Expr>(),
+        std::mem::size_of::<screwkit_graph::Joint>(),
+        std::mem::size_of::<screwkit_graph::Point>()
     );
+    let mut joint_nodes = 0;
+    for j in &m.joints {
+        let exprs =
+            j.at.iter()
+                .chain(j.axis.iter().flatten())
+                .chain(j.axes.iter().flatten().flatten())
+                .chain(j.pitch.iter());
+        joint_nodes += exprs.map(nodes).sum::<usize>();
+    }
+    let point_nodes: usize = m.points.iter().flat_map(|p| p.at.iter()).map(nodes).sum();
+    println!("nodes: joints {joint_nodes}, points {point_nodes}");
+}
+
+/// Nodes of a tree, counting every shared subtree at each of its uses.
+fn nodes(e: &screwkit_graph::expr::Expr) -> usize {
+    use screwkit_graph::expr::ExprKind;
+    1 + match &e.kind {
+        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Var(_) => 0,
+        ExprKind::Deg(x) | ExprKind::Neg(x) => nodes(x),
+        ExprKind::Binary { lhs, rhs, .. } => nodes(lhs) + nodes(rhs),
+        ExprKind::Call { args, .. } => args.iter().map(nodes).sum(),
+    }
 }

@@ -3,12 +3,14 @@
 //! a span to point at.
 
 use crate::error::{ErrorKind, GraphError, Result, Span};
+use crate::expr::Expr;
 use crate::ids::BodyId;
 use crate::model::{Joint, Mechanism, Param, Point};
 use crate::raw::{self, RawFile, SStr};
 use crate::source::Source;
 use crate::topology;
 use serde_spanned::Spanned;
+use std::cell::RefCell;
 use std::collections::HashMap;
 
 mod cyclic;
@@ -124,6 +126,9 @@ struct Builder<'a> {
     copies: usize,
     /// `[[module.body]]` tables, one per copy, placed (checked with the top-level ones).
     module_bodies: Vec<crate::dynamics::BodyMass>,
+    /// Module expressions that name neither `k` nor `N`, by span: as written and as every copy
+    /// has them ([`Builder::in_copy`]).
+    copy_trees: RefCell<HashMap<(usize, usize), (Expr, Expr)>>,
 }
 
 impl<'a> Builder<'a> {
@@ -141,6 +146,7 @@ impl<'a> Builder<'a> {
             point_ids: HashMap::new(),
             copies: 0,
             module_bodies: Vec::new(),
+            copy_trees: RefCell::new(HashMap::new()),
         }
     }
 

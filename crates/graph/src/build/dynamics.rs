@@ -117,7 +117,7 @@ impl Builder<'_> {
             )));
         };
         let local = |e: Expr| match locals {
-            Some(l) => l.substitute(&e),
+            Some(l) => self.in_copy(&e, l),
             None => e,
         };
         let mass_raw = required_in(&raw.mass, "mass", &span, &ctx, "mass = 0.5")?;
@@ -199,7 +199,10 @@ fn rotated(placement: &Placement, i: [Expr; 6]) -> [Expr; 6] {
         let mut acc = Expr::number(0.0);
         for (k, row) in t.iter().enumerate() {
             for (l, tkl) in row.iter().enumerate() {
-                let term = Expr::mul(r[a][k].clone(), Expr::mul(tkl.clone(), r[b][l].clone()));
+                let term = Expr::mul(
+                    Expr::clone(&r[a][k]),
+                    Expr::mul(tkl.clone(), Expr::clone(&r[b][l])),
+                );
                 acc = Expr::add(acc, term);
             }
         }

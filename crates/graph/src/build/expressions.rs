@@ -2,6 +2,7 @@
 //! TOML's quotes and escapes), and evaluated with the params and a copy's `k`, `N`.
 
 use super::{Builder, Locals, list};
+use std::sync::Arc;
 
 use crate::error::{ErrorKind, GraphError, Result, Span};
 use crate::expr::{self, Expr};
@@ -124,10 +125,10 @@ pub(super) fn map_spans(e: &mut Expr, offsets: &StringOffsets) {
     e.span = offsets.span(e.span.clone());
     match &mut e.kind {
         ExprKind::Number(_) | ExprKind::Pi | ExprKind::Var(_) => {}
-        ExprKind::Deg(a) | ExprKind::Neg(a) => map_spans(a, offsets),
+        ExprKind::Deg(a) | ExprKind::Neg(a) => map_spans(Arc::make_mut(a), offsets),
         ExprKind::Binary { lhs, rhs, .. } => {
-            map_spans(lhs, offsets);
-            map_spans(rhs, offsets);
+            map_spans(Arc::make_mut(lhs), offsets);
+            map_spans(Arc::make_mut(rhs), offsets);
         }
         ExprKind::Call { args, .. } => args.iter_mut().for_each(|a| map_spans(a, offsets)),
     }

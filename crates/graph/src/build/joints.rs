@@ -152,7 +152,7 @@ impl Builder<'_> {
 
         // Substitute module locals and place the copy.
         let sub = |e: Expr| match locals {
-            Some(l) => l.substitute(&e),
+            Some(l) => self.in_copy(&e, l),
             None => e,
         };
         let at = placement.point(at.map(sub));

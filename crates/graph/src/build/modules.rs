@@ -85,6 +85,29 @@ impl Naming<'_> {
 }
 
 impl Builder<'_> {
+    /// A module copy's tree of an expression as written: `k` and `N` substituted, simplified.
+    /// One that names neither is the same tree in every copy: it is simplified once and the
+    /// copies share its nodes (the memo checks that the expression is the one it stored).
+    pub(super) fn in_copy(&self, e: &Expr, locals: Locals) -> Expr {
+        let names_locals = e
+            .variables()
+            .iter()
+            .any(|(name, _)| name == "k" || name == "N");
+        if e.span.is_empty() || names_locals {
+            return locals.substitute(e);
+        }
+        let key = (e.span.start, e.span.end);
+        let mut memo = self.copy_trees.borrow_mut();
+        if let Some((written, in_copy)) = memo.get(&key)
+            && written == e
+        {
+            return in_copy.clone();
+        }
+        let in_copy = locals.substitute(e);
+        memo.insert(key, (e.clone(), in_copy.clone()));
+        in_copy
+    }
+
     /// A module's id (for messages) and its number of copies, checked against
     /// [`MAX_MODULE_COPIES`].
     pub(super) fn module_count<'m>(
@@ -135,6 +158,10 @@ impl Builder<'_> {
             .help("analyse fewer copies (a smaller `count`, e.g. `--param n=…`); `screwkit mobility` of a cyclically symmetric ring needs no expansion (\"Cyclic symmetry\" in docs/graph-format.md); see \"Limits\" there"));
         }
         self.copies += n;
+        // The copies' joints and points in one allocation each (joints are ~700 bytes: growing
+        // by doubling would hold up to twice that, and three times while it moves).
+        self.joints.reserve(n * (raw.joint.len() + raw.link.len()));
+        self.points.reserve(n * raw.point.len());
         let cyclic = raw.cyclic.as_ref().is_some_and(|c| *c.get_ref());
         let shared: HashSet<String> = raw.shared.iter().map(|s| s.get_ref().clone()).collect();
 

@@ -5,23 +5,27 @@
 
 use super::{Builder, Locals, nonzero};
 use crate::error::{ErrorKind, GraphError, Result, Span};
-use crate::expr::{Expr, Func};
+use crate::expr::{BinOp, Expr, Func};
 use crate::model::Vec3Expr;
 use crate::raw::RawModule;
+use std::sync::Arc;
 
-/// Where one copy of a module sits: p ↦ R (p − c) + c + t, all symbolic.
+/// Where one copy of a module sits: p ↦ R (p − c) + c + t, all symbolic. The entries are
+/// shared (`Arc`) by every joint, point and body of the copy: each placed coordinate holds only
+/// its own sums and products, not a copy of R's trees (which name the copy's angle several
+/// times: most of the expanded mechanism's nodes before they were shared).
 #[derive(Clone)]
 pub(super) struct Placement {
-    pub(super) rotation: Option<[[Expr; 3]; 3]>,
-    pub(super) center: Vec3Expr,
-    pub(super) translation: Option<Vec3Expr>,
+    pub(super) rotation: Option<[[Arc<Expr>; 3]; 3]>,
+    pub(super) center: [Arc<Expr>; 3],
+    pub(super) translation: Option<[Arc<Expr>; 3]>,
 }
 
 impl Placement {
     pub(super) fn identity() -> Self {
         Self {
             rotation: None,
-            center: zero3(),
+            center: shared(zero3()),
             translation: None,
         }
     }
@@ -29,7 +33,7 @@ impl Placement {
     pub(super) fn vector(&self, v: Vec3Expr) -> Vec3Expr {
         match &self.rotation {
             None => v,
-            Some(r) => mat_vec(r, &v),
+            Some(r) => mat_vec(r, v),
         }
     }
 
@@ -37,13 +41,13 @@ impl Placement {
         let rotated = match &self.rotation {
             None => p,
             Some(r) => {
-                let rel = sub3(&p, &self.center);
-                add3(&mat_vec(r, &rel), &self.center)
+                let rel = sub3(p, &self.center);
+                add3(mat_vec(r, rel), &self.center)
             }
         };
         match &self.translation {
             None => rotated,
-            Some(t) => add3(&rotated, t),
+            Some(t) => add3(rotated, t),
         }
     }
 }
@@ -52,19 +56,28 @@ pub(super) fn zero3() -> Vec3Expr {
     [Expr::number(0.0), Expr::number(0.0), Expr::number(0.0)]
 }
 
-fn add3(a: &Vec3Expr, b: &Vec3Expr) -> Vec3Expr {
-    std::array::from_fn(|i| Expr::add(a[i].clone(), b[i].clone()))
+fn shared(v: Vec3Expr) -> [Arc<Expr>; 3] {
+    v.map(Arc::new)
 }
 
-fn sub3(a: &Vec3Expr, b: &Vec3Expr) -> Vec3Expr {
-    std::array::from_fn(|i| Expr::sub(a[i].clone(), b[i].clone()))
+// The sums and products below build the same trees as `Expr::add` etc. of copies of their
+// operands (`Expr::shared_binary`), so the placed coordinates evaluate and print as before.
+fn add3(a: Vec3Expr, b: &[Arc<Expr>; 3]) -> Vec3Expr {
+    let a = shared(a);
+    std::array::from_fn(|i| Expr::shared_binary(BinOp::Add, &a[i], &b[i]))
 }
 
-fn mat_vec(r: &[[Expr; 3]; 3], v: &Vec3Expr) -> Vec3Expr {
+fn sub3(a: Vec3Expr, b: &[Arc<Expr>; 3]) -> Vec3Expr {
+    let a = shared(a);
+    std::array::from_fn(|i| Expr::shared_binary(BinOp::Sub, &a[i], &b[i]))
+}
+
+fn mat_vec(r: &[[Arc<Expr>; 3]; 3], v: Vec3Expr) -> Vec3Expr {
+    let v = shared(v);
     std::array::from_fn(|i| {
         let mut acc = Expr::number(0.0);
-        for (rij, vj) in r[i].iter().zip(v) {
-            acc = Expr::add(acc, Expr::mul(rij.clone(), vj.clone()));
+        for (rij, vj) in r[i].iter().zip(&v) {
+            acc = Expr::add(acc, Expr::shared_binary(BinOp::Mul, rij, vj));
         }
         acc
     })
@@ -203,7 +216,8 @@ impl PlacementExprs {
         let rotation = match (&self.axis, &self.angle) {
             (Some(axis), Some(angle)) => {
                 let axis = axis.clone().map(|e| locals.substitute(&e));
-                Some(rotation_matrix(&axis, &locals.substitute(angle)))
+                let r = rotation_matrix(&axis, &locals.substitute(angle));
+                Some(r.map(|row| row.map(Arc::new)))
             }
             _ => None,
         };
@@ -214,10 +228,10 @@ impl PlacementExprs {
         let translation = self
             .translate
             .as_ref()
-            .map(|t| t.clone().map(|e| locals.substitute(&e)));
+            .map(|t| shared(t.clone().map(|e| locals.substitute(&e))));
         Ok(Placement {
             rotation,
-            center,
+            center: shared(center),
             translation,
         })
     }

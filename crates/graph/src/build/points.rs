@@ -41,7 +41,7 @@ impl Builder<'_> {
         let at = self.expr3(at_raw, "at")?;
         self.check_point(&at, locals)?;
         let at = match locals {
-            Some(l) => at.map(|e| l.substitute(&e)),
+            Some(l) => at.map(|e| self.in_copy(&e, l)),
             None => at,
         };
         let at = placement.point(at);

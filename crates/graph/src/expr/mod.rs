@@ -44,6 +44,7 @@ mod simplify;
 mod proptests;
 
 use screwkit_screw::Scalar;
+use std::sync::Arc;
 
 pub use eval::EvalError;
 pub use parse::{MAX_DEPTH, MAX_NESTING, ParseError, parse};
@@ -75,17 +76,17 @@ pub enum ExprKind {
     /// A named variable: a parameter, or `k`/`N` inside a repeated module.
     Var(String),
     /// The unit suffix `deg`: the operand times π/180.
-    Deg(Box<Expr>),
+    Deg(Arc<Expr>),
     /// Unary minus.
-    Neg(Box<Expr>),
+    Neg(Arc<Expr>),
     /// A binary operation.
     Binary {
         /// The operator.
         op: BinOp,
         /// Left operand.
-        lhs: Box<Expr>,
+        lhs: Arc<Expr>,
         /// Right operand.
-        rhs: Box<Expr>,
+        rhs: Arc<Expr>,
     },
     /// A call of a built-in function.
     Call {
@@ -258,7 +259,7 @@ impl Expr {
 
     /// `a deg`, i.e. `a` times π/180 (kept as its own node; span `0..0`).
     pub fn deg(a: Expr) -> Expr {
-        Expr::new(ExprKind::Deg(Box::new(a)), 0..0)
+        Expr::new(ExprKind::Deg(Arc::new(a)), 0..0)
     }
 }
 
@@ -298,6 +299,13 @@ impl Expr {
     /// `-a`, simplified.
     pub fn neg(a: Expr) -> Expr {
         simplify::neg(a, 0..0)
+    }
+
+    /// `a op b`, simplified: the same tree as `Expr::add` etc. of copies of `a` and `b`, but
+    /// holding `a` and `b` themselves where the rules keep them (so trees used in many places,
+    /// such as a module copy's rotation, are stored once).
+    pub fn shared_binary(op: BinOp, a: &Arc<Expr>, b: &Arc<Expr>) -> Expr {
+        simplify::shared_binary(op, a, b, 0..0)
     }
 }
 

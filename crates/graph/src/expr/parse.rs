@@ -1,6 +1,7 @@
 //! Lexer and precedence-climbing parser.
 
 use super::{BinOp, Expr, ExprKind, Func, Span};
+use std::sync::Arc;
 
 /// The deepest tree [`parse`] builds. Deeper input is an error, never a stack overflow.
 pub const MAX_DEPTH: usize = 200;
@@ -332,7 +333,7 @@ impl<'a> Parser<'a> {
                 let op = self.next()?.span;
                 let x = self.nested(op.clone(), Self::unary)?;
                 let span = op.start..x.outer.end;
-                node(ExprKind::Neg(Box::new(x.e)), span, x.depth, op)
+                node(ExprKind::Neg(Arc::new(x.e)), span, x.depth, op)
             }
             Tok::Plus => {
                 let op = self.next()?.span;
@@ -411,7 +412,7 @@ impl<'a> Parser<'a> {
             );
         }
         let span = x.outer.start..deg.end;
-        node(ExprKind::Deg(Box::new(x.e)), span, x.depth, deg)
+        node(ExprKind::Deg(Arc::new(x.e)), span, x.depth, deg)
     }
 
     fn primary(&mut self) -> Result<Parsed, ParseError> {
@@ -550,8 +551,8 @@ fn binary(op: BinOp, lhs: Parsed, rhs: Parsed, op_span: Span) -> Result<Parsed, 
     let depth = lhs.depth.max(rhs.depth);
     let kind = ExprKind::Binary {
         op,
-        lhs: Box::new(lhs.e),
-        rhs: Box::new(rhs.e),
+        lhs: Arc::new(lhs.e),
+        rhs: Arc::new(rhs.e),
     };
     node(kind, span, depth, op_span)
 }

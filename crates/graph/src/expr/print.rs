@@ -561,7 +561,7 @@ mod tests {
         assert_eq!(Expr::deg(n3.clone()).to_text(), "(-3) deg");
         assert_eq!(Expr::mul(Expr::var("x"), n3.clone()).to_text(), "x * (-3)");
         assert_eq!(
-            Expr::new(ExprKind::Neg(Box::new(n3)), 0..0).to_text(),
+            Expr::new(ExprKind::Neg(std::sync::Arc::new(n3)), 0..0).to_text(),
             "-(-3)"
         );
         assert_eq!(format!("{}", parse("a+b").unwrap()), "a + b");

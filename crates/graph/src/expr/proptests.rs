@@ -10,6 +10,7 @@ use proptest::test_runner::{
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::{BinOp, Expr, ExprKind, Func, parse};
+use std::sync::Arc;
 
 fn vars(name: &str) -> Option<f64> {
     match name {
@@ -44,13 +45,13 @@ fn tree() -> impl Strategy<Value = Expr> {
     let unary_funcs: Vec<Func> = Func::ALL.into_iter().filter(|f| f.arity() == 1).collect();
     leaf().prop_recursive(6, 48, 2, move |inner| {
         prop_oneof![
-            inner.clone().prop_map(|e| raw(ExprKind::Neg(Box::new(e)))),
-            inner.clone().prop_map(|e| raw(ExprKind::Deg(Box::new(e)))),
+            inner.clone().prop_map(|e| raw(ExprKind::Neg(Arc::new(e)))),
+            inner.clone().prop_map(|e| raw(ExprKind::Deg(Arc::new(e)))),
             (select(ops.clone()), inner.clone(), inner.clone()).prop_map(|(op, a, b)| raw(
                 ExprKind::Binary {
                     op,
-                    lhs: Box::new(a),
-                    rhs: Box::new(b),
+                    lhs: Arc::new(a),
+                    rhs: Arc::new(b),
                 }
             )),
             (select(unary_funcs.clone()), inner.clone()).prop_map(|(func, a)| raw(
@@ -70,14 +71,14 @@ fn tree() -> impl Strategy<Value = Expr> {
 /// Spans dropped and negative literals written as negations, as the parser would build them.
 fn normal(e: &Expr) -> Expr {
     let kind = match &e.kind {
-        ExprKind::Number(x) if x.is_sign_negative() => ExprKind::Neg(Box::new(Expr::number(-x))),
+        ExprKind::Number(x) if x.is_sign_negative() => ExprKind::Neg(Arc::new(Expr::number(-x))),
         ExprKind::Number(_) | ExprKind::Pi | ExprKind::Var(_) => e.kind.clone(),
-        ExprKind::Deg(x) => ExprKind::Deg(Box::new(normal(x))),
-        ExprKind::Neg(x) => ExprKind::Neg(Box::new(normal(x))),
+        ExprKind::Deg(x) => ExprKind::Deg(Arc::new(normal(x))),
+        ExprKind::Neg(x) => ExprKind::Neg(Arc::new(normal(x))),
         ExprKind::Binary { op, lhs, rhs } => ExprKind::Binary {
             op: *op,
-            lhs: Box::new(normal(lhs)),
-            rhs: Box::new(normal(rhs)),
+            lhs: Arc::new(normal(lhs)),
+            rhs: Arc::new(normal(rhs)),
         },
         ExprKind::Call { func, args } => ExprKind::Call {
             func: *func,

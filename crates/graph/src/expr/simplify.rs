@@ -5,6 +5,7 @@
 //! `x^0` drop `x`, and with it any evaluation error of `x`.
 
 use super::{BinOp, Expr, ExprKind, Span};
+use std::sync::Arc;
 
 fn number(x: f64, span: Span) -> Expr {
     Expr::new(ExprKind::Number(x), span)
@@ -25,8 +26,8 @@ fn raw_binary(op: BinOp, a: Expr, b: Expr, span: Span) -> Expr {
     Expr::new(
         ExprKind::Binary {
             op,
-            lhs: Box::new(a),
-            rhs: Box::new(b),
+            lhs: Arc::new(a),
+            rhs: Arc::new(b),
         },
         span,
     )
@@ -35,16 +36,16 @@ fn raw_binary(op: BinOp, a: Expr, b: Expr, span: Span) -> Expr {
 /// `-e`, with `e`'s outer negation or literal sign absorbed.
 pub(super) fn neg(e: Expr, span: Span) -> Expr {
     match e.kind {
-        ExprKind::Neg(x) => *x,
+        ExprKind::Neg(x) => Arc::unwrap_or_clone(x),
         ExprKind::Number(x) => number(-x, span),
-        kind => Expr::new(ExprKind::Neg(Box::new(Expr::new(kind, e.span))), span),
+        kind => Expr::new(ExprKind::Neg(Arc::new(Expr::new(kind, e.span))), span),
     }
 }
 
 /// Splits `-x` into `x`; anything else is returned as is.
 fn strip_neg(e: Expr) -> Result<Expr, Expr> {
     match e.kind {
-        ExprKind::Neg(x) => Ok(*x),
+        ExprKind::Neg(x) => Ok(Arc::unwrap_or_clone(x)),
         kind => Err(Expr::new(kind, e.span)),
     }
 }
@@ -127,12 +128,30 @@ pub(super) fn binary(op: BinOp, a: Expr, b: Expr, span: Span) -> Expr {
     }
 }
 
+/// `a op b` as [`binary`] of copies of `a` and `b` gives it, sharing the operands when no rule
+/// rewrites them: every rule needs a literal or a negation as an operand, so without one
+/// [`binary`] returns the plain node.
+pub(super) fn shared_binary(op: BinOp, a: &Arc<Expr>, b: &Arc<Expr>, span: Span) -> Expr {
+    let rewritable = |e: &Expr| matches!(e.kind, ExprKind::Number(_) | ExprKind::Neg(_));
+    if rewritable(a) || rewritable(b) {
+        return binary(op, Expr::clone(a), Expr::clone(b), span);
+    }
+    Expr::new(
+        ExprKind::Binary {
+            op,
+            lhs: Arc::clone(a),
+            rhs: Arc::clone(b),
+        },
+        span,
+    )
+}
+
 /// Simplifies bottom-up, keeping the spans of the nodes it rewrites.
 pub(super) fn simplify(e: &Expr) -> Expr {
     let span = e.span.clone();
     match &e.kind {
         ExprKind::Number(_) | ExprKind::Pi | ExprKind::Var(_) => e.clone(),
-        ExprKind::Deg(x) => Expr::new(ExprKind::Deg(Box::new(simplify(x))), span),
+        ExprKind::Deg(x) => Expr::new(ExprKind::Deg(Arc::new(simplify(x))), span),
         ExprKind::Neg(x) => neg(simplify(x), span),
         ExprKind::Binary { op, lhs, rhs } => binary(*op, simplify(lhs), simplify(rhs), span),
         ExprKind::Call { func, args } => Expr::new(
@@ -150,10 +169,10 @@ fn respan(e: &mut Expr, span: &Span) {
     e.span = span.clone();
     match &mut e.kind {
         ExprKind::Number(_) | ExprKind::Pi | ExprKind::Var(_) => {}
-        ExprKind::Deg(x) | ExprKind::Neg(x) => respan(x, span),
+        ExprKind::Deg(x) | ExprKind::Neg(x) => respan(Arc::make_mut(x), span),
         ExprKind::Binary { lhs, rhs, .. } => {
-            respan(lhs, span);
-            respan(rhs, span);
+            respan(Arc::make_mut(lhs), span);
+            respan(Arc::make_mut(rhs), span);
         }
         ExprKind::Call { args, .. } => args.iter_mut().for_each(|a| respan(a, span)),
     }
@@ -162,7 +181,7 @@ fn respan(e: &mut Expr, span: &Span) {
 /// Replaces variables, without simplifying.
 pub(super) fn substitute(e: &Expr, f: &dyn Fn(&str) -> Option<Expr>) -> Expr {
     let span = e.span.clone();
-    let sub = |x: &Expr| Box::new(substitute(x, f));
+    let sub = |x: &Expr| Arc::new(substitute(x, f));
     let kind = match &e.kind {
         ExprKind::Var(name) => {
             return match f(name) {
@@ -204,7 +223,7 @@ mod tests {
         Expr::number(v)
     }
     fn neg_(e: Expr) -> Expr {
-        Expr::new(ExprKind::Neg(Box::new(e)), 0..0)
+        Expr::new(ExprKind::Neg(Arc::new(e)), 0..0)
     }
     fn bin(op: BinOp, a: Expr, b: Expr) -> Expr {
         raw_binary(op, a, b, 0..0)

@@ -213,8 +213,8 @@ fn scalar(op: BinOp, a: f64, b: f64, sa: &Span, sb: &Span) -> Result<f64, ExprEr
     run(GraphExpr::new(
         GraphKind::Binary {
             op,
-            lhs: Box::new(number(a, sa)),
-            rhs: Box::new(number(b, sb)),
+            lhs: std::sync::Arc::new(number(a, sa)),
+            rhs: std::sync::Arc::new(number(b, sb)),
         },
         sa.start..sb.end,
     ))
@@ -239,7 +239,7 @@ fn value(e: &Expr, lookup: &dyn Fn(&str) -> Option<Value>) -> Result<Value, Expr
         }),
         Kind::Deg(x) => map(v(x)?, &|y| match y {
             Value::Num(a) => run(GraphExpr::new(
-                GraphKind::Deg(Box::new(number(a, &x.span))),
+                GraphKind::Deg(std::sync::Arc::new(number(a, &x.span))),
                 e.span.clone(),
             ))
             .map(Value::Num),
