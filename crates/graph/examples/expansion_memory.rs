@@ -88,7 +88,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-#[allow(dead_code)]
+/// With `PEEK` set: one joint's trees, the sizes of the types, and the trees' nodes.
 fn peek(m: &screwkit_graph::Mechanism) {
     let j = &m.joints[m.joints.len() / 2];
     println!("{}: at {} | {} | {}", j.id, j.at[0], j.at[1], j.at[2]);

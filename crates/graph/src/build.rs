@@ -34,10 +34,12 @@ pub const MAX_MODULE_COPIES: usize = 1_000_000;
 /// The most joints, points and module copies a file may expand to, in all. A per-module count
 /// alone does not bound the work: a few lines with several joints per copy, or several modules,
 /// multiply it (a 400-byte file of three-joint copies timed out the fuzzer, and took 33 s and
-/// 3.4 GB for `screwkit loops`). Checked before anything is expanded. At this size the general
-/// path's `mobility` takes about 1 GB (the TSDAM ring at 4 000 units, 172 000 elements: 0.97 GB);
-/// twice it does not fit in 4 GiB (9 300 units: past 4.2 GB and 10 minutes, measured), so it
-/// stays. `screwkit mobility` of a cyclically symmetric ring expands only copy 1
+/// 3.4 GB for `screwkit loops`). Checked before anything is expanded. The expansion itself is
+/// about 2.1 kB a joint (copies share their trees: the TSDAM ring at 2 000 units, 50 000 joints,
+/// loads in 106 MB, was 303 MB), so it is not what bounds this: the general path's `mobility`
+/// is (its rank decision: at 50 000 joints past 3.1 GB peak resident and unfinished after 14
+/// minutes, measured on a loaded machine; twice this limit, 9 300 units, past 4.2 GB before), and
+/// the limit stays. `screwkit mobility` of a cyclically symmetric ring expands only copy 1
 /// (`load_cyclic`) and is bounded by [`MAX_MODULE_COPIES`] alone.
 pub const MAX_GRAPH_ELEMENTS: usize = 200_000;
 
