@@ -37,10 +37,10 @@ pub const MAX_MODULE_COPIES: usize = 1_000_000;
 /// 3.4 GB for `screwkit loops`). Checked before anything is expanded. The expansion itself is
 /// about 2.1 kB a joint (copies share their trees: the TSDAM ring at 2 000 units, 50 000 joints,
 /// loads in 106 MB, was 303 MB), so it is not what bounds this: the general path's `mobility`
-/// is (its rank decision: at 50 000 joints past 3.1 GB peak resident and unfinished after 14
-/// minutes, measured on a loaded machine; twice this limit, 9 300 units, past 4.2 GB before), and
-/// the limit stays. `screwkit mobility` of a cyclically symmetric ring expands only copy 1
-/// (`load_cyclic`) and is bounded by [`MAX_MODULE_COPIES`] alone.
+/// is, which past about 2 000 ring units can no longer decide a ring's rank (the ring's bending
+/// modes fall below the roundoff of the normal equations it iterates on; docs/graph-format.md,
+/// "Limits"), and the limit stays. `screwkit mobility` of a cyclically symmetric ring expands
+/// only copy 1 (`load_cyclic`) and is bounded by [`MAX_MODULE_COPIES`] alone.
 pub const MAX_GRAPH_ELEMENTS: usize = 200_000;
 
 /// A `--param NAME=VALUE` given on the command line: VALUE is an expression (`18`, `90deg`).

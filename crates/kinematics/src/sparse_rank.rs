@@ -68,6 +68,17 @@ pub struct SparseRank {
 /// with the first shift, σ/σ_max ≥ 1e-5.
 const RESOLVED: f64 = 1e3;
 
+/// The smallest shift (relative to σ_max²) the resolution is stated from: below it the
+/// factorised matrix's roundoff, not the shift, sets how far null vectors are separated from a
+/// small kept direction, and 1e-13 is well above that roundoff.
+const RESOLUTION_SHIFT: f64 = 1e-13;
+
+/// The block holds at most this many numbers (vectors × freedoms; with the solve's right-hand
+/// sides and J·V about 40 bytes each, ≈ 160 MB): beyond it the block stops widening and the
+/// iteration runs on to [`MAX_ITERATIONS`], unsettled if it does not settle. Small problems
+/// may still widen to the whole space.
+const MAX_BLOCK_ENTRIES: usize = 4_000_000;
+
 /// Subspace iterations at most, over all block sizes.
 const MAX_ITERATIONS: usize = 60;
 /// The block keeps at least this many kept Ritz values beside the dropped ones: the smallest
@@ -190,13 +201,17 @@ pub fn sparse_rank(
     }
     let scaled = segment_scaled(&st, c, AUX_SCALE);
     // The shift on the freedoms, relative to σ_max²; in the scaled system it is α² of that
-    // (module doc). The smallest that factorises: roundoff in JᵀJ is ~1e-16 of its scale (a
-    // few times more for the segmented loops, whose √s-scaled terms cancel on elimination),
-    // so 1e-13 normally does, and resolves kept singular values down to ~1e-6 in a few
-    // iterations.
+    // (module doc). The smallest that factorises: the smaller it is, the fewer directions
+    // share the null vectors' amplification, so the fewer iterations and the narrower the
+    // block (a long ring has hundreds of modes with σ² below 1e-13 σ_max²: at 1e-13 the
+    // 30 000-joint ring's block had to grow past 1 000 vectors and gigabytes to hold them; at
+    // 1e-16 it settles in five iterations of eight). Roundoff in JᵀJ is ~1e-16 of its scale
+    // (a few times more for the segmented loops, whose √s-scaled terms cancel on elimination),
+    // so below 1e-13 the effective shift is the roundoff, not `relative`: the resolution
+    // claimed is never finer than [`RESOLUTION_SHIFT`]'s.
     let mut factor = Err(SparseFailure::NotPositiveDefinite);
     let mut shift = 0.0;
-    for relative in [1e-13, 1e-11, 1e-9] {
+    for relative in [1e-16, 1e-15, 1e-14, 1e-13, 1e-11, 1e-9] {
         shift = relative;
         factor = st.factor_shifted(&scaled, shift * (sigma_max * AUX_SCALE).powi(2));
         if factor.is_ok() {
@@ -205,6 +220,7 @@ pub fn sparse_rank(
     }
     let factor = factor?;
     let nq = unknowns.len();
+    let max_block = (MAX_BLOCK_ENTRIES / nq).max(4 * GUARD).min(nq);
     let mut b = nq.min(2 * GUARD);
     let mut x = start_block(nq, 0, b);
     let mut watch = Watch::default();
@@ -221,7 +237,7 @@ pub fn sparse_rank(
         x = orthonormal(&rhs.subrows(0, nq).to_owned(), par);
         ritz = op.ritz_values(&x, sigma_max, par);
         let dropped = ritz.iter().filter(|&&s| s <= tolerance).count();
-        let verdict = if dropped + GUARD > b && b < nq {
+        let verdict = if dropped + GUARD > b && b < max_block {
             // Too few kept values in the block to see the smallest one converge.
             Verdict::Stagnant
         } else {
@@ -232,10 +248,10 @@ pub fn sparse_rank(
                 settled = true;
                 break;
             }
-            Verdict::Stagnant if b < nq => {
+            Verdict::Stagnant if b < max_block => {
                 // Widen the block with fresh start vectors (the converged part is kept): the
                 // smallest kept value then converges at the ratio to a direction further out.
-                let wider = (2 * b).max(dropped + 2 * GUARD).min(nq);
+                let wider = (2 * b).max(dropped + 2 * GUARD).min(max_block);
                 x = widen(&x, wider);
                 b = wider;
                 watch = Watch::default();
@@ -251,7 +267,7 @@ pub fn sparse_rank(
         smallest: ritz,
         iterations,
         settled: settled && sigma_max_settled,
-        resolution: (RESOLVED * shift).sqrt(),
+        resolution: (RESOLVED * shift.max(RESOLUTION_SHIFT)).sqrt(),
     })
 }
 

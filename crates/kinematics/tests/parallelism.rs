@@ -53,10 +53,21 @@ fn two_threads_agree_with_one() {
         let (one, many) = (mobility(Par::Seq), mobility(two));
         assert_eq!(one.rank, many.rank, "{file}");
         assert_eq!(one.mobility, many.mobility, "{file}");
-        let d = max_diff(&one.singular_values, &many.singular_values);
-        // The sparse iteration's values are its converged Ritz values (to ~1e-10), not roundoff.
-        let tol = if sparse { 1e-8 } else { AGREE };
-        assert!(d <= tol, "{file}: singular values differ by {d:e}");
+        if sparse {
+            // The iteration converges the values the decision rests on (the dropped ones, at
+            // roundoff, and the smallest kept one, to ~1e-10); the rest of its final block are
+            // not converged (docs/mobility-json.md) and may differ with the summation order.
+            let kept = |m: &Mobility| m.smallest_kept_sigma.unwrap();
+            let d = (kept(&one) - kept(&many)).abs() / kept(&one);
+            assert!(d <= 1e-8, "{file}: smallest kept σ differs by {d:e}, relatively");
+            for m in [&one, &many] {
+                let dropped = m.largest_dropped_sigma.unwrap();
+                assert!(dropped < 1e-12, "{file}: largest dropped σ {dropped:e}");
+            }
+        } else {
+            let d = max_diff(&one.singular_values, &many.singular_values);
+            assert!(d <= AGREE, "{file}: singular values differ by {d:e}");
+        }
     }
     // Position, velocity and acceleration, dense and sparse engines.
     for (file, params, targets, engine) in [
