@@ -336,6 +336,14 @@ impl Mobility {
 
 /// Why a sparse rank decision is unsure, if it is.
 fn unsettled(r: &crate::sparse_rank::SparseRank) -> Option<String> {
+    if r.full_block {
+        // The block held only null directions (and too few kept ones) and may not widen: more
+        // null directions may lie outside it, so the rank is an upper bound.
+        return Some(format!(
+            "the null space fills the sparse iteration's block of {} vectors, which may not widen at this size: the rank is at most {} (the mobility at least the one printed)",
+            r.block, r.rank
+        ));
+    }
     if !r.settled {
         return Some(format!(
             "the sparse iteration did not settle in {} iterations: the smallest kept singular value is too close to the null space or to its neighbours for the normal equations to separate",

@@ -62,6 +62,12 @@ pub struct SparseRank {
     /// converged, and σ_max too). It may not when the smallest kept σ² is near or below the
     /// shift: the normal equations cannot separate it from the null space.
     pub settled: bool,
+    /// The vectors in the final block.
+    pub block: usize,
+    /// Whether the null space filled the block when it could not widen any more
+    /// ([`MAX_BLOCK_ENTRIES`]): the dropped count is then only a lower bound on the nullity,
+    /// and the decision is not settled.
+    pub full_block: bool,
 }
 
 /// A kept σ is resolved when σ² is at least this many times the shift (both relative to σ_max²):
@@ -168,6 +174,17 @@ pub fn sparse_rank(
     tolerance: f64,
     par: Par,
 ) -> Result<SparseRank, SparseFailure> {
+    sparse_rank_within(j, tolerance, par, MAX_BLOCK_ENTRIES)
+}
+
+/// [`sparse_rank`] with the block bounded to `max_block_entries` numbers (at least 4·[`GUARD`]
+/// vectors): the tests reach the bound on small mechanisms.
+fn sparse_rank_within(
+    j: &ReferenceLoops<'_>,
+    tolerance: f64,
+    par: Par,
+    max_block_entries: usize,
+) -> Result<SparseRank, SparseFailure> {
     let n = j.freedoms;
     let mut in_loop = vec![false; n];
     for f in j.loops.iter().flatten() {
@@ -183,6 +200,8 @@ pub fn sparse_rank(
             iterations: 0,
             settled: true,
             resolution: 0.0,
+            block: 0,
+            full_block: false,
         });
     }
     let st = SparseStructure::from_loops(j.loops, n, &unknowns)?.with_par(par);
@@ -220,7 +239,8 @@ pub fn sparse_rank(
     }
     let factor = factor?;
     let nq = unknowns.len();
-    let max_block = (MAX_BLOCK_ENTRIES / nq).max(4 * GUARD).min(nq);
+    let max_block = (max_block_entries / nq).max(4 * GUARD).min(nq);
+    let mut full_block = false;
     let mut b = nq.min(2 * GUARD);
     let mut x = start_block(nq, 0, b);
     let mut watch = Watch::default();
@@ -237,6 +257,12 @@ pub fn sparse_rank(
         x = orthonormal(&rhs.subrows(0, nq).to_owned(), par);
         ritz = op.ritz_values(&x, sigma_max, par);
         let dropped = ritz.iter().filter(|&&s| s <= tolerance).count();
+        if dropped + GUARD > b && b == max_block && b < nq {
+            // The null space (with its guard) fills a block that may not widen: more null
+            // directions may lie outside it, so the count is not a decision.
+            full_block = true;
+            break;
+        }
         let verdict = if dropped + GUARD > b && b < max_block {
             // Too few kept values in the block to see the smallest one converge.
             Verdict::Stagnant
@@ -268,6 +294,8 @@ pub fn sparse_rank(
         iterations,
         settled: settled && sigma_max_settled,
         resolution: (RESOLVED * shift.max(RESOLUTION_SHIFT)).sqrt(),
+        block: b,
+        full_block,
     })
 }
 
@@ -520,4 +548,45 @@ fn largest_tridiagonal_eigenvalue(alpha: &[f64], beta: &[f64]) -> f64 {
         }
     }
     hi
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::constraint::conditioning;
+    use crate::model::loop_factors;
+    use crate::reference_joints::ReferenceJoints;
+    use screwkit_graph::Topology;
+    use screwkit_test_support::load_graph;
+
+    fn decide(file: &str, params: &[&str], max_block_entries: usize) -> SparseRank {
+        let m = load_graph(file, params);
+        let t = Topology::new(&m);
+        let joints = ReferenceJoints::evaluate(&m).unwrap();
+        let (center, length_scale) = conditioning(&joints.points);
+        let screws: Vec<_> = joints.twists.into_iter().flatten().collect();
+        let loops = loop_factors(&m, &t);
+        let columns = reference_columns(&loops, &screws, &center, length_scale);
+        let reference = ReferenceLoops {
+            loops: &loops,
+            columns: &columns,
+            freedoms: m.freedoms(),
+        };
+        sparse_rank_within(&reference, 1e-9, Par::Seq, max_block_entries).unwrap()
+    }
+
+    /// The flat A02 N-four-bar (N = 40) has first-order mobility N + 1 = 41 (the file's hand
+    /// count: rank 2 per loop, 121 freedoms): the block widens to hold it; bounded to 16
+    /// vectors it cannot, and says so instead of deciding a nullity of at most 16.
+    #[test]
+    fn a_null_space_larger_than_the_bounded_block_is_not_a_decision() {
+        let params = ["n=40", "theta=0"];
+        let free = decide("n-four-bar.toml", &params, MAX_BLOCK_ENTRIES);
+        assert!(free.settled && !free.full_block, "{free:?}");
+        assert_eq!(121 - free.rank, 41, "{free:?}");
+        let bounded = decide("n-four-bar.toml", &params, 0);
+        assert!(bounded.full_block && !bounded.settled, "{bounded:?}");
+        assert_eq!(bounded.block, 4 * GUARD);
+        assert!(121 - bounded.rank <= bounded.block);
+    }
 }

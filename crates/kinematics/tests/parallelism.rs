@@ -59,7 +59,10 @@ fn two_threads_agree_with_one() {
             // not converged (docs/mobility-json.md) and may differ with the summation order.
             let kept = |m: &Mobility| m.smallest_kept_sigma.unwrap();
             let d = (kept(&one) - kept(&many)).abs() / kept(&one);
-            assert!(d <= 1e-8, "{file}: smallest kept σ differs by {d:e}, relatively");
+            assert!(
+                d <= 1e-8,
+                "{file}: smallest kept σ differs by {d:e}, relatively"
+            );
             for m in [&one, &many] {
                 let dropped = m.largest_dropped_sigma.unwrap();
                 assert!(dropped < 1e-12, "{file}: largest dropped σ {dropped:e}");
