@@ -255,6 +255,23 @@ impl Mechanism {
             .collect()
     }
 
+    /// [`Self::joint_twists`] and [`Self::joint_positions`] together, each joint's `at`
+    /// evaluated once (the rank decision needs both; the results are those of the two calls).
+    pub fn joint_twists_and_positions<T: Scalar>(
+        &self,
+        params: &[T],
+    ) -> Result<TwistsAndPositions<T>> {
+        let index = self.param_index();
+        let mut twists = Vec::with_capacity(self.joints.len());
+        let mut points = Vec::with_capacity(self.joints.len());
+        for j in &self.joints {
+            let at = eval3(&j.at, &index, params)?;
+            twists.push(joint_twists_at(j, &at, &index, params)?);
+            points.push(at);
+        }
+        Ok((twists, points))
+    }
+
     /// Every joint's `at` point in the reference configuration (world frame).
     pub fn joint_positions<T: Scalar>(&self, params: &[T]) -> Result<Vec<Vector3<T>>> {
         let index = self.param_index();
@@ -274,6 +291,10 @@ impl Mechanism {
         6 * (self.bodies.len() as i64 - 1 - self.joints.len() as i64) + self.freedoms() as i64
     }
 }
+
+/// Every joint's unit screws and every joint's `at` point
+/// ([`Mechanism::joint_twists_and_positions`]).
+pub type TwistsAndPositions<T> = (Vec<Vec<Twist<T>>>, Vec<Vector3<T>>);
 
 pub(crate) fn eval<T: Scalar>(e: &Expr, index: &HashMap<&str, usize>, values: &[T]) -> Result<T> {
     e.eval(&|name: &str| index.get(name).and_then(|&i| values.get(i).copied()))
@@ -302,7 +323,17 @@ fn joint_twists<T: Scalar>(
     index: &HashMap<&str, usize>,
     params: &[T],
 ) -> Result<Vec<Twist<T>>> {
-    let at = eval3(&j.at, index, params)?;
+    joint_twists_at(j, &eval3(&j.at, index, params)?, index, params)
+}
+
+/// A joint's unit screws, its `at` already evaluated.
+fn joint_twists_at<T: Scalar>(
+    j: &Joint,
+    at: &Vector3<T>,
+    index: &HashMap<&str, usize>,
+    params: &[T],
+) -> Result<Vec<Twist<T>>> {
+    let at = *at;
     let axis = |a: &Option<Vec3Expr>| -> Result<Vector3<T>> {
         let a = a.as_ref().ok_or_else(|| {
             GraphError::new(

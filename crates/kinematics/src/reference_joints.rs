@@ -4,16 +4,14 @@
 //! (centre and length scale). [`Mechanism::joint_twists`] and [`Mechanism::joint_positions`]
 //! each evaluate every joint's `at` (and build the params' name index), so asking for both
 //! evaluates the points twice; on the 500-joint TSDAM ring that was a fifth of the sparse
-//! rank decision. Here each expression is evaluated once, with the same arithmetic and the
-//! same screw constructors, so the results are bit for bit those of the two calls
-//! (`tests/reference_joints.rs` checks it on every graph). On any evaluation error the two
-//! graph calls run instead, so the error is the graph crate's own.
+//! rank decision. [`Mechanism::joint_twists_and_positions`] evaluates each once, with the same
+//! arithmetic, so the results are bit for bit those of the two calls (checked below on every
+//! graph).
 
 use crate::error::KinematicsError;
 use nalgebra::Vector3;
-use screwkit_graph::{JointKind, Mechanism, Vec3Expr};
+use screwkit_graph::Mechanism;
 use screwkit_screw::Twist;
-use std::collections::HashMap;
 
 /// Every joint's unit screws (one per freedom) and its `at` point, world frame, reference
 /// configuration.
@@ -27,73 +25,9 @@ pub struct ReferenceJoints {
 impl ReferenceJoints {
     /// Evaluate `m`'s joints at its params' values.
     pub fn evaluate(m: &Mechanism) -> Result<Self, KinematicsError> {
-        if let Some(fast) = one_pass(m) {
-            return Ok(fast);
-        }
-        // An expression outside its domain or a missing axis: the graph crate says which.
-        let params = m.param_values_f64();
-        Ok(Self {
-            twists: m.joint_twists::<f64>(&params)?,
-            points: m.joint_positions::<f64>(&params)?,
-        })
+        let (twists, points) = m.joint_twists_and_positions::<f64>(&m.param_values_f64())?;
+        Ok(Self { twists, points })
     }
-}
-
-/// One evaluation of every joint, or `None` where anything fails (the caller then asks the
-/// graph crate, for its error).
-fn one_pass(m: &Mechanism) -> Option<ReferenceJoints> {
-    let values: HashMap<&str, f64> = m
-        .params
-        .iter()
-        .map(|p| (p.name.as_str(), p.value))
-        .collect();
-    let vars = |name: &str| values.get(name).copied();
-    let eval3 = |v: &Vec3Expr| -> Option<Vector3<f64>> {
-        Some(Vector3::new(
-            v[0].eval(&vars).ok()?,
-            v[1].eval(&vars).ok()?,
-            v[2].eval(&vars).ok()?,
-        ))
-    };
-    let mut twists = Vec::with_capacity(m.joints.len());
-    let mut points = Vec::with_capacity(m.joints.len());
-    for j in &m.joints {
-        let at = eval3(&j.at)?;
-        let axis = || eval3(j.axis.as_ref()?);
-        twists.push(match j.kind {
-            JointKind::Revolute => vec![Twist::revolute(&at, &axis()?)],
-            JointKind::Prismatic => vec![Twist::prismatic(&axis()?)],
-            JointKind::Helical => {
-                let pitch = match &j.pitch {
-                    Some(p) => p.eval(&vars).ok()?,
-                    None => 0.0,
-                };
-                vec![Twist::helical(&at, &axis()?, pitch)]
-            }
-            JointKind::Cylindrical => {
-                let a = axis()?;
-                vec![Twist::revolute(&at, &a), Twist::prismatic(&a)]
-            }
-            JointKind::Universal => {
-                let axes = j.axes.as_ref()?;
-                vec![
-                    Twist::revolute(&at, &eval3(&axes[0])?),
-                    Twist::revolute(&at, &eval3(&axes[1])?),
-                ]
-            }
-            JointKind::Spherical => (0..3)
-                .map(|i| {
-                    let mut e = Vector3::zeros();
-                    e[i] = 1.0;
-                    Twist::revolute(&at, &e)
-                })
-                .collect(),
-            // Fixed joints and any kind added later: the graph crate's own evaluation.
-            _ => return None,
-        });
-        points.push(at);
-    }
-    Some(ReferenceJoints { twists, points })
 }
 
 #[cfg(test)]
@@ -104,7 +38,7 @@ mod tests {
     /// Bit for bit the graph crate's two evaluations, on every graph in `graphs/` and on the
     /// ring at a medium size (the one the rank decision is timed on).
     #[test]
-    fn one_pass_equals_the_graph_crates_twists_and_positions() {
+    fn one_evaluation_equals_the_graph_crates_two_calls() {
         let mut mechanisms: Vec<(String, Mechanism)> = graph_files()
             .into_iter()
             .map(|f| {
@@ -127,11 +61,6 @@ mod tests {
                 let g: Vec<_> = g.iter().map(|t| t.to_vector()).collect();
                 let w: Vec<_> = w.iter().map(|t| t.to_vector()).collect();
                 assert_eq!(g, w, "{what}");
-            }
-            // The one-pass evaluation itself ran (not the fallback), wherever no fixed joint
-            // sends it there.
-            if m.joints.iter().all(|j| j.kind != JointKind::Fixed) {
-                assert!(one_pass(m).is_some(), "{what}");
             }
         }
     }
