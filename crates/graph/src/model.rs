@@ -6,7 +6,7 @@
 //! [`Scalar`].
 
 use crate::error::{ErrorKind, GraphError, Result, Span};
-use crate::expr::Expr;
+use crate::expr::{Expr, SharedEval};
 use crate::ids::{BodyId, JointId};
 use nalgebra::Vector3;
 use screwkit_screw::{Scalar, Twist};
@@ -240,18 +240,25 @@ impl Mechanism {
     /// through the centre. Positive for `bodies[1]` relative to `bodies[0]`.
     pub fn joint_twists<T: Scalar>(&self, params: &[T]) -> Result<Vec<Vec<Twist<T>>>> {
         let index = self.param_index();
+        let vars = param_lookup(&index, params);
+        let mut shared = SharedEval::new(&vars);
         self.joints
             .iter()
-            .map(|j| joint_twists(j, &index, params))
+            .map(|j| {
+                let at = eval3_shared(&j.at, &mut shared)?;
+                joint_twists_at(j, &at, &mut shared)
+            })
             .collect()
     }
 
     /// Every point's position in the reference configuration (world frame).
     pub fn point_positions<T: Scalar>(&self, params: &[T]) -> Result<Vec<Vector3<T>>> {
         let index = self.param_index();
+        let vars = param_lookup(&index, params);
+        let mut shared = SharedEval::new(&vars);
         self.points
             .iter()
-            .map(|p| eval3(&p.at, &index, params))
+            .map(|p| eval3_shared(&p.at, &mut shared))
             .collect()
     }
 
@@ -262,11 +269,13 @@ impl Mechanism {
         params: &[T],
     ) -> Result<TwistsAndPositions<T>> {
         let index = self.param_index();
+        let vars = param_lookup(&index, params);
+        let mut shared = SharedEval::new(&vars);
         let mut twists = Vec::with_capacity(self.joints.len());
         let mut points = Vec::with_capacity(self.joints.len());
         for j in &self.joints {
-            let at = eval3(&j.at, &index, params)?;
-            twists.push(joint_twists_at(j, &at, &index, params)?);
+            let at = eval3_shared(&j.at, &mut shared)?;
+            twists.push(joint_twists_at(j, &at, &mut shared)?);
             points.push(at);
         }
         Ok((twists, points))
@@ -275,9 +284,11 @@ impl Mechanism {
     /// Every joint's `at` point in the reference configuration (world frame).
     pub fn joint_positions<T: Scalar>(&self, params: &[T]) -> Result<Vec<Vector3<T>>> {
         let index = self.param_index();
+        let vars = param_lookup(&index, params);
+        let mut shared = SharedEval::new(&vars);
         self.joints
             .iter()
-            .map(|j| eval3(&j.at, &index, params))
+            .map(|j| eval3_shared(&j.at, &mut shared))
             .collect()
     }
 
@@ -306,6 +317,36 @@ pub(crate) fn eval<T: Scalar>(e: &Expr, index: &HashMap<&str, usize>, values: &[
         })
 }
 
+/// The params' values by name, for [`SharedEval`].
+fn param_lookup<'a, T: Scalar>(
+    index: &'a HashMap<&str, usize>,
+    values: &'a [T],
+) -> impl Fn(&str) -> Option<T> + 'a {
+    move |name: &str| index.get(name).and_then(|&i| values.get(i).copied())
+}
+
+/// [`eval`] in a pass that evaluates each shared sub-expression once.
+fn eval_shared<'e, T: Scalar>(e: &'e Expr, shared: &mut SharedEval<'e, T>) -> Result<T> {
+    shared.eval(e).map_err(|err| {
+        GraphError::new(
+            ErrorKind::ExpressionDomain,
+            format!("expression `{e}`: {err}"),
+        )
+    })
+}
+
+/// [`eval3`] in a pass that evaluates each shared sub-expression once.
+fn eval3_shared<'e, T: Scalar>(
+    v: &'e Vec3Expr,
+    shared: &mut SharedEval<'e, T>,
+) -> Result<Vector3<T>> {
+    Ok(Vector3::new(
+        eval_shared(&v[0], shared)?,
+        eval_shared(&v[1], shared)?,
+        eval_shared(&v[2], shared)?,
+    ))
+}
+
 pub(crate) fn eval3<T: Scalar>(
     v: &Vec3Expr,
     index: &HashMap<&str, usize>,
@@ -318,43 +359,34 @@ pub(crate) fn eval3<T: Scalar>(
     ))
 }
 
-fn joint_twists<T: Scalar>(
-    j: &Joint,
-    index: &HashMap<&str, usize>,
-    params: &[T],
-) -> Result<Vec<Twist<T>>> {
-    joint_twists_at(j, &eval3(&j.at, index, params)?, index, params)
-}
-
 /// A joint's unit screws, its `at` already evaluated.
-fn joint_twists_at<T: Scalar>(
-    j: &Joint,
+fn joint_twists_at<'e, T: Scalar>(
+    j: &'e Joint,
     at: &Vector3<T>,
-    index: &HashMap<&str, usize>,
-    params: &[T],
+    shared: &mut SharedEval<'e, T>,
 ) -> Result<Vec<Twist<T>>> {
     let at = *at;
-    let axis = |a: &Option<Vec3Expr>| -> Result<Vector3<T>> {
+    let axis = |a: &'e Option<Vec3Expr>, shared: &mut SharedEval<'e, T>| -> Result<Vector3<T>> {
         let a = a.as_ref().ok_or_else(|| {
             GraphError::new(
                 ErrorKind::MissingField,
                 format!("joint `{}` has no axis", j.id),
             )
         })?;
-        eval3(a, index, params)
+        eval3_shared(a, shared)
     };
     Ok(match j.kind {
-        JointKind::Revolute => vec![Twist::revolute(&at, &axis(&j.axis)?)],
-        JointKind::Prismatic => vec![Twist::prismatic(&axis(&j.axis)?)],
+        JointKind::Revolute => vec![Twist::revolute(&at, &axis(&j.axis, shared)?)],
+        JointKind::Prismatic => vec![Twist::prismatic(&axis(&j.axis, shared)?)],
         JointKind::Helical => {
             let pitch = match &j.pitch {
-                Some(p) => eval(p, index, params)?,
+                Some(p) => eval_shared(p, shared)?,
                 None => T::zero(),
             };
-            vec![Twist::helical(&at, &axis(&j.axis)?, pitch)]
+            vec![Twist::helical(&at, &axis(&j.axis, shared)?, pitch)]
         }
         JointKind::Cylindrical => {
-            let a = axis(&j.axis)?;
+            let a = axis(&j.axis, shared)?;
             vec![Twist::revolute(&at, &a), Twist::prismatic(&a)]
         }
         JointKind::Universal => {
@@ -365,8 +397,8 @@ fn joint_twists_at<T: Scalar>(
                 )
             })?;
             vec![
-                Twist::revolute(&at, &eval3(&axes[0], index, params)?),
-                Twist::revolute(&at, &eval3(&axes[1], index, params)?),
+                Twist::revolute(&at, &eval3_shared(&axes[0], shared)?),
+                Twist::revolute(&at, &eval3_shared(&axes[1], shared)?),
             ]
         }
         JointKind::Fixed => Vec::new(),

@@ -10,6 +10,7 @@ mod length_units;
 mod mass;
 mod module_mass;
 mod modules;
+mod shared_eval;
 mod symbolic_screws;
 mod topology;
 mod when;

@@ -3,6 +3,10 @@
 use nalgebra::{ComplexField, RealField};
 use screwkit_screw::Scalar;
 
+use rustc_hash::FxHashMap;
+use std::marker::PhantomData;
+use std::sync::Arc;
+
 use super::{BinOp, Expr, ExprKind, Func, Span};
 
 /// Why an expression has no value. Every variant carries the span of the offending
@@ -81,7 +85,69 @@ impl EvalError {
 }
 
 pub(super) fn eval<T: Scalar>(e: &Expr, vars: &dyn Fn(&str) -> Option<T>) -> Result<T, EvalError> {
-    node(e, vars).map(|(v, _)| v)
+    node(e, vars, &mut None).map(|(v, _)| v)
+}
+
+/// The value of each shared node, and whether it is free of variables, by address.
+type Memo<T> = FxHashMap<*const Expr, (T, bool)>;
+
+/// Evaluations of many expressions with the same variables, where the trees share
+/// sub-expressions (a repeated module's copies hold one tree for what does not depend on `k`,
+/// and a body's placement is in every joint and point on it): each shared node is evaluated
+/// once. The values are those of [`Expr::eval`] bit for bit (the same operations on the same
+/// operands); only the repeats are skipped.
+///
+/// A node counts as shared when its `Arc` has other owners; the memo is keyed by address, which
+/// is sound because it borrows every tree it has seen for its lifetime `'e`.
+pub struct SharedEval<'e, T> {
+    vars: &'e dyn Fn(&str) -> Option<T>,
+    memo: Memo<T>,
+    _trees: PhantomData<&'e Expr>,
+}
+
+impl<'e, T: Scalar> SharedEval<'e, T> {
+    /// An evaluator looking variables up with `vars`.
+    pub fn new(vars: &'e dyn Fn(&str) -> Option<T>) -> Self {
+        Self {
+            vars,
+            memo: Memo::default(),
+            _trees: PhantomData,
+        }
+    }
+
+    /// The value of `e`, as [`Expr::eval`] gives it.
+    pub fn eval(&mut self, e: &'e Expr) -> Result<T, EvalError> {
+        node(e, self.vars, &mut Some(&mut self.memo)).map(|(v, _)| v)
+    }
+
+    /// Whether the value of `e` is held (the tests' check that sharing is used).
+    #[cfg(test)]
+    pub(super) fn remembers(&self, e: &Arc<Expr>) -> bool {
+        self.memo.contains_key(&Arc::as_ptr(e))
+    }
+}
+
+/// A child's value: from the memo when it is shared and already evaluated.
+fn child<T: Scalar>(
+    c: &Arc<Expr>,
+    vars: &dyn Fn(&str) -> Option<T>,
+    memo: &mut Option<&mut Memo<T>>,
+) -> Result<(T, bool), EvalError> {
+    let Some(m) = memo.as_deref() else {
+        return node(c, vars, memo);
+    };
+    if Arc::strong_count(c) == 1 {
+        return node(c, vars, memo);
+    }
+    let key = Arc::as_ptr(c);
+    if let Some(v) = m.get(&key) {
+        return Ok(*v);
+    }
+    let v = node(c, vars, memo)?;
+    if let Some(m) = memo.as_deref_mut() {
+        m.insert(key, v);
+    }
+    Ok(v)
 }
 
 fn finite<T: Scalar>(v: T, span: &Span) -> Result<T, EvalError> {
@@ -101,7 +167,11 @@ fn domain<T>(func: &str, detail: String, span: &Span) -> Result<T, EvalError> {
 }
 
 /// The value of `e`, and whether it is free of variables (so has no derivative part).
-fn node<T: Scalar>(e: &Expr, vars: &dyn Fn(&str) -> Option<T>) -> Result<(T, bool), EvalError> {
+fn node<T: Scalar>(
+    e: &Expr,
+    vars: &dyn Fn(&str) -> Option<T>,
+    memo: &mut Option<&mut Memo<T>>,
+) -> Result<(T, bool), EvalError> {
     let span = &e.span;
     let (v, constant) = match &e.kind {
         ExprKind::Number(x) => (T::cst(*x), true),
@@ -116,16 +186,16 @@ fn node<T: Scalar>(e: &Expr, vars: &dyn Fn(&str) -> Option<T>) -> Result<(T, boo
             }
         },
         ExprKind::Deg(x) => {
-            let (x, c) = node(x, vars)?;
+            let (x, c) = child(x, vars, memo)?;
             (x * T::cst(std::f64::consts::PI / 180.0), c)
         }
         ExprKind::Neg(x) => {
-            let (x, c) = node(x, vars)?;
+            let (x, c) = child(x, vars, memo)?;
             (-x, c)
         }
         ExprKind::Binary { op, lhs, rhs } => {
-            let (a, ca) = node(lhs, vars)?;
-            let (b, cb) = node(rhs, vars)?;
+            let (a, ca) = child(lhs, vars, memo)?;
+            let (b, cb) = child(rhs, vars, memo)?;
             let v = match op {
                 BinOp::Add => a + b,
                 BinOp::Sub => a - b,
@@ -148,14 +218,22 @@ fn node<T: Scalar>(e: &Expr, vars: &dyn Fn(&str) -> Option<T>) -> Result<(T, boo
             (v, ca && cb)
         }
         ExprKind::Call { func, args } => {
-            let mut vals = Vec::with_capacity(args.len());
+            // Built-in functions take one or two arguments: no allocation for those (a tree
+            // built with more still gets `call`'s arity error, after its arguments' own).
+            let (mut small, mut more) = ([T::zero(); 2], Vec::new());
+            let vals: &mut [T] = if args.len() <= small.len() {
+                &mut small[..args.len()]
+            } else {
+                more.resize(args.len(), T::zero());
+                &mut more
+            };
             let mut constant = true;
-            for a in args {
-                let (v, c) = node(a, vars)?;
-                vals.push(v);
+            for (a, slot) in args.iter().zip(vals.iter_mut()) {
+                let (v, c) = node(a, vars, memo)?;
+                *slot = v;
                 constant &= c;
             }
-            (call(*func, &vals, span)?, constant)
+            (call(*func, vals, span)?, constant)
         }
     };
     Ok((finite(v, span)?, constant))

@@ -46,7 +46,7 @@ mod proptests;
 use screwkit_screw::Scalar;
 use std::sync::Arc;
 
-pub use eval::EvalError;
+pub use eval::{EvalError, SharedEval};
 pub use parse::{MAX_DEPTH, MAX_NESTING, ParseError, parse};
 
 /// Byte offsets into the expression source string.

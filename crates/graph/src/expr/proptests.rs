@@ -283,3 +283,52 @@ const VALUED_FLOOR: f64 = 0.7;
 /// never do, the edited printed trees about half the time. Measured 355 of 2000 with this
 /// seed, 362–380 with three others (p ≈ 0.18, σ ≈ 0.009): 0.12 is about seven σ below.
 const PARSED_FLOOR: f64 = 0.12;
+
+/// One [`super::SharedEval`] over several trees that share a sub-tree (as a repeated module's
+/// copies and a body's placement share theirs) gives each tree's [`Expr::eval`] bit for bit,
+/// errors included, and evaluates the shared sub-tree once: the memo holds it after the first
+/// tree.
+#[test]
+fn shared_evaluation_is_plain_evaluation() {
+    let strategy = (
+        tree(),
+        tree(),
+        select(vec![BinOp::Add, BinOp::Mul, BinOp::Pow, BinOp::Div]),
+    );
+    check("shared", 2000, VALUED_FLOOR, strategy, |(a, b, op)| {
+        let shared = Arc::new(a);
+        let other = Arc::new(b);
+        let trees = [
+            raw(ExprKind::Binary {
+                op,
+                lhs: shared.clone(),
+                rhs: other.clone(),
+            }),
+            raw(ExprKind::Neg(shared.clone())),
+            raw(ExprKind::Binary {
+                op: BinOp::Pow,
+                lhs: other.clone(),
+                rhs: shared.clone(),
+            }),
+            raw(ExprKind::Deg(shared.clone())),
+        ];
+        let plain: Vec<_> = trees.iter().map(|e| e.eval::<f64>(&vars)).collect();
+        let mut memo = super::SharedEval::new(&vars);
+        for (e, want) in trees.iter().zip(&plain) {
+            let got = memo.eval(e);
+            prop_assert_eq!(
+                got.clone().map(f64::to_bits),
+                want.clone().map(f64::to_bits),
+                "{}: {:?} vs {:?}",
+                e,
+                got,
+                want
+            );
+        }
+        let valued = shared.eval::<f64>(&vars).is_ok();
+        if valued {
+            prop_assert!(memo.remembers(&shared), "{} was not remembered", shared);
+        }
+        Ok(valued)
+    });
+}
