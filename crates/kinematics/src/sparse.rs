@@ -162,7 +162,7 @@ pub struct SparseStructure {
     /// First flat term index of each loop; `term_offset[loops]` is the total.
     pub term_offset: Vec<usize>,
     /// The freedom of each flat term.
-    term_freedoms: Vec<u32>,
+    pub(crate) term_freedoms: Vec<u32>,
     blocks: Vec<Block>,
     columns: Vec<Column>,
     /// (slot in the normal matrix's values, first column, second column) per pair of a block.
@@ -355,17 +355,7 @@ impl SparseStructure {
                 "more unknowns than 32-bit indices hold".into(),
             ));
         }
-        // The lower triangle of the normal matrix, column-major: (column, row) with row ≥ column.
-        entries.sort_unstable();
-        entries.dedup();
-        let mut col_ptr = vec![0u32; unknowns + 1];
-        for &(c, _) in &entries {
-            col_ptr[c as usize + 1] += 1;
-        }
-        for c in 0..unknowns {
-            col_ptr[c + 1] += col_ptr[c];
-        }
-        let row_idx: Vec<u32> = entries.iter().map(|&(_, r)| r).collect();
+        let (col_ptr, row_idx) = lower_pattern(&entries, unknowns);
         for pair in &mut pairs {
             let (x, y) = (
                 columns[pair.1 as usize].unknown(),
@@ -552,6 +542,41 @@ impl SparseStructure {
             qr: OnceLock::new(),
         })
     }
+}
+
+/// The lower triangle of the normal matrix, column-major (`col_ptr`, sorted `row_idx`), from
+/// its (column, row) entries with row ≥ column, repeats allowed: bucketed by column (a
+/// counting sort), then each column's few rows sorted and deduplicated.
+fn lower_pattern(entries: &[(u32, u32)], unknowns: usize) -> (Vec<u32>, Vec<u32>) {
+    let mut start = vec![0usize; unknowns + 1];
+    for &(c, _) in entries {
+        start[c as usize + 1] += 1;
+    }
+    for c in 0..unknowns {
+        start[c + 1] += start[c];
+    }
+    let mut rows = vec![0u32; entries.len()];
+    let mut next = start.clone();
+    for &(c, r) in entries {
+        rows[next[c as usize]] = r;
+        next[c as usize] += 1;
+    }
+    let mut col_ptr = Vec::with_capacity(unknowns + 1);
+    let mut row_idx = Vec::with_capacity(entries.len());
+    col_ptr.push(0u32);
+    for c in 0..unknowns {
+        let column = &mut rows[start[c]..start[c + 1]];
+        column.sort_unstable();
+        let from = row_idx.len();
+        for &r in column.iter() {
+            if row_idx.len() == from || row_idx.last() != Some(&r) {
+                row_idx.push(r);
+            }
+        }
+        // Fewer than 2³² entries: the caller checked the unknowns and the terms.
+        col_ptr.push(row_idx.len() as u32);
+    }
+    (col_ptr, row_idx)
 }
 
 /// A factorised normal matrix at one configuration, with the term columns it was built from.

@@ -93,9 +93,12 @@ const MAX_ITERATIONS: usize = 60;
 /// (a ring's symmetric modes).
 const GUARD: usize = 4;
 /// Settled when the error left in the smallest kept Ritz value, extrapolated from its last
-/// changes (geometric convergence: the last change times r/(1 − r), r the ratio of the last two
-/// changes), is below this, relatively.
-const SETTLE: f64 = 1e-9;
+/// changes (geometric convergence: the last change times r/(1 − r), r the larger of the last
+/// two ratios of successive changes), is below this, relatively. The value is reported relative to σ_max, which Lanczos
+/// gives to 5e-7 ([`LANCZOS_RESIDUAL`]): settling it finer buys digits the ratio does not have
+/// (at 1e-9 the 20-unit ring took seven iterations, at 1e-7 five, and its smallest kept value
+/// moved by 4e-8 relatively).
+const SETTLE: f64 = 1e-7;
 /// A change below this relative to the value, plus [`NOISE`], is roundoff: settled whatever
 /// the ratio (near convergence the changes are noise, and their ratio means nothing).
 const ROUNDOFF: f64 = 1e-13;
@@ -143,13 +146,19 @@ impl Watch {
         if last <= ROUNDOFF * s + NOISE {
             return Verdict::Settled;
         }
-        if n < 3 {
+        // Two ratios of successive changes, and the larger one extrapolates: after one ratio
+        // a fast component's change followed by a slow one's looks like fast convergence (the
+        // 12-unit ring, whose smallest kept value has a neighbour 2.4e-4 above it, stopped
+        // 1.8e-5 off on one ratio of 6e-4 that the next step did not repeat).
+        if n < 4 {
             return Verdict::Going;
         }
         let ratio = last / (v[n - 2] - v[n - 3]).abs();
-        if ratio < 1.0 && last * ratio / (1.0 - ratio) <= SETTLE * s {
+        let before = (v[n - 2] - v[n - 3]).abs() / (v[n - 3] - v[n - 4]).abs();
+        let r = ratio.max(before);
+        if r < 1.0 && last * r / (1.0 - r) <= SETTLE * s {
             Verdict::Settled
-        } else if n >= 4 && ratio > STAGNANT && last > SLOW * s {
+        } else if ratio > STAGNANT && last > SLOW * s {
             Verdict::Stagnant
         } else {
             Verdict::Going
@@ -464,8 +473,24 @@ impl LoopOperator<'_> {
     }
 }
 
+/// a · b in eight running sums: one sum is a chain of dependent additions (strict floating
+/// point keeps their order), which the Lanczos reorthogonalisation waited on.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    const LANES: usize = 8;
+    let mut sums = [0.0; LANES];
+    let (ca, cb) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..LANES {
+            sums[k] += x[k] * y[k];
+        }
+    }
+    sums.iter().sum::<f64>() + tail
 }
 
 /// |last component| of the unit eigenvector of the symmetric tridiagonal matrix (`alpha`,
