@@ -18,10 +18,10 @@ use screwkit_test_support::{graph_files, load_graph};
 
 /// Relative agreement of the smallest kept singular value (and of a dropped one above roundoff)
 /// with the dense SVD's. The iteration stops when the extrapolated error of the value is below
-/// 1e-9, and σ_max (Lanczos, to a residual of 1e-6 of σ_max²) carries 5e-7; but within a cluster of
+/// 1e-7, and σ_max (Lanczos, to a residual of 1e-6 of σ_max²) carries 5e-7; but within a cluster of
 /// nearly equal singular values the block converges to the cluster, not to its lowest member:
 /// the latched 20-unit ring has dozens within 1e-6 of each other, and its smallest kept value
-/// comes out 1.2e-6 above the dense SVD's (elsewhere 1e-10 and below).
+/// comes out 1.2e-6 above the dense SVD's (elsewhere 1e-8 and below).
 const KEPT_TOLERANCE: f64 = 1e-5;
 
 /// Dropped values at or below this (relative to σ_max) are roundoff in both methods: the dense
