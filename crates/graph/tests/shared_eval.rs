@@ -26,6 +26,14 @@ fn mechanisms() -> Vec<(String, Mechanism)> {
     all
 }
 
+fn param_index(m: &Mechanism) -> HashMap<&str, usize> {
+    m.params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.name.as_str(), i))
+        .collect()
+}
+
 /// Every expression of a joint or point, in the order the mechanism's passes evaluate them.
 fn expressions(m: &Mechanism) -> Vec<&Expr> {
     let mut out = Vec::new();
@@ -42,12 +50,7 @@ fn expressions(m: &Mechanism) -> Vec<&Expr> {
 }
 
 fn agree<T: Scalar>(what: &str, m: &Mechanism, params: &[T], bits: impl Fn(&T) -> Vec<u64>) {
-    let index: HashMap<&str, usize> = m
-        .params
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (p.name.as_str(), i))
-        .collect();
+    let index = param_index(m);
     let vars = |name: &str| index.get(name).map(|&i| params[i]);
     let mut shared = SharedEval::new(&vars);
     let mut count = 0;
@@ -72,39 +75,25 @@ fn one_pass_equals_each_expression_on_its_own() {
     }
 }
 
-/// The mechanism's passes give what evaluating each joint's expressions alone gives (the
+/// The mechanism's passes give what evaluating each joint's and point's `at` alone gives (the
 /// screws built from them are checked against closed forms elsewhere).
 #[test]
 fn the_mechanism_passes_use_the_same_values() {
     for (what, m) in &mechanisms() {
         let params = m.param_values_f64();
-        let index: HashMap<&str, usize> = m
-            .params
-            .iter()
-            .enumerate()
-            .map(|(i, p)| (p.name.as_str(), i))
-            .collect();
+        let index = param_index(m);
         let vars = |name: &str| index.get(name).map(|&i| params[i]);
-        let positions = m.joint_positions::<f64>(&params).unwrap();
-        for (j, got) in m.joints.iter().zip(&positions) {
-            for (k, e) in j.at.iter().enumerate() {
-                assert_eq!(
-                    got[k].to_bits(),
-                    e.eval(&vars).unwrap().to_bits(),
-                    "{what}: {}",
-                    j.id
-                );
-            }
-        }
+        let joints = m.joint_positions::<f64>(&params).unwrap();
         let points = m.point_positions::<f64>(&params).unwrap();
-        for (p, got) in m.points.iter().zip(&points) {
-            for (k, e) in p.at.iter().enumerate() {
-                assert_eq!(
-                    got[k].to_bits(),
-                    e.eval(&vars).unwrap().to_bits(),
-                    "{what}: {}",
-                    p.id
-                );
+        let wanted = m
+            .joints
+            .iter()
+            .map(|j| (&j.id, &j.at))
+            .chain(m.points.iter().map(|p| (&p.id, &p.at)));
+        for (got, (id, at)) in joints.iter().chain(&points).zip(wanted) {
+            for (k, e) in at.iter().enumerate() {
+                let want = e.eval(&vars).unwrap();
+                assert_eq!(got[k].to_bits(), want.to_bits(), "{what}: {id}");
             }
         }
     }

@@ -355,7 +355,7 @@ impl SparseStructure {
                 "more unknowns than 32-bit indices hold".into(),
             ));
         }
-        let (col_ptr, row_idx) = lower_pattern(&entries, unknowns);
+        let (col_ptr, row_idx) = pattern::lower_pattern(&entries, unknowns);
         for pair in &mut pairs {
             let (x, y) = (
                 columns[pair.1 as usize].unknown(),
@@ -542,41 +542,6 @@ impl SparseStructure {
             qr: OnceLock::new(),
         })
     }
-}
-
-/// The lower triangle of the normal matrix, column-major (`col_ptr`, sorted `row_idx`), from
-/// its (column, row) entries with row ≥ column, repeats allowed: bucketed by column (a
-/// counting sort), then each column's few rows sorted and deduplicated.
-fn lower_pattern(entries: &[(u32, u32)], unknowns: usize) -> (Vec<u32>, Vec<u32>) {
-    let mut start = vec![0usize; unknowns + 1];
-    for &(c, _) in entries {
-        start[c as usize + 1] += 1;
-    }
-    for c in 0..unknowns {
-        start[c + 1] += start[c];
-    }
-    let mut rows = vec![0u32; entries.len()];
-    let mut next = start.clone();
-    for &(c, r) in entries {
-        rows[next[c as usize]] = r;
-        next[c as usize] += 1;
-    }
-    let mut col_ptr = Vec::with_capacity(unknowns + 1);
-    let mut row_idx = Vec::with_capacity(entries.len());
-    col_ptr.push(0u32);
-    for c in 0..unknowns {
-        let column = &mut rows[start[c]..start[c + 1]];
-        column.sort_unstable();
-        let from = row_idx.len();
-        for &r in column.iter() {
-            if row_idx.len() == from || row_idx.last() != Some(&r) {
-                row_idx.push(r);
-            }
-        }
-        // Fewer than 2³² entries: the caller checked the unknowns and the terms.
-        col_ptr.push(row_idx.len() as u32);
-    }
-    (col_ptr, row_idx)
 }
 
 /// A factorised normal matrix at one configuration, with the term columns it was built from.
@@ -827,6 +792,7 @@ fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+mod pattern;
 mod reuse;
 pub use reuse::NumericFactor;
 
