@@ -308,13 +308,16 @@ impl Mechanism {
 pub type TwistsAndPositions<T> = (Vec<Vec<Twist<T>>>, Vec<Vector3<T>>);
 
 pub(crate) fn eval<T: Scalar>(e: &Expr, index: &HashMap<&str, usize>, values: &[T]) -> Result<T> {
-    e.eval(&|name: &str| index.get(name).and_then(|&i| values.get(i).copied()))
-        .map_err(|err| {
-            GraphError::new(
-                ErrorKind::ExpressionDomain,
-                format!("expression `{e}`: {err}"),
-            )
-        })
+    e.eval(&param_lookup(index, values))
+        .map_err(|err| expression_error(e, err))
+}
+
+/// An expression without a value, as the graph's error.
+fn expression_error(e: &Expr, err: crate::expr::EvalError) -> GraphError {
+    GraphError::new(
+        ErrorKind::ExpressionDomain,
+        format!("expression `{e}`: {err}"),
+    )
 }
 
 /// The params' values by name, for [`SharedEval`].
@@ -327,12 +330,7 @@ fn param_lookup<'a, T: Scalar>(
 
 /// [`eval`] in a pass that evaluates each shared sub-expression once.
 fn eval_shared<'e, T: Scalar>(e: &'e Expr, shared: &mut SharedEval<'e, T>) -> Result<T> {
-    shared.eval(e).map_err(|err| {
-        GraphError::new(
-            ErrorKind::ExpressionDomain,
-            format!("expression `{e}`: {err}"),
-        )
-    })
+    shared.eval(e).map_err(|err| expression_error(e, err))
 }
 
 /// [`eval3`] in a pass that evaluates each shared sub-expression once.

@@ -162,7 +162,7 @@ pub struct SparseStructure {
     /// First flat term index of each loop; `term_offset[loops]` is the total.
     pub term_offset: Vec<usize>,
     /// The freedom of each flat term.
-    pub(crate) term_freedoms: Vec<u32>,
+    term_freedoms: Vec<u32>,
     blocks: Vec<Block>,
     columns: Vec<Column>,
     /// (slot in the normal matrix's values, first column, second column) per pair of a block.

@@ -94,10 +94,10 @@ const MAX_ITERATIONS: usize = 60;
 const GUARD: usize = 4;
 /// Settled when the error left in the smallest kept Ritz value, extrapolated from its last
 /// changes (geometric convergence: the last change times r/(1 − r), r the larger of the last
-/// two ratios of successive changes), is below this, relatively. The value is reported relative to σ_max, which Lanczos
-/// gives to 5e-7 ([`LANCZOS_RESIDUAL`]): settling it finer buys digits the ratio does not have
-/// (at 1e-9 the 20-unit ring took seven iterations, at 1e-7 five, and its smallest kept value
-/// moved by 4e-8 relatively).
+/// two ratios of successive changes), is below this, relatively. The value is reported relative
+/// to σ_max, which Lanczos gives to 5e-7 ([`LANCZOS_RESIDUAL`]): settling it finer buys digits
+/// the ratio does not have (at 1e-9 the 20-unit ring took seven iterations, at 1e-7 five, and
+/// its smallest kept value moved by 4e-8 relatively).
 const SETTLE: f64 = 1e-7;
 /// A change below this relative to the value, plus [`NOISE`], is roundoff: settled whatever
 /// the ratio (near convergence the changes are noise, and their ratio means nothing).
