@@ -75,7 +75,7 @@ use crate::motion::MotionState;
 use crate::position::{CONDITIONING_CUTOFF, Configuration, dist};
 use crate::solve::Kinematics;
 use crate::sparse::SparseStructure;
-use crate::step_workspace::Norms;
+use crate::step_workspace::{LoopTerms, Norms};
 pub use crate::step_workspace::{StepCounts, StepWorkspace};
 use std::sync::Arc;
 
@@ -270,8 +270,8 @@ impl Kinematics {
             return None;
         }
         let qd = rate_solve(ws, st, model, &self.inputs, None, rates, 0.0)?;
-        minus_bias(model, &ws.local, &qd, &mut ws.bias);
-        let floor = bracket_scale(model, &ws.factor.columns, &qd);
+        minus_bias(model, &ws.loops, &ws.local, &qd, &mut ws.bias);
+        let floor = bracket_scale(&ws.loops, &ws.factor.columns, &qd);
         let bias = std::mem::take(&mut ws.bias);
         let qdd = rate_solve(ws, st, model, &self.inputs, Some(&bias), accels, floor);
         ws.bias = bias;
@@ -376,7 +376,7 @@ fn rate_solve(
         x[f] = values[k];
     }
     let floor = values.iter().fold(floor, |a, v| a.max(v.abs())).max(1e-300);
-    let (residual, rhs) = refine(ws, st, model, per_loop, &mut x);
+    let (residual, rhs) = refine(ws, st, per_loop, &mut x);
     let consistent = residual <= CONSISTENCY_TOLERANCE * rhs.max(floor);
     (consistent && x.iter().all(|v| v.is_finite())).then_some(x)
 }
@@ -390,19 +390,20 @@ fn rate_solve(
 fn refine(
     ws: &mut StepWorkspace,
     st: &SparseStructure,
-    model: &KinematicModel,
     per_loop: Option<&[[f64; 6]]>,
     x: &mut [f64],
 ) -> (f64, f64) {
-    // x is zero on the unknowns: its residual is the right-hand side itself.
-    let mut r_norm = rate_residual(model, &ws.factor.columns, per_loop, x, &mut ws.loop_a);
+    // x is zero on the unknowns: its residual is the right-hand side itself. Each residual
+    // comes with Aᵀ of it (`ws.rhs_a`), the next correction's right-hand side.
+    let (cols, rhs) = (&ws.factor.columns, &mut ws.rhs_a);
+    let mut r_norm = st.loop_residual_transpose_into(cols, per_loop, x, rhs);
     let which = usize::from(per_loop.is_some());
     ws.counts.rate_residuals += 1;
     let rhs_norm = r_norm;
     let mut previous = f64::INFINITY;
     for _ in 0..MAX_RATE_CORRECTIONS {
-        st.loop_rhs_into(&ws.loop_a, &mut ws.block_rhs);
-        ws.factor.normal_solve(st, &ws.block_rhs, &mut ws.unknowns);
+        ws.unknowns.copy_from_slice(&ws.rhs_a);
+        ws.factor.solve_normal_in_place(st, &mut ws.unknowns);
         ws.counts.rate_solves[which] += 1;
         ws.counts.rate_residuals += 1;
         ws.trial.copy_from_slice(x);
@@ -413,19 +414,14 @@ fn refine(
             size = size.max(ws.unknowns[u].abs());
             scale = scale.max(ws.trial[f].abs());
         }
-        let trial_norm = rate_residual(
-            model,
-            &ws.factor.columns,
-            per_loop,
-            &ws.trial,
-            &mut ws.loop_b,
-        );
+        let (cols, rhs) = (&ws.factor.columns, &mut ws.rhs_b);
+        let trial_norm = st.loop_residual_transpose_into(cols, per_loop, &ws.trial, rhs);
         // (NaN compares false: not taken either.)
         if trial_norm.partial_cmp(&r_norm) != Some(std::cmp::Ordering::Less) {
             break;
         }
         x.copy_from_slice(&ws.trial);
-        std::mem::swap(&mut ws.loop_a, &mut ws.loop_b);
+        std::mem::swap(&mut ws.rhs_a, &mut ws.rhs_b);
         r_norm = trial_norm;
         if size <= 1e-15 * scale
             || size >= 0.5 * previous
@@ -448,33 +444,6 @@ pub fn next_is_roundoff(size: f64, previous: f64, scale: f64) -> bool {
     previous.is_finite() && size * (size / previous) <= 1e-17 * scale
 }
 
-/// The loop-level residual `per_loop` − Σ_t c_t x_(f_t) of the rate equations into `out`, and
-/// its 2-norm. The blocks' auxiliary unknowns telescope out of the sum over a loop, so no
-/// auxiliary values are needed.
-fn rate_residual(
-    model: &KinematicModel,
-    columns: &[[f64; 6]],
-    per_loop: Option<&[[f64; 6]]>,
-    x: &[f64],
-    out: &mut [[f64; 6]],
-) -> f64 {
-    let mut t = 0;
-    let mut sum = 0.0;
-    for (l, factors) in model.loops.iter().enumerate() {
-        let mut r = per_loop.map_or([0.0; 6], |v| v[l]);
-        for f in factors {
-            let xf = x[f.freedom];
-            for (o, c) in r.iter_mut().zip(&columns[t]) {
-                *o -= c * xf;
-            }
-            t += 1;
-        }
-        sum += r.iter().map(|v| v * v).sum::<f64>();
-        out[l] = r;
-    }
-    sum.sqrt()
-}
-
 /// Corrections of a rate solve, at most: the first is the solve itself, the rest the
 /// refinement of the corrected semi-normal equations and the chord corrections of
 /// [`crate::engine::refine`] together.
@@ -483,13 +452,14 @@ pub const MAX_RATE_CORRECTIONS: usize = 2 + MAX_CHORD_REFINEMENTS + 2;
 /// −(the Lie-bracket bias) of every loop, conditioned, into `out`: [`crate::engine::local_bias`].
 fn minus_bias(
     model: &KinematicModel,
+    loops: &LoopTerms,
     local: &[screwkit_screw::Twist<f64>],
     qd: &[f64],
     out: &mut Vec<[f64; 6]>,
 ) {
     out.clear();
     let mut t = 0;
-    for factors in &model.loops {
+    for factors in loops.iter() {
         let mut running = screwkit_screw::Twist::zero();
         let mut bias = screwkit_screw::Twist::zero();
         for f in factors {
@@ -504,10 +474,10 @@ fn minus_bias(
 }
 
 /// [`crate::engine::bracket_scale`] from the columns alone.
-fn bracket_scale(model: &KinematicModel, columns: &[[f64; 6]], qd: &[f64]) -> f64 {
+fn bracket_scale(loops: &LoopTerms, columns: &[[f64; 6]], qd: &[f64]) -> f64 {
     let mut t = 0;
     let mut scale = 0.0f64;
-    for factors in &model.loops {
+    for factors in loops.iter() {
         let mut s = 0.0;
         for f in factors {
             s += columns[t].iter().map(|x| x * x).sum::<f64>().sqrt() * qd[f.freedom].abs();

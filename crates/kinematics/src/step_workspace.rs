@@ -100,14 +100,20 @@ pub struct StepWorkspace {
     /// Block right-hand sides and unknowns of the solves.
     pub(crate) block_rhs: Vec<[f64; 6]>,
     pub(crate) unknowns: Vec<f64>,
-    /// Loop-level vectors: a rate residual, the bias.
+    /// Loop-level vectors: a chord's right-hand side, the bias.
     pub(crate) loop_a: Vec<[f64; 6]>,
-    pub(crate) loop_b: Vec<[f64; 6]>,
+    /// Aᵀ of a rate residual and of a trial's (unknowns long).
+    pub(crate) rhs_a: Vec<f64>,
+    pub(crate) rhs_b: Vec<f64>,
     pub(crate) bias: Vec<[f64; 6]>,
     /// Full-length vectors: the iterate, the prediction, a trial.
     pub(crate) q: Vec<f64>,
     pub(crate) predicted: Vec<f64>,
     pub(crate) trial: Vec<f64>,
+    /// The loops' factors, flat: one allocation the loop passes stream through (the model's
+    /// `Vec` per loop lies wherever the allocator put it, which at 50,000 joints misses the
+    /// cache loop after loop).
+    pub(crate) loops: LoopTerms,
     /// Tree walk: each non-ground body, its parent and its crossing's factors.
     tree: Vec<(usize, usize, Range<usize>)>,
     tree_factors: Vec<Factor>,
@@ -144,6 +150,21 @@ pub(crate) struct Norms {
     pub raw_norm: f64,
 }
 
+/// Every loop's factors in one flat array, loop after loop (the model's loops in order).
+#[derive(Debug, Clone)]
+pub(crate) struct LoopTerms {
+    factors: Vec<Factor>,
+    /// Where each loop starts in `factors`; the last entry is the total.
+    offsets: Vec<usize>,
+}
+
+impl LoopTerms {
+    /// Each loop's factors, in order.
+    pub(crate) fn iter(&self) -> impl Iterator<Item = &[Factor]> + '_ {
+        self.offsets.windows(2).map(|w| &self.factors[w[0]..w[1]])
+    }
+}
+
 impl StepWorkspace {
     /// The workspace of `model` on the sparse `structure` (for `inputs`).
     pub(crate) fn new(
@@ -167,7 +188,17 @@ impl StepWorkspace {
             tree.push((b.index(), parent.index(), start..tree_factors.len()));
         }
         let bodies = model.body_names.len();
+        let mut offsets = Vec::with_capacity(loops + 1);
+        offsets.push(0);
+        for factors in &model.loops {
+            offsets.push(offsets.last().copied().unwrap_or(0) + factors.len());
+        }
+        let loop_terms = LoopTerms {
+            factors: model.loops.iter().flatten().copied().collect(),
+            offsets,
+        };
         Ok(Self {
+            loops: loop_terms,
             kinds: geo.screws.iter().map(ScrewExp::new).collect(),
             exps: vec![Transform::identity(); n],
             residual: vec![[0.0; 6]; loops],
@@ -178,7 +209,8 @@ impl StepWorkspace {
             block_rhs: vec![[0.0; 6]; st.blocks()],
             unknowns: vec![0.0; st.unknowns],
             loop_a: vec![[0.0; 6]; loops],
-            loop_b: vec![[0.0; 6]; loops],
+            rhs_a: vec![0.0; st.unknowns],
+            rhs_b: vec![0.0; st.unknowns],
             bias: Vec::with_capacity(loops),
             q: vec![0.0; n],
             predicted: vec![0.0; n],
@@ -235,7 +267,7 @@ impl StepWorkspace {
         }
         let (mut norm, mut raw_norm) = (0.0f64, 0.0f64);
         let mut t = 0;
-        for (l, factors) in model.loops.iter().enumerate() {
+        for (l, factors) in self.loops.iter().enumerate() {
             let start = t;
             let mut p: Option<Transform<f64>> = None;
             for f in factors {

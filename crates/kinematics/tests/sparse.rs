@@ -385,10 +385,11 @@ fn sparse_rates_of_dependent_inputs_are_inconsistent() {
     assert!(!factor.qr_refused());
 }
 
-/// The reusable factorisation's direct triangular sweeps (its simplicial layout read off
-/// faer's symbolic analysis, with the fill-reducing permutation) solve the normal equations
-/// as faer's own solve does, to roundoff: on the four-bar (one block), the Bennett linkage
-/// (dependent rows) and a ring whose long loop is segmented (auxiliary unknowns).
+/// The reusable factorisation (its up-looking factorisation and direct triangular sweeps on
+/// a layout read off faer's symbolic analysis, with the fill-reducing permutation) solves
+/// the normal equations as faer's own factorisation and solve do, to the roundoff the
+/// conditioning allows: on the four-bar (one block), the Bennett linkage (dependent rows)
+/// and a ring whose long loop is segmented (auxiliary unknowns).
 #[test]
 fn the_direct_sweeps_solve_as_faer_does() {
     for (file, params) in [
@@ -415,7 +416,10 @@ fn the_direct_sweeps_solve_as_faer_does() {
             .iter()
             .zip(&by_faer)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        assert!(d <= 1e-12 * scale, "{file}: {d:e} of {scale:e}");
+        // Two backward-stable factorisations of the same normal matrix (the plan's up-looking
+        // one and faer's) agree to about κ(N) ε, not bit for bit: κ(N) ≈ 7e5 on the 12-unit
+        // ring (computed in sparse::reuse's unit test), so 1e-10.
+        assert!(d <= 1e-10 * scale, "{file}: {d:e} of {scale:e}");
         assert!(
             st.simplicial(),
             "{file}: the direct sweeps were not exercised"

@@ -20,32 +20,52 @@ use faer::{Conj, MatMut, Side};
 pub struct NumericFactor {
     /// The normal matrix's lower triangle (the structure's pattern).
     values: Vec<f64>,
-    /// The factor's values on the structure's symbolic analysis.
+    /// The factor's values in faer's layout: the factor itself when it is supernodal, and the
+    /// reference factorisation of the tests otherwise.
     l_values: Vec<f64>,
     factor_scratch: MemBuffer,
     solve_scratch: MemBuffer,
     /// The term columns of the last successful factorisation.
     pub columns: Vec<[f64; 6]>,
-    /// Whether `l_values` hold a factorisation of `columns`.
+    /// Whether the factor (`ordered`, or `l_values` without a plan) holds a factorisation of
+    /// `columns`.
     valid: bool,
-    /// The simplicial factor's layout, for solves without faer's per-call set-up.
+    /// The simplicial factor's layout, for factorisations and solves without faer's per-call
+    /// set-up (None for a supernodal factor, which faer factorises and solves).
     plan: Option<SimplicialPlan>,
     /// The permuted right-hand side of a solve.
     work: Vec<f64>,
-    /// L's values in the plan's order (diagonal first in each column).
+    /// L's values in the plan's layout.
     ordered: Vec<f64>,
+    /// The reciprocals of L's diagonal, in the plan's order.
+    inverse_diagonal: Vec<f64>,
+    /// The factorisation's dense row, zero between rows.
+    row: Vec<f64>,
 }
 
-/// Where a simplicial factor's entries are: L's columns in faer's layout, reordered so that
-/// each column's diagonal entry comes first (`order` maps the reordered entries to faer's),
-/// and the fill-reducing permutation (P N Pᵀ = L Lᵀ, row i of the permuted system being row
-/// `forward[i]` of the original).
+/// A simplicial factor's layout and its numeric factorisation on it, without faer's per-call
+/// set-up: faer's symbolic analysis (fill-reducing ordering, L's pattern) is done once per
+/// structure, but its numeric factorisation permutes the normal matrix and walks the
+/// elimination tree for every row on every call, which at a time step's size costs as much as
+/// the arithmetic. Both are fixed by the pattern, so they are laid out here once:
+/// - L by columns, each column's rows ascending with the diagonal first;
+/// - L by rows (the columns i < k with L_ki ≠ 0, ascending, and where L_ki is stored): the
+///   up-looking factorisation computes row k from them, and ascending order is a topological
+///   order of the elimination tree;
+/// - the permuted upper triangle of the normal matrix, column by column, each entry naming
+///   where its value is in the structure's lower triangle (unpermuted);
+/// - the fill-reducing permutation (P N Pᵀ = L Lᵀ, row i of the permuted system being row
+///   `forward[i]` of the original).
 #[derive(Debug)]
 struct SimplicialPlan {
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
-    /// For each entry of the reordered layout, its index in faer's values.
-    order: Vec<u32>,
+    row_ptr: Vec<u32>,
+    row_cols: Vec<u32>,
+    row_slots: Vec<u32>,
+    upper_ptr: Vec<u32>,
+    upper_rows: Vec<u32>,
+    upper_source: Vec<u32>,
     forward: Option<Vec<u32>>,
 }
 
@@ -55,54 +75,166 @@ impl SimplicialPlan {
         else {
             return None;
         };
-        let (col_ptr, rows) = (sym.col_ptr(), sym.row_idx());
-        let mut row_idx = Vec::with_capacity(rows.len());
-        let mut order = Vec::with_capacity(rows.len());
-        for j in 0..s.unknowns {
-            let column = col_ptr[j] as usize..col_ptr[j + 1] as usize;
-            // Lower triangular: the diagonal is stored and every other row is below it.
-            let at = column.clone().find(|&k| rows[k] as usize == j)?;
-            if column.clone().any(|k| (rows[k] as usize) < j) {
+        let n = s.unknowns;
+        let (faer_ptr, faer_rows) = (sym.col_ptr(), sym.row_idx());
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::with_capacity(faer_rows.len());
+        col_ptr.push(0u32);
+        for j in 0..n {
+            let rows = &faer_rows[faer_ptr[j] as usize..faer_ptr[j + 1] as usize];
+            // Lower triangular with the diagonal stored: looked up, not assumed.
+            if !rows.contains(&(j as u32)) || rows.iter().any(|&r| (r as usize) < j) {
                 return None;
             }
-            order.push(at as u32);
-            row_idx.push(j as u32);
-            for k in column.filter(|&k| k != at) {
-                order.push(k as u32);
-                row_idx.push(rows[k]);
+            let start = row_idx.len();
+            row_idx.extend_from_slice(rows);
+            row_idx[start..].sort_unstable();
+            col_ptr.push(row_idx.len() as u32);
+        }
+        // L by rows: a counting sort of the off-diagonal entries by row, visited by ascending
+        // column, so each row's columns come out ascending.
+        let mut row_ptr = vec![0u32; n + 1];
+        for j in 0..n {
+            for &r in &row_idx[col_ptr[j] as usize + 1..col_ptr[j + 1] as usize] {
+                row_ptr[r as usize + 1] += 1;
+            }
+        }
+        for j in 0..n {
+            row_ptr[j + 1] += row_ptr[j];
+        }
+        let off_diagonal = row_idx.len() - n;
+        let (mut row_cols, mut row_slots) = (vec![0u32; off_diagonal], vec![0u32; off_diagonal]);
+        let mut next: Vec<u32> = row_ptr[..n].to_vec();
+        for j in 0..n {
+            let below = col_ptr[j] as usize + 1..col_ptr[j + 1] as usize;
+            for (p, &r) in below.clone().zip(&row_idx[below]) {
+                let at = next[r as usize] as usize;
+                (row_cols[at], row_slots[at]) = (j as u32, p as u32);
+                next[r as usize] += 1;
             }
         }
         let forward = s.symbolic.perm().map(|p| p.arrays().0.to_vec());
+        let mut inverse: Vec<u32> = (0..n as u32).collect();
+        if let Some(f) = &forward {
+            for (i, &o) in f.iter().enumerate() {
+                inverse[o as usize] = i as u32;
+            }
+        }
+        // The permuted upper triangle: entry (r ≥ c) of the structure's lower triangle is
+        // (min, max) of its permuted indices.
+        let mut upper_ptr = vec![0u32; n + 1];
+        let mut entries = Vec::with_capacity(s.row_idx.len());
+        for c in 0..n {
+            for e in s.col_ptr[c] as usize..s.col_ptr[c + 1] as usize {
+                let (pr, pc) = (inverse[s.row_idx[e] as usize], inverse[c]);
+                let (row, col) = (pr.min(pc), pr.max(pc));
+                upper_ptr[col as usize + 1] += 1;
+                entries.push((col, row, e as u32));
+            }
+        }
+        for k in 0..n {
+            upper_ptr[k + 1] += upper_ptr[k];
+        }
+        let mut next: Vec<u32> = upper_ptr[..n].to_vec();
+        let (mut upper_rows, mut upper_source) = (vec![0; entries.len()], vec![0; entries.len()]);
+        for (col, row, e) in entries {
+            let at = next[col as usize] as usize;
+            (upper_rows[at], upper_source[at]) = (row, e);
+            next[col as usize] += 1;
+        }
         Some(Self {
-            col_ptr: col_ptr.to_vec(),
+            col_ptr,
             row_idx,
-            order,
+            row_ptr,
+            row_cols,
+            row_slots,
+            upper_ptr,
+            upper_rows,
+            upper_source,
             forward,
         })
     }
 
-    /// Solve L Lᵀ z = y in place (the permuted system), with `l` the reordered values.
-    fn solve_in_place(&self, l: &[f64], z: &mut [f64]) {
+    /// The up-looking Cholesky factorisation of the normal matrix (`a`, the structure's lower
+    /// triangle) into `l` (this layout) and the reciprocals of its diagonal into `inverse`,
+    /// with `x` a zeroed dense row (left zeroed). False on a pivot that is not positive (or
+    /// not a number).
+    fn factor(&self, a: &[f64], l: &mut [f64], inverse: &mut [f64], x: &mut [f64]) -> bool {
+        let n = inverse.len();
+        for k in 0..n {
+            let upper = self.upper_ptr[k] as usize..self.upper_ptr[k + 1] as usize;
+            for (&r, &e) in self.upper_rows[upper.clone()]
+                .iter()
+                .zip(&self.upper_source[upper])
+            {
+                x[r as usize] += a[e as usize];
+            }
+            let mut d = x[k];
+            x[k] = 0.0;
+            let row = self.row_ptr[k] as usize..self.row_ptr[k + 1] as usize;
+            for (&i, &slot) in self.row_cols[row.clone()].iter().zip(&self.row_slots[row]) {
+                let (i, slot) = (i as usize, slot as usize);
+                let lki = x[i] * inverse[i];
+                x[i] = 0.0;
+                // Column i's entries above row k are the ones already computed.
+                let above = self.col_ptr[i] as usize + 1..slot;
+                for (&r, &v) in self.row_idx[above.clone()].iter().zip(&l[above]) {
+                    x[r as usize] -= v * lki;
+                }
+                d -= lki * lki;
+                l[slot] = lki;
+            }
+            // (NaN is not positive either.)
+            if d.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+                x.fill(0.0);
+                return false;
+            }
+            let diagonal = d.sqrt();
+            l[self.col_ptr[k] as usize] = diagonal;
+            inverse[k] = diagonal.recip();
+        }
+        true
+    }
+
+    /// Solve L Lᵀ z = y in place (the permuted system), with `l` this layout's values and
+    /// `inverse` the reciprocals of their diagonal (a multiplication where a division would
+    /// stall each column's dependants). The backward sweep keeps two running sums.
+    fn solve_in_place(&self, l: &[f64], inverse: &[f64], z: &mut [f64]) {
         let n = z.len();
-        let column = |j: usize| self.col_ptr[j] as usize..self.col_ptr[j + 1] as usize;
+        let below = |j: usize| self.col_ptr[j] as usize + 1..self.col_ptr[j + 1] as usize;
         for j in 0..n {
-            let c = column(j);
-            let zj = z[j] / l[c.start];
+            let zj = z[j] * inverse[j];
             z[j] = zj;
-            let below = c.start + 1..c.end;
-            for (&r, &v) in self.row_idx[below.clone()].iter().zip(&l[below]) {
+            let b = below(j);
+            for (&r, &v) in self.row_idx[b.clone()].iter().zip(&l[b]) {
                 z[r as usize] -= v * zj;
             }
         }
         for j in (0..n).rev() {
-            let c = column(j);
-            let below = c.start + 1..c.end;
-            let mut zj = z[j];
-            for (&r, &v) in self.row_idx[below.clone()].iter().zip(&l[below]) {
-                zj -= v * z[r as usize];
+            let b = below(j);
+            let (rows, values) = (&self.row_idx[b.clone()], &l[b]);
+            let (mut even, mut odd) = (z[j], 0.0);
+            let (mut rs, mut vs) = (rows.chunks_exact(2), values.chunks_exact(2));
+            for (r, v) in (&mut rs).zip(&mut vs) {
+                even -= v[0] * z[r[0] as usize];
+                odd -= v[1] * z[r[1] as usize];
             }
-            z[j] = zj / l[c.start];
+            if let ([r], [v]) = (rs.remainder(), vs.remainder()) {
+                even -= v * z[*r as usize];
+            }
+            z[j] = (even + odd) * inverse[j];
         }
+    }
+
+    /// The smallest over the largest diagonal entry.
+    fn pivot_ratio(&self, l: &[f64]) -> f64 {
+        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        for &p in &self.col_ptr[..self.col_ptr.len() - 1] {
+            let d = l[p as usize].abs();
+            lo = lo.min(d);
+            hi = hi.max(d);
+        }
+        if hi > 0.0 { lo / hi } else { 0.0 }
     }
 }
 
@@ -135,6 +267,8 @@ impl SparseStructure {
             plan: SimplicialPlan::of(self),
             work: vec![0.0; self.unknowns],
             ordered: vec![0.0; self.symbolic.len_val()],
+            inverse_diagonal: vec![0.0; self.unknowns],
+            row: vec![0.0; self.unknowns],
         })
     }
 
@@ -207,24 +341,14 @@ impl NumericFactor {
         let c = &self.columns;
         self.values.fill(0.0);
         s.add_pair_products(c, &mut self.values);
-        let pattern = SymbolicSparseColMatRef::new_checked(
-            s.unknowns, s.unknowns, &s.col_ptr, None, &s.row_idx,
-        );
-        s.symbolic
-            .factorize_numeric_llt::<f64>(
-                &mut self.l_values,
-                SparseColMatRef::new(pattern, &self.values),
-                Side::Lower,
-                Default::default(),
-                s.par,
-                MemStack::new(&mut self.factor_scratch),
-                Default::default(),
-            )
-            .map_err(|_| SparseFailure::NotPositiveDefinite)?;
-        if let Some(plan) = &self.plan {
-            for (o, &k) in self.ordered.iter_mut().zip(&plan.order) {
-                *o = self.l_values[k as usize];
+        match &self.plan {
+            Some(plan) => {
+                let (l, inverse) = (&mut self.ordered, &mut self.inverse_diagonal);
+                if !plan.factor(&self.values, l, inverse, &mut self.row) {
+                    return Err(SparseFailure::NotPositiveDefinite);
+                }
             }
+            None => self.factor_by_faer(s)?,
         }
         self.valid = true;
         Ok(())
@@ -235,22 +359,10 @@ impl NumericFactor {
     /// so σ_min(A)/σ_max(A) is at most this ratio: a small one is a nearly dependent set of
     /// columns (an idle spin, a singular configuration) whose normal equations answer with
     /// roundoff amplified beyond use, never a false alarm on a well-conditioned system.
-    pub fn pivot_ratio(&self, s: &SparseStructure) -> Option<f64> {
-        let faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Simplicial(sym) = s.symbolic.raw()
-        else {
-            return None;
-        };
-        let (col_ptr, row_idx) = (sym.col_ptr(), sym.row_idx());
-        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-        for j in 0..s.unknowns {
-            let (start, end) = (col_ptr[j] as usize, col_ptr[j + 1] as usize);
-            // The diagonal is each column's first stored row; looked up, not assumed.
-            let at = (start..end).find(|&k| row_idx[k] as usize == j)?;
-            let d = self.l_values[at].abs();
-            lo = lo.min(d);
-            hi = hi.max(d);
-        }
-        Some(if hi > 0.0 { lo / hi } else { 0.0 })
+    pub fn pivot_ratio(&self, _s: &SparseStructure) -> Option<f64> {
+        self.plan
+            .as_ref()
+            .map(|plan| plan.pivot_ratio(&self.ordered))
     }
 
     /// Whether it holds a factorisation.
@@ -283,12 +395,12 @@ impl NumericFactor {
                     for (w, &f) in self.work.iter_mut().zip(forward) {
                         *w = y[f as usize];
                     }
-                    plan.solve_in_place(&self.ordered, &mut self.work);
+                    plan.solve_in_place(&self.ordered, &self.inverse_diagonal, &mut self.work);
                     for (&w, &f) in self.work.iter().zip(forward) {
                         y[f as usize] = w;
                     }
                 }
-                None => plan.solve_in_place(&self.ordered, y),
+                None => plan.solve_in_place(&self.ordered, &self.inverse_diagonal, y),
             }
             return;
         }
@@ -300,14 +412,111 @@ impl NumericFactor {
         );
     }
 
-    /// The same solve by faer alone (the reference for the direct sweeps, in tests).
+    /// faer's numeric factorisation of the assembled normal matrix into `l_values`.
+    fn factor_by_faer(&mut self, s: &SparseStructure) -> Result<(), SparseFailure> {
+        let pattern = SymbolicSparseColMatRef::new_checked(
+            s.unknowns, s.unknowns, &s.col_ptr, None, &s.row_idx,
+        );
+        s.symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut self.l_values,
+                SparseColMatRef::new(pattern, &self.values),
+                Side::Lower,
+                Default::default(),
+                s.par,
+                MemStack::new(&mut self.factor_scratch),
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|_| SparseFailure::NotPositiveDefinite)
+    }
+
+    /// The same solve by faer alone, on faer's own factorisation of the same normal matrix:
+    /// the reference for the plan's factorisation and sweeps, in tests.
     pub fn solve_normal_in_place_by_faer(&mut self, s: &SparseStructure, y: &mut [f64]) {
         let n = y.len();
+        if self.plan.is_some() && self.factor_by_faer(s).is_err() {
+            y.fill(f64::NAN);
+            return;
+        }
         LltRef::new(&s.symbolic, &self.l_values).solve_in_place_with_conj(
             Conj::No,
             MatMut::from_column_major_slice_mut(y, n, 1),
             s.par,
             MemStack::new(&mut self.solve_scratch),
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::DMatrix;
+
+    /// The plan's factorisation is a Cholesky factor of the permuted normal matrix: on the
+    /// ring (several blocks, auxiliary unknowns), L Lᵀ reproduces P N Pᵀ entry by entry to the
+    /// backward error of Cholesky (a small multiple of n ε max|N|), L is lower triangular with a
+    /// positive diagonal (so it is the factor, which is unique), and the solve agrees with
+    /// nalgebra's dense Cholesky of N to the forward error κ(N) ε allows. A factor that misses
+    /// one update (or one fill entry) fails the first check by orders of magnitude.
+    #[test]
+    fn the_plan_factorises_the_permuted_normal_matrix() {
+        let (_, st, columns, _) = crate::sparse::tests::ring();
+        let mut factor = st.numeric_factor().unwrap();
+        factor.refactor(&st, &mut columns.clone()).unwrap();
+        let plan = factor
+            .plan
+            .as_ref()
+            .expect("the ring's factor is simplicial");
+        let n = st.unknowns;
+        let mut normal = DMatrix::<f64>::zeros(n, n);
+        for c in 0..n {
+            for e in st.col_ptr[c] as usize..st.col_ptr[c + 1] as usize {
+                let r = st.row_idx[e] as usize;
+                (normal[(r, c)], normal[(c, r)]) = (factor.values[e], factor.values[e]);
+            }
+        }
+        let forward: Vec<usize> = match &plan.forward {
+            Some(f) => f.iter().map(|&i| i as usize).collect(),
+            None => (0..n).collect(),
+        };
+        let permuted = DMatrix::from_fn(n, n, |i, j| normal[(forward[i], forward[j])]);
+        let mut l = DMatrix::<f64>::zeros(n, n);
+        for j in 0..n {
+            let column = plan.col_ptr[j] as usize..plan.col_ptr[j + 1] as usize;
+            assert_eq!(plan.row_idx[column.start] as usize, j, "diagonal first");
+            assert!(factor.ordered[column.start] > 0.0);
+            for p in column {
+                let r = plan.row_idx[p] as usize;
+                assert!(r >= j, "lower triangular");
+                l[(r, j)] = factor.ordered[p];
+            }
+        }
+        let scale = normal.amax();
+        let backward = (&l * l.transpose() - &permuted).amax();
+        let bound = 4.0 * n as f64 * f64::EPSILON * scale;
+        assert!(backward <= bound, "|LLᵀ − PNPᵀ| = {backward:e} > {bound:e}");
+
+        let eigen = normal.clone().symmetric_eigenvalues();
+        let condition = eigen.max() / eigen.min();
+        let mut next = screwkit_test_support::noise(11);
+        let y: Vec<f64> = (0..n).map(|_| next()).collect();
+        let mut x = y.clone();
+        factor.solve_normal_in_place(&st, &mut x);
+        let dense = normal
+            .cholesky()
+            .expect("positive definite")
+            .solve(&nalgebra::DVector::from_vec(y));
+        let size = dense.amax();
+        let deviation = x
+            .iter()
+            .zip(dense.iter())
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        // The usual bound carries a factor of n that is rarely attained: 16 κ(N) ε (κ(N) is
+        // about 7e5 here, the deviation about 3e-12 relative).
+        let allowed = 16.0 * f64::EPSILON * condition * size;
+        assert!(
+            deviation <= allowed,
+            "solve deviates {deviation:e} (κ(N) = {condition:e}, allowed {allowed:e})"
         );
     }
 }

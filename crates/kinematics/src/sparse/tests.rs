@@ -9,7 +9,7 @@ use screwkit_graph::{Source, Topology, load};
 
 /// The ring's kinematics, its structure (every non-input freedom unknown) and the columns at
 /// the reference configuration.
-fn ring() -> (Kinematics, SparseStructure, Vec<[f64; 6]>, usize) {
+pub(super) fn ring() -> (Kinematics, SparseStructure, Vec<[f64; 6]>, usize) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../graphs/tsdam-ring.toml");
     let text = std::fs::read_to_string(path).unwrap();
     let m = load(&Source::new(path, text), &[]).unwrap();
@@ -170,5 +170,49 @@ fn the_qr_memory_limit_is_exact() {
             "limit {limit} for {bytes} bytes"
         );
         assert_eq!(factor.qr_refused(), !made);
+    }
+}
+
+/// The fused residual and transposed product is the residual `per_loop` − J v, put on each
+/// loop's last block and multiplied by Aᵀ, done in three separate passes: on the ring, whose
+/// long loop has several blocks (auxiliary unknowns on the last one), with and without a
+/// loop-level right-hand side.
+#[test]
+fn the_fused_residual_is_the_residual_then_the_transpose() {
+    let (k, st, columns, _) = ring();
+    let mut next = screwkit_test_support::noise(0x0bad_cafe_f00d_0001);
+    let v: Vec<f64> = (0..k.model.freedom_count()).map(|_| next()).collect();
+    let loops = st.term_offset.len() - 1;
+    let given: Vec<[f64; 6]> = (0..loops)
+        .map(|_| std::array::from_fn(|_| next()))
+        .collect();
+    for per_loop in [None, Some(&given[..])] {
+        let applied = st.loop_apply(&columns, &v);
+        let residual: Vec<[f64; 6]> = (0..loops)
+            .map(|l| std::array::from_fn(|i| per_loop.map_or(0.0, |p| p[l][i]) - applied[l][i]))
+            .collect();
+        let norm = residual.iter().flatten().map(|x| x * x).sum::<f64>().sqrt();
+        let mut blocks = vec![[0.0; 6]; st.blocks()];
+        st.loop_rhs_into(&residual, &mut blocks);
+        let mut expected = vec![0.0; st.unknowns];
+        st.apply_transpose_into(&columns, &blocks, &mut expected);
+        let mut fused = vec![f64::NAN; st.unknowns];
+        let fused_norm = st.loop_residual_transpose_into(&columns, per_loop, &v, &mut fused);
+        assert!(
+            (fused_norm - norm).abs() <= 1e-14 * norm,
+            "{fused_norm} {norm}"
+        );
+        let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let d = fused
+            .iter()
+            .zip(&expected)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(d <= 1e-13 * scale, "{d:e} of {scale:e}");
+        assert!(
+            expected
+                .iter()
+                .skip(st.unknown_freedoms.len())
+                .any(|&x| x != 0.0)
+        );
     }
 }
