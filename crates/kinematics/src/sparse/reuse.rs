@@ -4,7 +4,10 @@
 //! of the columns, and its solves allocate their right-hand sides. A time step factorises
 //! once and solves a dozen times, at a size where those allocations and copies cost as much
 //! as the arithmetic, so [`NumericFactor`] keeps them: a refactorisation overwrites the
-//! values in place, and the solves work on caller-provided slices. Its solves are the plain
+//! values in place, and the solves work on caller-provided slices. On a simplicial factor
+//! (faer's choice for these thin, loop-local patterns) it also factorises by itself, on a
+//! layout made once ([`SimplicialPlan`]); faer keeps the ordering and the symbolic analysis,
+//! and the supernodal case. Its solves are the plain
 //! normal equations, one pair of triangular solves each, with no refinement of their own:
 //! the callers (chord iterations, rate corrections) refine against the exact rows and measure
 //! the result there, which is what makes the answer accurate.
