@@ -26,8 +26,10 @@ impl SparseStructure {
     /// zero when None), and in the same pass over the columns Aᵀ b for the block right-hand
     /// sides b that r makes (each loop's r on its last block, [`SparseStructure::loop_rhs_into`])
     /// into `out` (unknowns long): the normal-equations right-hand side of the correction that
-    /// r calls for, made while the loop's columns are in cache. Returns ‖r‖₂. The sum over a
-    /// loop keeps two running sums, so that consecutive terms do not wait on each other.
+    /// r calls for, made while the loop's columns are in cache. Returns ‖r‖₂. The blocks'
+    /// auxiliary unknowns telescope out of the sum over a loop, so r needs no auxiliary
+    /// values. The sum over a loop keeps two running sums, so that consecutive terms do not
+    /// wait on each other.
     pub fn loop_residual_transpose_into(
         &self,
         c: &[[f64; 6]],
