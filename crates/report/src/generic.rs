@@ -6,15 +6,17 @@
 use crate::ReportError;
 use crate::ReportFiles;
 use crate::chart::{LineChart, Series, SpectrumChart};
-use crate::format::{csv_field, degrees, fixed, sci, sig, snap};
+use crate::format::{csv_field, degrees, fixed, sci, sig};
 use crate::html::{Figure, KeyValue, SectionLink, engine, render};
 use crate::projection::{Scene, mechanism_svg};
-use crate::svg::colour;
-use crate::topology::{kind_letter, topology_svg};
-use screwkit_graph::{JointKind, LoopClosure, Mechanism, Topology};
+use crate::topology::topology_svg;
+use screwkit_graph::{LoopClosure, Mechanism, Topology};
 use screwkit_kinematics::input_sweep::{NoSweep, Sweep};
 use screwkit_kinematics::{Mobility, ReferenceStudy};
 use serde::Serialize;
+use tables::{JointRow, LoopView, ParamRow, PointRow, ScrewView, plural};
+
+mod tables;
 
 /// Most loops and screws written out; the rest are counted.
 const MAX_LOOPS: usize = 24;
@@ -29,52 +31,6 @@ const MAX_JOINT_CHARTS: usize = 4;
 struct FileLink {
     name: String,
     what: String,
-}
-
-#[derive(Serialize)]
-struct ParamRow {
-    name: String,
-    expr: String,
-    value: String,
-    note: String,
-}
-
-#[derive(Serialize)]
-struct JointRow {
-    id: String,
-    kind: String,
-    bodies: String,
-    at: String,
-    axis: String,
-    loops: String,
-}
-
-#[derive(Serialize)]
-struct PointRow {
-    id: String,
-    body: String,
-    at: String,
-}
-
-#[derive(Serialize)]
-struct LoopView {
-    number: usize,
-    chord: String,
-    base: String,
-    size: usize,
-    colour: String,
-    sum: String,
-    branches: String,
-}
-
-#[derive(Serialize)]
-struct ScrewView {
-    label: String,
-    kind: String,
-    mathml: String,
-    axes: Vec<String>,
-    w: String,
-    v: String,
 }
 
 #[derive(Serialize)]
@@ -118,16 +74,6 @@ struct Page {
     view: Option<crate::view::ViewSection>,
 }
 
-/// `(x, y, z)` to 4 digits, roundoff beside `scale` shown as 0.
-fn vec3(v: &nalgebra::Vector3<f64>, scale: f64) -> String {
-    let c = |x: f64| sig(snap(x, scale), 4);
-    format!("({}, {}, {})", c(v.x), c(v.y), c(v.z))
-}
-
-fn plural(n: usize, one: &str, many: &str) -> String {
-    format!("{n} {}", if n == 1 { one } else { many })
-}
-
 /// The generic report of a mechanism from its study (`ReferenceStudy::compute`): `index.html`
 /// and its figures and data.
 pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFiles, ReportError> {
@@ -149,166 +95,20 @@ pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFil
     let length = mobility.length_scale;
 
     // --- summary
-    let kinds: Vec<String> = JointKind::ALL
-        .iter()
-        .filter_map(|k| {
-            let c = m.joints.iter().filter(|j| j.kind == *k).count();
-            (c > 0).then(|| format!("{c} {}", k.name()))
-        })
-        .collect();
-    let gk = mobility.gruebler_kutzbach;
     let verdict = verdict_text(mobility);
     let inputs: Vec<String> = m.inputs.iter().map(|&j| m.joints[j].id.clone()).collect();
-    let summary = vec![
-        KeyValue::new("mechanism", m.name.clone(), ""),
-        KeyValue::new(
-            "ground",
-            m.bodies[m.ground].clone(),
-            "the body fixed to the world",
-        ),
-        KeyValue::new("bodies", m.bodies.len().to_string(), "the ground included"),
-        KeyValue::new("joints", m.joints.len().to_string(), kinds.join(", ")),
-        KeyValue::new(
-            "freedoms",
-            mobility.freedoms.to_string(),
-            "joint variables: the sum of the joints' freedoms",
-        ),
-        KeyValue::new(
-            "independent loops",
-            mobility.loops.to_string(),
-            "joints − bodies + 1",
-        ),
-        KeyValue::new(
-            "mobility",
-            mobility.mobility.to_string(),
-            "freedoms − rank (first order, at the reference)",
-        ),
-        KeyValue::new(
-            "rank",
-            mobility.rank.to_string(),
-            format!(
-                "of the {}×{} loop-closure screw matrix",
-                6 * mobility.loops,
-                mobility.freedoms
-            ),
-        ),
-        KeyValue::new(
-            "redundant constraints",
-            mobility.redundant_constraints.to_string(),
-            "6·loops − rank: the degree of overconstraint",
-        ),
-        KeyValue::new(
-            "Grübler–Kutzbach",
-            gk.to_string(),
-            "6(bodies − 1 − joints) + freedoms",
-        ),
-        KeyValue::new(
-            "inputs",
-            if inputs.is_empty() {
-                "none".to_string()
-            } else {
-                inputs.join(", ")
-            },
-            "the file's [input] joints",
-        ),
-    ];
-    let inputs_note = if !inputs.is_empty()
-        && m.inputs
-            .iter()
-            .map(|&j| m.joints[j].kind.freedoms())
-            .sum::<usize>()
-            != mobility.mobility
-    {
-        format!(
-            "The inputs drive {} but the mobility is {}: the solver needs as many independent inputs as the mobility (idle freedoms, such as an RSSR coupler's spin, excepted).",
-            plural(
-                m.inputs.iter().map(|&j| m.joints[j].kind.freedoms()).sum(),
-                "freedom",
-                "freedoms"
-            ),
-            mobility.mobility
-        )
-    } else {
-        String::new()
-    };
+    let summary = tables::summary_rows(m, mobility, &inputs);
+    let inputs_note = tables::inputs_note(m, mobility, &inputs);
 
     // --- parameters
-    let param_rows: Vec<ParamRow> = m
-        .params
-        .iter()
-        .map(|p| ParamRow {
-            name: p.name.clone(),
-            expr: p.expr.to_text(),
-            value: sig(p.value, 6),
-            note: if p.overridden {
-                "set with --param".to_string()
-            } else {
-                String::new()
-            },
-        })
-        .collect();
+    let param_rows = tables::param_rows(m);
     let overridden = m.params.iter().filter(|p| p.overridden).count();
 
     // --- joints
-    let mut in_loops: Vec<Vec<usize>> = vec![Vec::new(); m.joints.len()];
-    for (l, lp) in topology.loops.iter().enumerate() {
-        for t in &lp.terms {
-            in_loops[t.joint].push(l + 1);
-        }
-    }
-    let joint_rows: Vec<JointRow> = m
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(j, joint)| {
-            let axis = twists.as_ref().map_or_else(String::new, |ts| {
-                let ts = &ts[j];
-                match joint.kind {
-                    JointKind::Spherical => "any (3 rotations)".to_string(),
-                    JointKind::Fixed => "none (welded)".to_string(),
-                    JointKind::Prismatic => vec3(&ts[0].v, 1.0),
-                    JointKind::Universal => {
-                        format!("{}, {}", vec3(&ts[0].w, 1.0), vec3(&ts[1].w, 1.0))
-                    }
-                    _ => vec3(&ts[0].w, 1.0),
-                }
-            });
-            JointRow {
-                id: joint.id.clone(),
-                kind: format!("{} ({})", joint.kind.name(), kind_letter(joint.kind)),
-                bodies: format!(
-                    "{} → {}",
-                    m.bodies[joint.bodies[0]], m.bodies[joint.bodies[1]]
-                ),
-                at: joint_at
-                    .as_ref()
-                    .map_or_else(String::new, |a| vec3(&a[j], length)),
-                axis,
-                loops: if in_loops[j].is_empty() {
-                    "—".to_string()
-                } else {
-                    in_loops[j]
-                        .iter()
-                        .map(|l| l.to_string())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                },
-            }
-        })
-        .collect();
+    let joint_rows =
+        tables::joint_rows(m, &topology, twists.as_deref(), joint_at.as_deref(), length);
     let point_at = m.point_positions::<f64>(&params).ok();
-    let point_rows: Vec<PointRow> = m
-        .points
-        .iter()
-        .enumerate()
-        .map(|(i, p)| PointRow {
-            id: p.id.clone(),
-            body: m.bodies[p.body].clone(),
-            at: point_at
-                .as_ref()
-                .map_or_else(String::new, |a| vec3(&a[i], length)),
-        })
-        .collect();
+    let point_rows = tables::point_rows(m, point_at.as_deref(), length);
     let bodies_text = format!(
         "{}: {}. A joint's rates are the motion of its second body relative to its first, positive about (along) its axis.",
         plural(m.bodies.len(), "body", "bodies"),
@@ -381,57 +181,8 @@ pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFil
     }
 
     // --- equations
-    let loops: Vec<LoopView> = topology
-        .loops
-        .iter()
-        .enumerate()
-        .take(MAX_LOOPS)
-        .map(|(i, l)| LoopView {
-            number: i + 1,
-            chord: m.joints[l.chord].id.clone(),
-            base: m.bodies[l.base].clone(),
-            size: l.terms.len(),
-            colour: colour(i).to_string(),
-            sum: closure.loop_sum_mathml(i),
-            branches: closure.loop_branches_mathml(i),
-        })
-        .collect();
-    let loops_more = if topology.loops.len() > MAX_LOOPS {
-        format!(
-            "… and {} more loops: `screwkit loops {}` prints them all.",
-            topology.loops.len() - MAX_LOOPS,
-            m.file
-        )
-    } else {
-        String::new()
-    };
-    let flat: Vec<&screwkit_screw::Twist<f64>> = twists.iter().flatten().flatten().collect();
-    let screws_all = closure.screws_mathml();
-    let screws: Vec<ScrewView> = screws_all
-        .iter()
-        .enumerate()
-        .take(MAX_SCREWS)
-        .map(|(f, s)| {
-            let joint = &m.joints[s.joint];
-            let (w, v) = flat.get(f).map_or_else(
-                || (String::new(), String::new()),
-                |t| (vec3(&t.w, 1.0), vec3(&t.v, length)),
-            );
-            ScrewView {
-                label: s.label.clone(),
-                kind: joint.kind.name().to_string(),
-                mathml: s.screw.clone(),
-                axes: s.unit_axes.clone(),
-                w,
-                v,
-            }
-        })
-        .collect();
-    let screws_more = if screws_all.len() > MAX_SCREWS {
-        format!("… and {} more freedoms.", screws_all.len() - MAX_SCREWS)
-    } else {
-        String::new()
-    };
+    let (loops, loops_more) = tables::loop_views(m, &topology, &closure);
+    let (screws, screws_more) = tables::screw_views(m, &closure, twists.as_deref(), length);
 
     // --- mobility
     let spectrum = SpectrumChart {
@@ -455,70 +206,7 @@ pub fn generic_report(m: &Mechanism, study: &ReferenceStudy) -> Result<ReportFil
         "singular-values.csv",
         "the singular values (σ/σ_max) and which count in the rank",
     );
-    let gap = mobility.gap();
-    let mobility_rows = vec![
-        KeyValue::new(
-            "matrix",
-            format!("{} × {}", 6 * mobility.loops, mobility.freedoms),
-            "6 rows per loop, one column per freedom",
-        ),
-        KeyValue::new(
-            "rank",
-            mobility.rank.to_string(),
-            format!(
-                "singular values above {} × the largest",
-                sci(mobility.tolerance, 1)
-            ),
-        ),
-        KeyValue::new("mobility", mobility.mobility.to_string(), "freedoms − rank"),
-        KeyValue::new(
-            "redundant constraints",
-            mobility.redundant_constraints.to_string(),
-            "6·loops − rank",
-        ),
-        KeyValue::new(
-            "Grübler–Kutzbach",
-            gk.to_string(),
-            if gk == mobility.mobility as i64 {
-                "agrees"
-            } else {
-                "differs: the count cannot see the special geometry"
-            },
-        ),
-        KeyValue::new(
-            "tolerance",
-            sci(mobility.tolerance, 2),
-            "relative to the largest singular value",
-        ),
-        KeyValue::new(
-            "smallest kept σ/σ_max",
-            mobility
-                .smallest_kept_sigma
-                .map_or_else(|| "none".to_string(), |s| sci(s, 3)),
-            "",
-        ),
-        KeyValue::new(
-            "largest dropped σ/σ_max",
-            mobility
-                .largest_dropped_sigma
-                .map_or_else(|| "none".to_string(), |s| sci(s, 3)),
-            "",
-        ),
-        KeyValue::new(
-            "gap",
-            if gap.is_finite() {
-                sci(gap, 2)
-            } else {
-                "—".to_string()
-            },
-            "smallest kept / largest dropped: the margin of the decision",
-        ),
-        KeyValue::new(
-            "length scale",
-            format!("{} m", sig(mobility.length_scale, 4)),
-            "linear screw parts are divided by it before the SVD",
-        ),
-    ];
+    let mobility_rows = tables::mobility_rows(mobility);
     let mobility_text = "The rank of the stacked loop-closure screws decides the mobility: a singular value counts when it exceeds the tolerance times the largest. A wide gap between the smallest kept and the largest dropped value means the decision does not depend on the tolerance.".to_string();
     let spectrum_figure = Figure {
         src: "mobility.svg".to_string(),
