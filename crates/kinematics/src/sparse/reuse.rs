@@ -94,28 +94,18 @@ impl SimplicialPlan {
             row_idx[start..].sort_unstable();
             col_ptr.push(row_idx.len() as u32);
         }
-        // L by rows: a counting sort of the off-diagonal entries by row, visited by ascending
-        // column, so each row's columns come out ascending.
-        let mut row_ptr = vec![0u32; n + 1];
-        for j in 0..n {
-            for &r in &row_idx[col_ptr[j] as usize + 1..col_ptr[j + 1] as usize] {
-                row_ptr[r as usize + 1] += 1;
-            }
-        }
-        for j in 0..n {
-            row_ptr[j + 1] += row_ptr[j];
-        }
-        let off_diagonal = row_idx.len() - n;
-        let (mut row_cols, mut row_slots) = (vec![0u32; off_diagonal], vec![0u32; off_diagonal]);
-        let mut next: Vec<u32> = row_ptr[..n].to_vec();
-        for j in 0..n {
-            let below = col_ptr[j] as usize + 1..col_ptr[j + 1] as usize;
-            for (p, &r) in below.clone().zip(&row_idx[below]) {
-                let at = next[r as usize] as usize;
-                (row_cols[at], row_slots[at]) = (j as u32, p as u32);
-                next[r as usize] += 1;
-            }
-        }
+        // L by rows: the off-diagonal entries bucketed by row, visited by ascending column, so
+        // each row's columns come out ascending.
+        let (row_ptr, row_cols, row_slots) = bucket(
+            n,
+            (0..n).flat_map(|j| {
+                let below = col_ptr[j] as usize + 1..col_ptr[j + 1] as usize;
+                below
+                    .clone()
+                    .zip(&row_idx[below])
+                    .map(move |(p, &r)| (r, j as u32, p as u32))
+            }),
+        );
         let forward = s.symbolic.perm().map(|p| p.arrays().0.to_vec());
         let mut inverse: Vec<u32> = (0..n as u32).collect();
         if let Some(f) = &forward {
@@ -125,26 +115,16 @@ impl SimplicialPlan {
         }
         // The permuted upper triangle: entry (r ≥ c) of the structure's lower triangle is
         // (min, max) of its permuted indices.
-        let mut upper_ptr = vec![0u32; n + 1];
-        let mut entries = Vec::with_capacity(s.row_idx.len());
-        for c in 0..n {
-            for e in s.col_ptr[c] as usize..s.col_ptr[c + 1] as usize {
-                let (pr, pc) = (inverse[s.row_idx[e] as usize], inverse[c]);
-                let (row, col) = (pr.min(pc), pr.max(pc));
-                upper_ptr[col as usize + 1] += 1;
-                entries.push((col, row, e as u32));
-            }
-        }
-        for k in 0..n {
-            upper_ptr[k + 1] += upper_ptr[k];
-        }
-        let mut next: Vec<u32> = upper_ptr[..n].to_vec();
-        let (mut upper_rows, mut upper_source) = (vec![0; entries.len()], vec![0; entries.len()]);
-        for (col, row, e) in entries {
-            let at = next[col as usize] as usize;
-            (upper_rows[at], upper_source[at]) = (row, e);
-            next[col as usize] += 1;
-        }
+        let (upper_ptr, upper_rows, upper_source) = bucket(
+            n,
+            (0..n).flat_map(|c| {
+                let inverse = &inverse;
+                (s.col_ptr[c] as usize..s.col_ptr[c + 1] as usize).map(move |e| {
+                    let (pr, pc) = (inverse[s.row_idx[e] as usize], inverse[c]);
+                    (pr.max(pc), pr.min(pc), e as u32)
+                })
+            }),
+        );
         Some(Self {
             col_ptr,
             row_idx,
@@ -239,6 +219,30 @@ impl SimplicialPlan {
         }
         if hi > 0.0 { lo / hi } else { 0.0 }
     }
+}
+
+/// A stable counting sort of `(key, a, b)` items by key (keys below `n`): where each key's
+/// items start (n + 1 offsets), and their `a` and `b` in the order they came.
+fn bucket(
+    n: usize,
+    items: impl Iterator<Item = (u32, u32, u32)> + Clone,
+) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+    let mut ptr = vec![0u32; n + 1];
+    for (key, _, _) in items.clone() {
+        ptr[key as usize + 1] += 1;
+    }
+    for k in 0..n {
+        ptr[k + 1] += ptr[k];
+    }
+    let total = ptr[n] as usize;
+    let (mut a, mut b) = (vec![0u32; total], vec![0u32; total]);
+    let mut next: Vec<u32> = ptr[..n].to_vec();
+    for (key, x, y) in items {
+        let at = next[key as usize] as usize;
+        (a[at], b[at]) = (x, y);
+        next[key as usize] += 1;
+    }
+    (ptr, a, b)
 }
 
 impl std::fmt::Debug for NumericFactor {
