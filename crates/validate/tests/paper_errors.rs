@@ -37,9 +37,17 @@ fn write(text: &str) -> PathBuf {
 }
 
 /// `file:line:column` of the `nth` (0-based) occurrence of `needle` in `text`, columns from 1.
+/// Occurrences inside the graph file's path are not counted: the path is the checkout's, and a
+/// checkout in `/tmp/ci-13` holds a `-1` that no error points at.
 fn place(file: &std::path::Path, text: &str, needle: &str, nth: usize) -> String {
+    let g = graph_path("four-bar.toml").display().to_string();
+    let in_path = |at: usize| {
+        text.match_indices(g.as_str())
+            .any(|(start, _)| (start..start + g.len()).contains(&at))
+    };
     let at = text
         .match_indices(needle)
+        .filter(|(at, _)| !in_path(*at))
         .nth(nth)
         .unwrap_or_else(|| panic!("`{needle}` not in the test's text"))
         .0;
