@@ -264,7 +264,7 @@ impl Kinematics {
         // are path following's to decide, as the dense solver's conditioning cutoff does.
         if ws
             .factor
-            .pivot_ratio(st)
+            .pivot_ratio()
             .is_some_and(|r| r.is_nan() || r < CONDITIONING_CUTOFF)
         {
             return None;

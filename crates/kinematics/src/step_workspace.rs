@@ -188,15 +188,12 @@ impl StepWorkspace {
             tree.push((b.index(), parent.index(), start..tree_factors.len()));
         }
         let bodies = model.body_names.len();
-        let mut offsets = Vec::with_capacity(loops + 1);
-        offsets.push(0);
-        for factors in &model.loops {
-            offsets.push(offsets.last().copied().unwrap_or(0) + factors.len());
-        }
+        // The structure's flat terms are the model's loops in order: its offsets are theirs.
         let loop_terms = LoopTerms {
             factors: model.loops.iter().flatten().copied().collect(),
-            offsets,
+            offsets: st.term_offset.clone(),
         };
+        debug_assert_eq!(st.term_offset.last(), Some(&terms));
         Ok(Self {
             loops: loop_terms,
             kinds: geo.screws.iter().map(ScrewExp::new).collect(),

@@ -365,10 +365,8 @@ impl NumericFactor {
     /// a supernodal one). The Cholesky pivots L_jj² of AᵀA lie between its extreme eigenvalues,
     /// so σ_min(A)/σ_max(A) is at most this ratio: a small one is a nearly dependent set of
     /// columns (an idle spin, a singular configuration) whose normal equations answer with
-    /// roundoff amplified beyond use, never a false alarm on a well-conditioned system. (The
-    /// structure is no longer needed, the factor holds its own layout; the argument stays so
-    /// that callers of this public method keep compiling.)
-    pub fn pivot_ratio(&self, _s: &SparseStructure) -> Option<f64> {
+    /// roundoff amplified beyond use, never a false alarm on a well-conditioned system.
+    pub fn pivot_ratio(&self) -> Option<f64> {
         self.plan
             .as_ref()
             .map(|plan| plan.pivot_ratio(&self.ordered))
